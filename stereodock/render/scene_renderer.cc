@@ -172,6 +172,9 @@ struct SmallObject {
   V3 c;  // sphere centre (C)
   float c2mr2 = 0.f, r = 0.f;
   float kappa = 0.f;  // sphere: pixels per metre of ray-to-centre distance at the limb
+  float c2 = 0.f;     // sphere: |c|²
+  float reach2 = 0.f; // sphere: (r + 1 px)², beyond it a ray neither hits nor covers
+  unsigned occluders = 3;  // boxes that may be in front of it (bit 0 block, bit 1 plate)
   Cylinder cyl;
 };
 
@@ -1161,6 +1164,8 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     ob.r = static_cast<float>(r);
     ob.c2mr2 = static_cast<float>(c_C.squaredNorm() - r * r);
     ob.kappa = static_cast<float>(camera.intrinsics().fx / std::sqrt(std::max(1e-12, c_C.squaredNorm() - r * r)));
+    ob.c2 = static_cast<float>(c_C.squaredNorm());
+    ob.reach2 = (ob.r + 1.5f / ob.kappa) * (ob.r + 1.5f / ob.kappa);
     f->small_rect.emplace_back(static_cast<int>(f->small.size()), rect);
     f->small.push_back(ob);
   };
@@ -1207,6 +1212,26 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     const Occluder& oc = fe.occluders[k];
     add_sphere(C_T_W * oc.center_W, oc.radius_m, static_cast<std::uint8_t>(kIdOccluder + k),
                ToV3(oc.bgr), 0.f);
+  }
+
+  // Which boxes can be in front of each small object: compare the object's farthest point
+  // with each box's nearest point (distance from the camera centre).
+  auto box_min_dist = [&](const BoxM& b) {
+    const V3 q(std::clamp(f->o_M.x, b.lo.x, b.hi.x), std::clamp(f->o_M.y, b.lo.y, b.hi.y),
+               std::clamp(f->o_M.z, b.lo.z, b.hi.z));
+    const V3 v = q - f->o_M;
+    return std::sqrt(Dot(v, v));
+  };
+  const float block_near = box_min_dist(block), plate_near = box_min_dist(plate);
+  for (SmallObject& ob : f->small) {
+    float far_m;
+    if (ob.kind == SmallObject::Kind::kSphere) {
+      far_m = std::sqrt(Dot(ob.c, ob.c)) + ob.r;
+    } else {
+      const V3 tip = ob.cyl.b + ob.cyl.u * ob.cyl.len;
+      far_m = std::max(std::sqrt(Dot(ob.cyl.b, ob.cyl.b)), std::sqrt(Dot(tip, tip))) + ob.cyl.r;
+    }
+    ob.occluders = (block_near < far_m ? 1u : 0u) | (plate_near < far_m ? 2u : 0u);
   }
 
   // Culling tiles.
@@ -1423,15 +1448,18 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     return (bh.t < kNoHit ? ShadeBox(f, d, bh) : TracePool(f, d)) * vig;
   };
   // The background (pool or box) along ray d at pixel (x, y): colour and id.
+  // `may_occlude`: the boxes that can be in front of the small object in question (the
+  // depth test in agreeing cells).
   auto background = [&](const V3& d, float vig, int x, int y, float u, float v, bool full,
-                        std::uint8_t* id_out, float* t_out) -> V3 {
+                        std::uint8_t* id_out, float* t_out, unsigned may_occlude = 3u) -> V3 {
     if (!full) {
       const std::uint8_t bg = lid(cy[y], cx[x]);
       *id_out = bg;
       *t_out = kNoHit;
-      if (bg != kIdPool) {
+      const unsigned bit = bg == kIdPool ? 0u : (bg >= kIdPlate ? 2u : 1u);
+      if (bit & may_occlude) {
         BoxHit bh;
-        TraceBoxes(f, d, bg >= kIdPlate ? 2u : 1u, &bh);
+        TraceBoxes(f, d, bit, &bh);
         *t_out = bh.t;
       }
       return BackgroundAt(*sc, u, v);
@@ -1464,7 +1492,8 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (ob.kind == SmallObject::Kind::kSphere) {
         const float b = Dot(d, ob.c);
         if (b <= 0.f) continue;
-        const float perp2 = std::max(0.f, Dot(ob.c, ob.c) - b * b);
+        const float perp2 = std::max(0.f, ob.c2 - b * b);
+        if (perp2 >= ob.reach2) continue;  // more than a pixel outside the silhouette
         const float perp = std::sqrt(perp2);
         q.cov = std::clamp(0.5f - (perp - ob.r) * ob.kappa, 0.f, 1.f);
         q.depth = b;
@@ -1482,18 +1511,21 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         const float n2 = 1.f - du * du;
         if (n2 < 1e-8f) continue;
         const float db = Dot(d, k2.b);
-        const float tc = (db - du * k2.bu) / n2;   // closest approach along the ray
+        const float inv_n2 = 1.f / n2;
+        const float tc = (db - du * k2.bu) * inv_n2;   // closest approach along the ray
         if (tc <= 0.f) continue;
-        const float sc2 = (db * du - k2.bu) / n2;  // ... and along the axis
+        const float sc2 = (db * du - k2.bu) * inv_n2;  // ... and along the axis
         const V3 q3 = d * tc - (k2.b + k2.u * sc2);
         const float perp2 = Dot(q3, q3);
+        const float reach = k2.r + tc / fxp;  // a pixel beyond the radius at that distance
+        if (perp2 >= reach * reach) continue;
         const float perp = std::sqrt(perp2);
         if (sc2 >= 0.f && sc2 <= k2.len) q.cov = std::clamp(0.5f - (perp - k2.r) * (fxp / tc), 0.f, 1.f);
         q.depth = q.t = tc;
         q.s = std::clamp(sc2, 0.f, k2.len);
         if (perp < k2.r) {
           // Distance to the axis grows as sqrt(perp² + n2 (t - tc)²).
-          const float t = tc - std::sqrt((k2.r * k2.r - perp2) / n2);
+          const float t = tc - std::sqrt((k2.r * k2.r - perp2) * inv_n2);
           const float sh = t * du - k2.bu;
           if (t > 0.f && sh >= 0.f && sh <= k2.len) {
             q.t = q.depth = t;
@@ -1555,8 +1587,10 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       std::uint8_t bid = lid(cy[y], cx[x]);
       float tb = kNoHit;
       V3 bg;
-      const bool need_bg = full || bid != kIdPool || q.cov < 1.f;
-      if (need_bg) bg = background(re.d, re.vig, x, y, float(x), float(y), full, &bid, &tb);
+      const unsigned may = f.small[q.k].occluders;
+      const unsigned bid_bit = bid == kIdPool ? 0u : (bid >= kIdPlate ? 2u : 1u);
+      const bool need_bg = full || (bid_bit & may) || q.cov < 1.f;
+      if (need_bg) bg = background(re.d, re.vig, x, y, float(x), float(y), full, &bid, &tb, may);
       if (tb < q.depth) {  // a box in front of the small object
         ids[x] = bid;
         if (full) write(x, y, bg);
