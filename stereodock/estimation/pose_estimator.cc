@@ -19,6 +19,10 @@ bool EstimatorOptions::IsValid(std::string* why) const {
     if (why) *why = "detection_threshold must be in (-1, 1]";
     return false;
   }
+  if (!(boundary_margin_fraction >= 0.0 && boundary_margin_fraction < 0.5)) {
+    if (why) *why = "boundary_margin_fraction must be in [0, 0.5)";
+    return false;
+  }
   if (threads < 1 || threads > 64) {
     if (why) *why = "threads must be in 1..64";
     return false;
@@ -152,7 +156,17 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     refine_reserve_s_ = refine_reserve_s_ == 0.0 ? out.refine_s
                                                  : 0.8 * refine_reserve_s_ + 0.2 * out.refine_s;
   }
-  out.detected = out.fitness >= options_.detection_threshold;
+  {
+    const auto& sp = options_.space;
+    const geometry::Vec3 p = out.H_T_M.translation();
+    const double lo[3] = {sp.x_min_m, sp.y_min_m, sp.z_min_m}, hi[3] = {sp.x_max_m, sp.y_max_m, sp.z_max_m};
+    for (int d = 0; d < 3; ++d) {
+      const double margin = options_.boundary_margin_fraction * (hi[d] - lo[d]);
+      out.on_boundary |= p[d] < lo[d] + margin || p[d] > hi[d] - margin;
+    }
+  }
+  out.detected = out.fitness >= options_.detection_threshold && !out.on_boundary;
+  if (out.on_boundary && out.message.empty()) out.message = "best pose on the search box's edge";
   out.status = FrameStatus::kOk;
   out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;

@@ -24,6 +24,10 @@ struct EstimatorOptions {
   RefineOptions refine;
   bool refine_enabled = true;
   double detection_threshold = 0.5;  ///< F >= this means "detected" (paper §6.2)
+  /// A best pose within this fraction of the search range from the box's edge in x, y or z
+  /// is not "detected": the true optimum is then most likely outside the box (e.g. the
+  /// marker still beyond x_max while approaching) and the pose is clamped, not measured.
+  double boundary_margin_fraction = 0.01;
   int threads = 1;                   ///< threads evaluating one generation (OpenMP)
 
   bool IsValid(std::string* why) const;
@@ -58,6 +62,7 @@ struct FrameEstimate {
   geometry::Isometry3 ga_H_T_M = geometry::Isometry3::Identity();  ///< the GA's own best
   double ga_fitness = 0.0;
   bool refined = false;         ///< H_T_M comes from the refinement
+  bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s
 };
 

@@ -185,6 +185,21 @@ TEST(PoseEstimatorTest, WaterWithoutMarkerIsNotDetected) {
   EXPECT_LT(r.fitness, 0.5);
 }
 
+TEST(PoseEstimatorTest, MarkerBeyondTheSearchRangeIsNotDetected) {
+  // At x = 1.1 m the marker is outside the box (x <= 1.0 m): the GA's best is pinned to the
+  // box's edge and must not be reported as a measurement.
+  const auto rig = geometry::StereoRig::Default();
+  const auto marker = marker::MarkerModel::Default();
+  const auto im = render::MarkerRenderer(rig, {}).Render(
+      marker, geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(1.1, 0.0, -0.05)));
+  PoseEstimator est(rig, marker, EstimatorOptions{}, 9);
+  FrameEstimate r;
+  for (int f = 0; f < 30; ++f) r = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(50));
+  EXPECT_TRUE(r.on_boundary);
+  EXPECT_FALSE(r.detected);
+  EXPECT_GT(r.H_T_M.translation().x(), 0.98);
+}
+
 TEST(PoseEstimatorTest, SameSeedSameEstimateAnyThreadCount) {
   const auto rig = geometry::StereoRig::Default();
   const auto marker = marker::MarkerModel::Default();
