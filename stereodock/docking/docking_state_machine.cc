@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
   if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
   if (!(start_x_tolerance_m > 0.0)) return fail("start_x_tolerance_m must be positive");
-  if (stable_periods < 1 || docked_periods < 1) return fail("period counts must be >= 1");
+  if (stable_periods < 1 || docked_periods < 1 || detect_frames < 1) return fail("period and frame counts must be >= 1");
   if (!(x_rate_mps > 0.0)) return fail("x_rate_mps must be positive");
   if (!(lost_timeout_s > 0.0 && safe_hold_s >= 0.0 && back_off_s >= 0.0))
     return fail("lost_timeout_s must be positive, hold and back-off times >= 0");
@@ -101,9 +101,10 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
 
   switch (state_) {
     case DockingState::kApproach:
-      if (fresh && m.fitness >= options_.detect_fitness) {
+      detect_count_ = fresh && m.fitness >= options_.detect_fitness ? detect_count_ + 1 : 0;
+      if (detect_count_ >= options_.detect_frames) {
         std::ostringstream os;
-        os << "marker detected (F = " << m.fitness << ")";
+        os << "marker detected in " << options_.detect_frames << " consecutive frames (F = " << m.fitness << ")";
         x_d_m_ = options_.servo_x_m;
         Enter(DockingState::kServoing, t, os.str());
       }

@@ -39,6 +39,7 @@ struct DockingOptions {
   double docked_x_tolerance_m = 0.010;  ///< |e_x| within this at x_d = docked_x_m
   int docked_periods = 5;          ///< consecutive periods to declare docked
   double detect_fitness = 0.5;     ///< F needed to leave approach (paper §6.5)
+  int detect_frames = 3;           ///< consecutive detections needed to leave approach (100 ms)
   double approach_surge_v = 2.1;   ///< v1 during approach (slow forward), V
   double lost_timeout_s = 1.0;     ///< marker not seen this long -> safe state
   double safe_hold_s = 2.0;        ///< zero thrust this long
@@ -102,6 +103,7 @@ class DockingStateMachine {
   double x_d_m_;
   int stable_count_ = 0;
   int docked_count_ = 0;
+  int detect_count_ = 0;
   double last_seen_s_ = -1e9;
   double first_detection_s_ = -1.0;
   std::vector<Transition> transitions_;

@@ -133,7 +133,7 @@ class ScenarioParser {
     const YAML::Node n = r_.Map(
         root, "docking", "docking",
         {"servo_x_m", "docked_x_m", "y_m", "z_m", "yaw_deg", "tolerance_m", "start_x_tolerance_m", "stable_periods",
-         "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness",
+         "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
          "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v"});
     const std::string p = "docking.";
     auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
@@ -160,6 +160,7 @@ class ScenarioParser {
     r_.Maybe(n, "docked_periods", p, &d->docked_periods, count);
     r_.Maybe(n, "detect_fitness", p, &d->detect_fitness,
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
+    r_.Maybe(n, "detect_frames", p, &d->detect_frames, count);
     r_.Maybe(n, "approach_surge_v", p, &d->approach_surge_v, volts);
     r_.Maybe(n, "lost_timeout_s", p, &d->lost_timeout_s, pos);
     r_.Maybe(n, "safe_hold_s", p, &d->safe_hold_s, nn);
@@ -431,6 +432,7 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "docked_x_tolerance_m" << YAML::Value << d.docked_x_tolerance_m
     << YAML::Key << "docked_periods" << YAML::Value << d.docked_periods
     << YAML::Key << "detect_fitness" << YAML::Value << d.detect_fitness
+    << YAML::Key << "detect_frames" << YAML::Value << d.detect_frames
     << YAML::Key << "approach_surge_v" << YAML::Value << d.approach_surge_v
     << YAML::Key << "lost_timeout_s" << YAML::Value << d.lost_timeout_s
     << YAML::Key << "safe_hold_s" << YAML::Value << d.safe_hold_s

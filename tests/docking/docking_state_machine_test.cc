@@ -32,9 +32,15 @@ Measurement Unseen(double t) {
   return m;
 }
 
+DockingOptions SingleFrameDetection() {
+  DockingOptions o;
+  o.detect_frames = 1;  // most tests enter servoing with one detection
+  return o;
+}
+
 class DockingTest : public ::testing::Test {
  protected:
-  DockingStateMachine sm_{DockingOptions{}, control::PController(control::ControllerOptions{})};
+  DockingStateMachine sm_{SingleFrameDetection(), control::PController(control::ControllerOptions{})};
   double t_ = 0.0;
   DockingCommand Step(const Measurement& m) {
     t_ = m.time_s + kDt;
@@ -153,6 +159,21 @@ TEST_F(DockingTest, SafeStateRecoversWhenTheMarkerReturns) {
   ASSERT_EQ(c.state, DockingState::kSafe);
   c = Step(Seen(t_, Vec3(0.6, 0.0, -0.067)));
   EXPECT_EQ(c.state, DockingState::kServoing);
+}
+
+TEST(DockingDebounceTest, ApproachNeedsConsecutiveDetections) {
+  DockingStateMachine sm(DockingOptions{}, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  auto step = [&](const Measurement& m) {
+    t = m.time_s + kDt;
+    return sm.Update(m, kDt);
+  };
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Unseen(t)).state, DockingState::kApproach);  // the count restarts
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kServoing);
 }
 
 TEST(DockingOptionsTest, InvalidOptionsThrow) {
