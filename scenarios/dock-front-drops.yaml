@@ -1,5 +1,5 @@
 # Docking from the front with 10 % of the camera frames dropped at random and a 1 s burst
-# of drops at 15 s; the left camera freezes for 2 s at 25 s.
+# of drops at 8 s; the left camera freezes for 2 s at 12 s (both while servoing or docking).
 name: dock-front-drops
 description: docking from the front with dropped frames and a frozen camera
 mode: dock
@@ -15,6 +15,6 @@ faults:
   camera:
     drop_probability: 0.1
     drop_bursts:
-      - {start_s: 15, duration_s: 1}
+      - {start_s: 8, duration_s: 1}
     freezes:
-      - {start_s: 25, duration_s: 2, camera: left}
+      - {start_s: 12, duration_s: 2, camera: left}
