@@ -18,5 +18,6 @@ Command AddEstimateCommand(CLI::App& app);
 Command AddRenderCommand(CLI::App& app);
 Command AddLandscapeCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
+Command AddReportCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

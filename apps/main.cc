@@ -34,6 +34,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddRenderCommand(app),
       stereodock::apps::AddLandscapeCommand(app),
       stereodock::apps::AddSimulateCommand(app),
+      stereodock::apps::AddReportCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,432 @@
+// `stereodock report`: runs the paper's experiments (SPEC §9) in simulation and writes
+// docs/results.md with a side-by-side table against the paper, plus the plots of one
+// representative run of each experiment. Runs are independent and spread over threads.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "apps/commands.h"
+#include "apps/plot_script.h"
+#include "stereodock/common/errors.h"
+#include "stereodock/io/scenario_io.h"
+#include "stereodock/optim/full_search.h"
+#include "stereodock/render/scene_renderer.h"
+#include "stereodock/report/run_summary.h"
+#include "stereodock/sim/closed_loop.h"
+
+namespace stereodock::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ReportArgs {
+  std::string out = "out/report";
+  std::string doc = "docs/results.md";
+  std::string scenarios = STEREODOCK_SOURCE_DIR "/scenarios";
+  int seeds = 20;
+  int disturbed_seeds = 5;
+  int threads = 2;
+};
+
+struct Job {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  fs::path dir;
+  bool plots = false;
+  report::RunSummary summary;
+  std::vector<sim::TelemetryRow> rows;
+};
+
+void RunJob(Job* job, const std::string& scenarios_dir) {
+  sim::Scenario s = io::LoadScenario(scenarios_dir + "/" + job->scenario + ".yaml");
+  s.seed = job->seed;
+  s.disturbances.current.seed = s.seed * 7919 + 1;
+  fs::create_directories(job->dir);
+  sim::ClosedLoop loop(s, geometry::StereoRig::Default());
+  std::ofstream csv(job->dir / "telemetry.csv");
+  csv << sim::CsvHeader() << '\n';
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!loop.Finished()) {
+    job->rows.push_back(loop.Step());
+    csv << sim::FormatCsvRow(job->rows.back()) << '\n';
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  csv.close();
+  std::ofstream ev(job->dir / "events.log");
+  for (const auto& e : loop.events()) ev << std::fixed << std::setprecision(3) << e.t_s << "  " << e.kind << ": " << e.text << '\n';
+  job->summary = report::Summarize(s, job->rows, loop.events(), loop.outcome(),
+                                   loop.state_machine().first_detection_time_s(), wall);
+  std::ofstream(job->dir / "summary.json") << report::ToJson(job->summary).dump(2) << '\n';
+  if (job->plots) RunPlotScript("plot_run.py", {job->dir.string(), "--title", s.name});
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+
+std::string F(double v, int digits = 1) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
+
+std::string CpuModel() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+// RMS of the true y and z errors while in the docking state (mm).
+std::pair<double, double> DockingRms(const report::RunSummary& s) {
+  for (const auto& p : s.phases)
+    if (p.phase == "docking") return {1000 * p.rms[1], 1000 * p.rms[2]};
+  return {NAN, NAN};
+}
+
+// Regulation statistics after settling (t >= settle): max |e| per axis and min fitness.
+struct RegStats {
+  double rms[4] = {0, 0, 0, 0}, max[4] = {0, 0, 0, 0}, min_f = 1.0, mean_f = 0.0;
+};
+RegStats Regulation(const std::vector<sim::TelemetryRow>& rows, double settle) {
+  RegStats r;
+  int n = 0;
+  for (const auto& row : rows) {
+    if (row.t_s < settle) continue;
+    const double e[4] = {row.true_error.x_m, row.true_error.y_m, row.true_error.z_m, row.true_error.yaw_rad};
+    for (int a = 0; a < 4; ++a) {
+      r.rms[a] += e[a] * e[a];
+      r.max[a] = std::max(r.max[a], std::abs(e[a]));
+    }
+    r.min_f = std::min(r.min_f, row.fitness);
+    r.mean_f += row.fitness;
+    ++n;
+  }
+  for (double& v : r.rms) v = std::sqrt(v / std::max(1, n));
+  r.mean_f /= std::max(1, n);
+  return r;
+}
+
+// RM-GA against the full search (paper Fig. 31) on pool-scene frames at servoing poses.
+struct FullSearchComparison {
+  int poses = 0;
+  double max_yz_mm = 0, max_3d_ga_mm = 0, max_3d_refined_mm = 0;
+  std::vector<double> ga_truth_mm, refined_truth_mm;
+};
+FullSearchComparison CompareWithFullSearch(int n) {
+  FullSearchComparison c;
+  const auto rig = geometry::StereoRig::Default();
+  const world::World w = world::DefaultWorld();
+  render::SceneRenderOptions ro;
+  const render::SceneRenderer renderer(rig, w, ro);
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < n; ++k) {
+    const geometry::Isometry3 H_T_M = geometry::MakeIsometry(
+        geometry::RotationFromRollPitchYaw(0, 0, 0.08 * u(rng)),
+        geometry::Vec3(0.6 + 0.15 * u(rng), 0.08 * u(rng), -0.067 + 0.05 * u(rng)));
+    render::FrameEffects fx;
+    fx.noise_seed = 100 + k;
+    const auto im = renderer.Render(renderer.VehiclePoseFor(H_T_M), fx);
+    estimation::EstimatorOptions o;
+    o.space.dof = estimation::SearchDof::kFour;
+    estimation::PoseEstimator est(rig, w.marker, o, 7 + k);
+    estimation::FrameEstimate r;
+    for (int f = 0; f < 30; ++f) r = est.ProcessFrame(im.image[0], im.image[1], estimation::FrameBudget::Generations(9));
+    optim::FullSearchOptions fs;
+    fs.counts = {41, 41, 21, 11};
+    fs.refine_levels = 4;
+    const auto full = optim::FullSearch(o.space.Box(), fs, [&](const double* p, int m, double* fit) {
+      est.EvaluateCandidates(p, m, fit);
+    });
+    const geometry::Isometry3 F = o.space.ToPose(full.best.data());
+    const geometry::Vec3 d = 1000.0 * (r.ga_H_T_M.translation() - F.translation());
+    c.max_yz_mm = std::max(c.max_yz_mm, std::hypot(d.y(), d.z()));
+    c.max_3d_ga_mm = std::max(c.max_3d_ga_mm, d.norm());
+    c.max_3d_refined_mm = std::max(c.max_3d_refined_mm, 1000.0 * (r.H_T_M.translation() - F.translation()).norm());
+    c.ga_truth_mm.push_back(1000.0 * (r.ga_H_T_M.translation() - H_T_M.translation()).norm());
+    c.refined_truth_mm.push_back(1000.0 * (r.H_T_M.translation() - H_T_M.translation()).norm());
+    ++c.poses;
+  }
+  return c;
+}
+
+// Generations of 60 that fit in one 33 ms frame, on a pool-scene frame, one core.
+double GenerationsPer33ms() {
+  const auto rig = geometry::StereoRig::Default();
+  const world::World w = world::DefaultWorld();
+  const render::SceneRenderer renderer(rig, w, render::SceneRenderOptions{});
+  const auto im = renderer.Render(renderer.VehiclePoseFor(geometry::MakeIsometry(geometry::Mat3::Identity(), geometry::Vec3(0.6, 0, -0.067))), {});
+  estimation::EstimatorOptions o;
+  o.refine_enabled = false;
+  estimation::PoseEstimator est(rig, w.marker, o, 1);
+  std::vector<int> g;
+  for (int f = 0; f < 60; ++f) g.push_back(est.ProcessFrame(im.image[0], im.image[1], estimation::FrameBudget::Seconds(0.033)).generations);
+  g.erase(g.begin(), g.begin() + 10);
+  std::vector<double> d(g.begin(), g.end());
+  return Median(d);
+}
+
+}  // namespace
+
+int RunReport(const ReportArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<Job>> jobs;
+  auto add = [&](const std::string& scenario, std::uint64_t seed) {
+    auto j = std::make_unique<Job>();
+    j->scenario = scenario;
+    j->seed = seed;
+    j->dir = fs::path(a.out) / scenario / ("seed_" + std::to_string(seed));
+    j->plots = seed == 1;
+    jobs.push_back(std::move(j));
+  };
+  const std::vector<std::string> starts = {"dock-front", "dock-left", "dock-right"};
+  const std::vector<std::string> regulation = {"regulate", "regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"};
+  const std::vector<std::string> disturbed = {"dock-front-current", "dock-front-bubbles", "dock-front-occluded",
+                                              "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops"};
+  for (const auto& s : starts)
+    for (int k = 1; k <= a.seeds; ++k) add(s, k);
+  for (const auto& s : regulation) add(s, 1);
+  for (const auto& s : disturbed)
+    for (int k = 1; k <= a.disturbed_seeds; ++k) add(s, k);
+  // Check every scenario before anything runs.
+  for (const auto& j : jobs) io::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
+
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      RunJob(jobs[i].get(), a.scenarios);
+      std::lock_guard<std::mutex> lock(print);
+      std::cerr << "[" << i + 1 << "/" << jobs.size() << "] " << jobs[i]->scenario << " seed " << jobs[i]->seed << ": "
+                << jobs[i]->summary.outcome << "\n";
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, a.threads); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::cerr << "comparing the RM-GA with the full search...\n";
+  const FullSearchComparison fsc = CompareWithFullSearch(10);
+  const double gens = GenerationsPer33ms();
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  std::map<std::string, std::vector<const Job*>> by;
+  for (const auto& j : jobs) by[j->scenario].push_back(j.get());
+
+  // Copy the representative plots next to the document.
+  const fs::path doc(a.doc);
+  const fs::path fig_dir = doc.parent_path() / "results";
+  fs::create_directories(fig_dir);
+  auto copy_plot = [&](const std::string& scenario, const std::string& name) {
+    const fs::path src = fs::path(a.out) / scenario / "seed_1" / (name + ".png");
+    const fs::path dst = fig_dir / (scenario + "_" + name + ".png");
+    std::error_code ec;
+    if (fs::exists(src)) fs::copy_file(src, dst, fs::copy_options::overwrite_existing, ec);
+    return "results/" + dst.filename().string();
+  };
+
+  std::ostringstream md;
+  std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  md << "# Results: the paper's experiments in simulation\n\n"
+     << "Written by `stereodock report` (`build/release/bin/stereodock report --seeds " << a.seeds
+     << "`), " << date << ", on " << CpuModel() << " (" << std::thread::hardware_concurrency()
+     << " cores), " << a.threads << " runs in parallel, one core each; " << F(total_s / 60.0) << " min in all. "
+     << "Every number below comes from that command; the raw runs (telemetry.csv, events.log, summary.json, plots) "
+     << "are in `" << a.out << "/<scenario>/seed_<n>/`.\n\n"
+     << "The estimator sees only the rendered stereo images (render/scene_renderer.h, docs/rendering.md); "
+     << "errors are against the simulator's truth. The paper's results are from a real ROV in a pool; ours are "
+     << "from the simulated vehicle of docs/vehicle.md with the controller of docs/control.md. "
+     << "The GA runs the paper's 9 generations of 60 per 33 ms frame in every run (`estimator.generations: 9`), "
+     << "with one frame of latency.\n\n";
+
+  // --- side-by-side table ----------------------------------------------------------------------
+  std::vector<double> dock_t, dock_y, dock_z;
+  int docked = 0, total = 0;
+  std::map<std::string, std::pair<int, int>> per_start;
+  std::vector<double> est_median, est_p95, est_max;
+  for (const auto& s : starts) {
+    for (const Job* j : by[s]) {
+      ++total;
+      const bool ok = j->summary.outcome == "docked";
+      docked += ok;
+      per_start[s].first += ok;
+      per_start[s].second += 1;
+      if (ok) dock_t.push_back(j->summary.time_to_dock_s);
+      const auto [ry, rz] = DockingRms(j->summary);
+      if (std::isfinite(ry)) {
+        dock_y.push_back(ry);
+        dock_z.push_back(rz);
+      }
+      est_median.push_back(1000 * j->summary.est_position_error_median_m);
+      est_p95.push_back(1000 * j->summary.est_position_error_p95_m);
+      est_max.push_back(1000 * j->summary.est_position_error_max_m);
+    }
+  }
+  const RegStats reg = Regulation(by["regulate"].front()->rows, 15.0);
+  md << "## Side by side (SPEC §9)\n\n"
+     << "| experiment | paper | ours (simulation) |\n|---|---|---|\n"
+     << "| RM-GA pose vs full search (Fig. 31) | max difference 5 mm (y–z) | max " << F(fsc.max_yz_mm) << " mm in y–z, "
+     << F(fsc.max_3d_ga_mm) << " mm in 3D (GA alone, 9 generations, 30 frames, " << fsc.poses
+     << " pool-scene frames); refined estimate within " << F(fsc.max_3d_refined_mm) << " mm of the full search |\n"
+     << "| pose estimation error (Fig. 16) | < 5 mm | while docking (" << total << " runs): median " << F(Median(est_median), 2)
+     << " mm, p95 " << F(Median(est_p95), 2) << " mm (median over runs), worst frame " << F(Max(est_max)) << " mm |\n"
+     << "| regulating without disturbance (Fig. 17) | within ±20 mm; fitness kept high | after 15 s: max abs error x "
+     << F(1000 * reg.max[0]) << ", y " << F(1000 * reg.max[1]) << ", z " << F(1000 * reg.max[2]) << " mm, yaw "
+     << F(reg.max[3] * 180 / M_PI, 2) << "°; fitness min " << F(reg.min_f, 2) << ", mean " << F(reg.mean_f, 2) << " |\n";
+  md << "| regulating with pushes (Figs. 19–22) | restored within a few to several tens of seconds | ";
+  for (const auto& s : {"regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"}) {
+    const auto& ps = by[s].front()->summary.pushes;
+    std::vector<double> rec;
+    bool all = true;
+    for (const auto& p : ps) {
+      all &= p.recovered;
+      rec.push_back(p.recovery_s);
+    }
+    md << ps.front().axis << ": " << (all ? F(Max(rec)) + " s" : std::string("NOT recovered")) << "; ";
+  }
+  md << "(worst of 2 pushes each) |\n"
+     << "| docking from front, left, right (Figs. 23–30) | docked from all three | " << docked << "/" << total
+     << " docked (front " << per_start["dock-front"].first << "/" << per_start["dock-front"].second << ", left "
+     << per_start["dock-left"].first << "/" << per_start["dock-left"].second << ", right " << per_start["dock-right"].first
+     << "/" << per_start["dock-right"].second << ") |\n"
+     << "| docking time by visual servoing | under 80 s (compared work: 99 s) | median " << F(Median(dock_t))
+     << " s, max " << F(Max(dock_t)) << " s from the first detection |\n"
+     << "| real-time rate | 9 generations × 60 per 33 ms on an i7-3770 | " << F(gens, 0)
+     << " generations × 60 per 33 ms on one core of this machine (" << F(gens / 9.0) << "× the paper's 9; refinement off) |\n\n";
+
+  // --- docking ---------------------------------------------------------------------------------
+  md << "## Docking from the paper's three starts (" << a.seeds << " seeds each)\n\n"
+     << "| start | docked | time to dock median / max [s] | RMS e_y / e_z while docking [mm] | collisions | docking attempts (mean) |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : starts) {
+    std::vector<double> t, ry, rz, att;
+    int ok = 0, col = 0;
+    for (const Job* j : by[s]) {
+      ok += j->summary.outcome == "docked";
+      if (j->summary.outcome == "docked") t.push_back(j->summary.time_to_dock_s);
+      const auto [y, z] = DockingRms(j->summary);
+      if (std::isfinite(y)) {
+        ry.push_back(y);
+        rz.push_back(z);
+      }
+      col += j->summary.collisions;
+      att.push_back(j->summary.docking_attempts);
+    }
+    double mean_att = 0;
+    for (double v : att) mean_att += v / att.size();
+    md << "| " << s << " | " << ok << "/" << by[s].size() << " | " << F(Median(t)) << " / " << F(Max(t)) << " | "
+       << F(Median(ry)) << " / " << F(Median(rz)) << " | " << col << " | " << F(mean_att) << " |\n";
+  }
+  md << "\nStart poses (camera frame H in the pool frame W; the marker is at (1.25, 0, 0.35) m): front (−0.15, 0, 0.42) m, yaw 0°; "
+        "left (−0.10, −0.35, 0.42) m, yaw 12°; right (−0.10, 0.35, 0.42) m, yaw −12° (scenarios/dock-*.yaml).\n\n";
+  for (const auto& s : starts) {
+    md << "### " << s << " (seed 1)\n\n![fitness](" << copy_plot(s, "fitness") << ")\n![position](" << copy_plot(s, "position")
+       << ")\n![thrust](" << copy_plot(s, "thrust") << ")\n![trajectory xy](" << copy_plot(s, "trajectory_xy")
+       << ") ![trajectory xz](" << copy_plot(s, "trajectory_xz") << ")\n\n";
+  }
+
+  // --- regulation ------------------------------------------------------------------------------
+  md << "## Regulation (paper §6.3–6.4)\n\n| scenario | RMS x / y / z [mm] | max x / y / z [mm] | RMS / max yaw [deg] | pushes: peak error, recovery |\n|---|---|---|---|---|\n";
+  for (const auto& s : regulation) {
+    const Job* j = by[s].front();
+    const RegStats r = Regulation(j->rows, 15.0);
+    md << "| " << s << " | " << F(1000 * r.rms[0]) << " / " << F(1000 * r.rms[1]) << " / " << F(1000 * r.rms[2]) << " | "
+       << F(1000 * r.max[0]) << " / " << F(1000 * r.max[1]) << " / " << F(1000 * r.max[2]) << " | " << F(r.rms[3] * 180 / M_PI, 2)
+       << " / " << F(r.max[3] * 180 / M_PI, 2) << " | ";
+    for (const auto& p : j->summary.pushes)
+      md << "t=" << F(p.start_s, 0) << " s: " << (p.axis == "yaw" ? F(p.peak_error * 180 / M_PI) + "°" : F(1000 * p.peak_error) + " mm")
+         << ", " << (p.recovered ? F(p.recovery_s) + " s" : std::string("not recovered")) << "; ";
+    md << " |\n";
+  }
+  md << "\nRegulation statistics are over t ≥ 15 s (after settling); for the push scenarios they include the pushes. "
+        "Recovery: from the push's start until the error on its axis stays within ±20 mm (±2° for yaw) for 2 s.\n\n";
+  for (const auto& s : regulation)
+    md << "![" << s << " errors](" << copy_plot(s, "errors") << ")\n";
+  md << "\n";
+
+  // --- disturbed dockings ----------------------------------------------------------------------
+  md << "## Docking under disturbances (beyond the paper, " << a.disturbed_seeds << " seeds each)\n\n"
+     << "| scenario | docked | time to dock median / max [s] | lost-marker time median [s] | estimation error median / worst [mm] |\n|---|---|---|---|---|\n";
+  for (const auto& s : disturbed) {
+    std::vector<double> t, lost, em, ew;
+    int ok = 0;
+    for (const Job* j : by[s]) {
+      ok += j->summary.outcome == "docked";
+      if (j->summary.outcome == "docked") t.push_back(j->summary.time_to_dock_s);
+      lost.push_back(j->summary.lost_marker_s);
+      em.push_back(1000 * j->summary.est_position_error_median_m);
+      ew.push_back(1000 * j->summary.est_position_error_max_m);
+    }
+    md << "| " << s << " | " << ok << "/" << by[s].size() << " | " << F(Median(t)) << " / " << F(Max(t)) << " | "
+       << F(Median(lost)) << " | " << F(Median(em), 2) << " / " << F(Max(ew)) << " |\n";
+  }
+  md << "\n";
+
+  // --- RM-GA vs full search --------------------------------------------------------------------
+  md << "## RM-GA against the full search (paper §6.6, Fig. 31)\n\n"
+     << fsc.poses << " pool-scene stereo frames at random poses around the servoing pose (x 0.45–0.75 m, |y| ≤ 0.08 m, "
+     << "z −0.117…−0.017 m, |yaw| ≤ 4.6°, level), each fed as 30 still frames to the 4-DoF RM-GA with 9 generations per "
+     << "frame; the full search scans the same 4-DoF box on a 41×41×21×11 grid, then four finer grids around its best. "
+     << "Largest difference between the GA's best and the full search's best: " << F(fsc.max_yz_mm) << " mm in the y–z plane "
+     << "(the paper's measure), " << F(fsc.max_3d_ga_mm) << " mm in 3D. Against the truth: GA alone median "
+     << F(Median(fsc.ga_truth_mm)) << " mm (max " << F(Max(fsc.ga_truth_mm)) << "), with refinement median "
+     << F(Median(fsc.refined_truth_mm), 2) << " mm (max " << F(Max(fsc.refined_truth_mm), 2) << "). "
+     << "`stereodock landscape` draws the y–z landscape with the population (Fig. 31 d–f).\n\n";
+
+  // --- differences -----------------------------------------------------------------------------
+  md << "## Where ours differs from the paper, and why\n\n"
+     << "- **A simulated vehicle, not the Kowa ROV.** The paper gives no hydrodynamic data. Our default vehicle "
+        "(docs/vehicle.md) has the BlueROV2-scaled masses with the damping of a boxy tethered frame; with the "
+        "BlueROV2-scaled damping alone, the paper's P laws do not settle in simulation (docs/control.md).\n"
+     << "- **Gains and the sway on-level are ours.** The paper gives no gains. Its on/off sway law (eq. 2) is kept, but "
+        "its full 0 V / 5 V (4.9 N) levels limit-cycle beyond ±20 mm in simulation; the on-level is 0.8 V past "
+        "neutral before dead-band compensation (≈ 1.8 N). The retries after leaving the tolerance, visible as "
+        "several docking attempts, come from that limit cycle.\n"
+     << "- **The refinement is beyond the paper.** It turns the GA's few-millimetre estimate into a sub-millimetre one; "
+        "the paper's GA alone is reported in the full-search comparison and in docs/benchmarks.md.\n"
+     << "- **Docking starts only once |e_x| ≤ 30 mm too** (the paper checks y and z only), so that the x_d ramp does not start "
+        "while the vehicle is still far out; the lost-marker safety branch is beyond the paper.\n"
+     << "- **Time to dock** counts from the first detection to the docked state; the paper's 80 s is its whole visual-servoing "
+        "phase on a real vehicle with a tether in the pool.\n";
+
+  fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
+  std::ofstream out(doc);
+  if (!out) throw InputError(a.doc, "--doc", "cannot write");
+  out << md.str();
+  std::cout << "wrote " << a.doc << " and " << fig_dir.string() << "/ (" << F(total_s / 60.0) << " min)\n";
+  return 0;
+}
+
+Command AddReportCommand(CLI::App& app) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand("report", "run the paper's experiments in simulation and write docs/results.md");
+  sub->add_option("--out", args->out, "directory for the runs")->capture_default_str();
+  sub->add_option("--doc", args->doc, "the markdown report to write")->capture_default_str();
+  sub->add_option("--scenarios", args->scenarios, "directory of the scenario files")->capture_default_str();
+  sub->add_option("--seeds", args->seeds, "seeds per docking start")->check(CLI::Range(1, 1000))->capture_default_str();
+  sub->add_option("--disturbed-seeds", args->disturbed_seeds, "seeds per disturbed docking")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  sub->add_option("--threads", args->threads, "runs in parallel")->check(CLI::Range(1, 64))->capture_default_str();
+  return {sub, [args] { return RunReport(*args); }};
+}
+
+}  // namespace stereodock::apps
