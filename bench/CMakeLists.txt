@@ -4,3 +4,4 @@ file(GLOB STEREODOCK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_executable(stereodock_bench ${STEREODOCK_BENCH_SOURCES})
 set_target_properties(stereodock_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(stereodock_bench PRIVATE stereodock stereodock_warnings benchmark::benchmark)
+target_compile_definitions(stereodock_bench PRIVATE STEREODOCK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

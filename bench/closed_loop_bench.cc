@@ -1,0 +1,55 @@
+// BM_ClosedLoop: the whole closed loop of `stereodock simulate scenarios/dock-front.yaml`
+// (render both cameras, frame guard, estimator, state machine, controller, thrusters,
+// vehicle dynamics), one iteration = one whole run from the start pose until docked (or
+// the scenario's end). Counter `x_realtime`: simulated seconds per wall second. Variants:
+// the paper's 9 generations per frame, and the 33 ms time budget (whose estimator spends
+// up to 33 ms of real time per frame by design, so it cannot be much faster than real
+// time). Figures in docs/benchmarks.md.
+#include <chrono>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "stereodock/io/scenario_io.h"
+#include "stereodock/sim/closed_loop.h"
+
+namespace stereodock::bench {
+namespace {
+
+sim::Scenario DockFront(int generations, double budget_ms) {
+  sim::Scenario s = io::LoadScenario(std::string(STEREODOCK_SCENARIO_DIR) + "/dock-front.yaml");
+  if (generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(generations);
+  if (budget_ms > 0) s.estimator.budget = estimation::FrameBudget::Seconds(1e-3 * budget_ms);
+  return s;
+}
+
+void RunLoop(benchmark::State& state, const sim::Scenario& s) {
+  const geometry::StereoRig rig = geometry::StereoRig::Default();
+  double sim_s = 0.0, wall_s = 0.0;
+  long periods = 0;
+  bool docked = true;
+  for (auto _ : state) {
+    sim::ClosedLoop loop(s, rig);  // construction (ray tables, textures) is part of a run
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!loop.Finished()) {
+      benchmark::DoNotOptimize(loop.Step());
+      ++periods;
+    }
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim_s += loop.time_s();
+    docked = docked && loop.outcome() == sim::Outcome::kDocked;
+  }
+  state.counters["x_realtime"] = sim_s / wall_s;
+  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
+  state.counters["ms_per_period"] = 1e3 * wall_s / static_cast<double>(periods);
+  state.SetLabel(docked ? "docked" : "NOT DOCKED");
+}
+
+void BM_ClosedLoopDockFront9Generations(benchmark::State& state) { RunLoop(state, DockFront(9, 0.0)); }
+BENCHMARK(BM_ClosedLoopDockFront9Generations)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+void BM_ClosedLoopDockFrontBudget33ms(benchmark::State& state) { RunLoop(state, DockFront(0, 33.0)); }
+BENCHMARK(BM_ClosedLoopDockFrontBudget33ms)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace stereodock::bench
