@@ -3,6 +3,10 @@
 
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace stereodock::estimation {
 
 const char* FrameCheckName(FrameCheck c) {
@@ -30,22 +34,59 @@ bool FrameGuardOptions::IsValid(std::string* why) const {
 
 FrameGuard::FrameGuard(const FrameGuardOptions& options) : options_(options) {}
 
-std::uint64_t FrameGuard::Hash(const cv::Mat& image) {
-  // FNV-1a over 64-bit words of every row: fast, and any change of sensor noise changes it.
-  std::uint64_t h = 1469598103934665603ull;
+FrameGuard::Digest FrameGuard::Digest8U(const cv::Mat& image) {
+  // FNV-1a over the 64-bit words of every row in eight interleaved lanes (independent
+  // multiply chains, so the pass is not latency-bound), combined at the end; any change of
+  // sensor noise changes it. The byte sum rides along (SSE2 psadbw where available).
+  constexpr std::uint64_t kPrime = 1099511628211ull;
+  constexpr int kLanes = 8;
+  std::uint64_t h[kLanes];
+  for (int k = 0; k < kLanes; ++k) h[k] = 1469598103934665603ull + 0x9e3779b97f4a7c15ull * k;
+  std::uint64_t total = 0;
   const std::size_t row_bytes = image.cols * image.elemSize();
   for (int y = 0; y < image.rows; ++y) {
     const unsigned char* p = image.ptr<unsigned char>(y);
     std::size_t i = 0;
-    for (; i + 8 <= row_bytes; i += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, p + i, 8);
-      h = (h ^ w) * 1099511628211ull;
+#if defined(__SSE2__)
+    __m128i sum = _mm_setzero_si128();
+#endif
+    for (; i + 8 * kLanes <= row_bytes; i += 8 * kLanes) {
+      std::uint64_t w[kLanes];
+      std::memcpy(w, p + i, sizeof w);
+      for (int k = 0; k < kLanes; ++k) h[k] = (h[k] ^ w[k]) * kPrime;
+#if defined(__SSE2__)
+      for (int k = 0; k < kLanes; k += 2) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i + 8 * k));
+        sum = _mm_add_epi64(sum, _mm_sad_epu8(v, _mm_setzero_si128()));
+      }
+#else
+      for (int b = 0; b < 8 * kLanes; ++b) total += p[i + b];
+#endif
     }
-    for (; i < row_bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+#if defined(__SSE2__)
+    total += static_cast<std::uint64_t>(_mm_cvtsi128_si64(sum)) +
+             static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(sum, sum)));
+#endif
+    for (; i < row_bytes; ++i) {
+      h[0] = (h[0] ^ p[i]) * kPrime;
+      total += p[i];
+    }
   }
-  return h;
+  Digest d;
+  d.hash = h[0];
+  for (int k = 1; k < kLanes; ++k) d.hash = (d.hash ^ h[k]) * kPrime;
+  if (image.depth() == CV_8U) {
+    const double n = static_cast<double>(row_bytes) * image.rows;
+    d.mean = n > 0 ? static_cast<double>(total) / n : 0.0;
+  } else {
+    const cv::Scalar m = cv::mean(image);
+    d.mean = 0.0;
+    for (int c = 0; c < image.channels(); ++c) d.mean += m[c] / image.channels();
+  }
+  return d;
 }
+
+std::uint64_t FrameGuard::Hash(const cv::Mat& image) { return Digest8U(image).hash; }
 
 FrameCheck FrameGuard::Check(const cv::Mat& left, const cv::Mat& right, double t) {
   if (left.empty() || right.empty()) return FrameCheck::kDropped;
@@ -54,15 +95,15 @@ FrameCheck FrameGuard::Check(const cv::Mat& left, const cv::Mat& right, double t
   const cv::Mat* im[2] = {&left, &right};
   bool frozen = false, black = false;
   for (int c = 0; c < 2; ++c) {
-    const std::uint64_t h = Hash(*im[c]);
+    const Digest d = Digest8U(*im[c]);
+    const std::uint64_t h = d.hash;
     if (have_last_ && h == last_hash_[c]) {
       frozen |= ++repeats_[c] >= options_.frozen_after;
     } else {
       repeats_[c] = 0;
     }
     last_hash_[c] = h;
-    const cv::Scalar mean = cv::mean(*im[c]);
-    black |= (mean[0] + mean[1] + mean[2]) / 3.0 <= options_.black_max_mean;
+    black |= d.mean <= options_.black_max_mean;
   }
   have_last_ = true;
   if (frozen) return FrameCheck::kFrozen;

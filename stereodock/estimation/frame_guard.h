@@ -37,6 +37,14 @@ class FrameGuard {
   /// Content hash used for freeze detection (exposed for tests).
   static std::uint64_t Hash(const cv::Mat& image);
 
+  /// One pass over the image: its content hash and the mean of all its bytes (0..255, the
+  /// mean intensity over channels for 8-bit images).
+  struct Digest {
+    std::uint64_t hash = 0;
+    double mean = 0.0;
+  };
+  static Digest Digest8U(const cv::Mat& image);
+
  private:
   FrameGuardOptions options_;
   std::uint64_t last_hash_[2] = {0, 0};

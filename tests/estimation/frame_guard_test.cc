@@ -52,5 +52,45 @@ TEST(FrameGuardTest, HashSeesASinglePixelChange) {
   EXPECT_NE(FrameGuard::Hash(a), FrameGuard::Hash(b));
 }
 
+TEST(FrameGuardTest, HashSeesAnySinglePixelChange) {
+  // Property over random positions, channels and bits, in widths with and without a tail
+  // after the 32-byte blocks.
+  std::mt19937 rng(3);
+  for (const int width : {640, 641, 7}) {
+    cv::Mat a(37, width, CV_8UC3);
+    cv::RNG(width).fill(a, cv::RNG::UNIFORM, 0, 256);
+    const std::uint64_t ha = FrameGuard::Hash(a);
+    for (int k = 0; k < 200; ++k) {
+      cv::Mat b = a.clone();
+      const int y = static_cast<int>(rng() % a.rows), x = static_cast<int>(rng() % a.cols);
+      b.at<cv::Vec3b>(y, x)[rng() % 3] ^= static_cast<unsigned char>(1u << (rng() % 8));
+      EXPECT_NE(FrameGuard::Hash(b), ha) << width << " " << y << " " << x;
+    }
+  }
+}
+
+TEST(FrameGuardTest, DigestMeanEqualsOpenCvMean) {
+  for (const int width : {640, 641, 3, 333}) {
+    for (const int hi : {1, 9, 256}) {
+      cv::Mat m(29, width, CV_8UC3);
+      cv::RNG(width * 7 + hi).fill(m, cv::RNG::UNIFORM, 0, hi);
+      if (hi == 256) m.setTo(cv::Scalar(255, 255, 255));  // the SWAR lanes at their largest
+      const cv::Scalar ref = cv::mean(m);
+      EXPECT_NEAR(FrameGuard::Digest8U(m).mean, (ref[0] + ref[1] + ref[2]) / 3.0, 1e-9) << width << " " << hi;
+    }
+  }
+  const cv::Mat roi = Noisy(9)(cv::Rect(3, 5, 101, 77));  // a view with row padding
+  const cv::Scalar ref = cv::mean(roi);
+  EXPECT_NEAR(FrameGuard::Digest8U(roi).mean, (ref[0] + ref[1] + ref[2]) / 3.0, 1e-9);
+}
+
+TEST(FrameGuardTest, DimButLitCameraIsNotBlack) {
+  FrameGuard g;
+  cv::Mat dim(480, 640, CV_8UC3, cv::Scalar(5, 5, 5));  // mean 5 > black_max_mean 4
+  cv::Mat dark(480, 640, CV_8UC3, cv::Scalar(4, 4, 4));
+  EXPECT_EQ(g.Check(dim, Noisy(1), 0.0), FrameCheck::kFresh);
+  EXPECT_EQ(g.Check(dark, Noisy(2), 0.1), FrameCheck::kBlack);
+}
+
 }  // namespace
 }  // namespace stereodock::estimation
