@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <utility>
 #include <vector>
 
 #include "stereodock/common/errors.h"
@@ -82,7 +83,10 @@ std::string ImageStructureProblem(const std::string& bytes) {
 }
 
 cv::Mat LoadColorImage(const std::string& path) {
-  const std::string bytes = ReadFileBytes(path);
+  return DecodeColorImage(ReadFileBytes(path), path);
+}
+
+cv::Mat DecodeColorImage(const std::string& bytes, const std::string& path) {
   if (bytes.empty()) throw InputError(path, "format", "file is empty");
   const std::string problem = ImageStructureProblem(bytes);
   if (!problem.empty()) throw InputError(path, "format", problem);
@@ -108,11 +112,11 @@ cv::Mat LoadColorImage(const std::string& path) {
   return image;
 }
 
-StereoPair LoadStereoPair(const std::string& left_path, const std::string& right_path,
-                          const geometry::StereoRig& rig) {
-  StereoPair p;
-  p.left = LoadColorImage(left_path);
-  p.right = LoadColorImage(right_path);
+namespace {
+
+/// LoadStereoPair's size checks on two decoded images.
+StereoPair CheckPair(StereoPair p, const std::string& left_path, const std::string& right_path,
+                     const geometry::StereoRig& rig) {
   if (p.left.size() != p.right.size())
     throw InputError(right_path, "image size",
                      SizeText(p.right) + " differs from the left image " + left_path + " (" +
@@ -123,6 +127,25 @@ StereoPair LoadStereoPair(const std::string& left_path, const std::string& right
                          std::to_string(rig.width()) + "x" + std::to_string(rig.height()) +
                          " (image_width x image_height)");
   return p;
+}
+
+}  // namespace
+
+StereoPair LoadStereoPair(const std::string& left_path, const std::string& right_path,
+                          const geometry::StereoRig& rig) {
+  StereoPair p;
+  p.left = LoadColorImage(left_path);
+  p.right = LoadColorImage(right_path);
+  return CheckPair(std::move(p), left_path, right_path, rig);
+}
+
+StereoPair DecodeStereoPair(const std::string& left_bytes, const std::string& right_bytes,
+                            const std::string& left_name, const std::string& right_name,
+                            const geometry::StereoRig& rig) {
+  StereoPair p;
+  p.left = DecodeColorImage(left_bytes, left_name);
+  p.right = DecodeColorImage(right_bytes, right_name);
+  return CheckPair(std::move(p), left_name, right_name, rig);
 }
 
 void SaveImage(const std::string& path, const cv::Mat& image, const std::string& field) {

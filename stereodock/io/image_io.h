@@ -26,6 +26,9 @@ namespace stereodock::io {
 /// decoded image of the wrong type.
 cv::Mat LoadColorImage(const std::string& path);
 
+/// As LoadColorImage, from the bytes of a file; `source` names it in errors.
+cv::Mat DecodeColorImage(const std::string& bytes, const std::string& source);
+
 /// A stereo pair, each CV_8UC3 BGR.
 struct StereoPair {
   cv::Mat left;
@@ -38,6 +41,11 @@ struct StereoPair {
 /// "R.png: image size: 320x240 differs from the left image L.png (640x480)".
 StereoPair LoadStereoPair(const std::string& left_path, const std::string& right_path,
                           const geometry::StereoRig& rig);
+
+/// As LoadStereoPair, from the bytes of the two files; the names are used in errors.
+StereoPair DecodeStereoPair(const std::string& left_bytes, const std::string& right_bytes,
+                            const std::string& left_name, const std::string& right_name,
+                            const geometry::StereoRig& rig);
 
 /// Writes `image` (8-bit, 1 or 3 channels) in the format of the path's extension (.png
 /// recommended; .jpg, .bmp, ... as OpenCV supports). Throws stereodock::InputError(path,

@@ -1,0 +1,3 @@
+name: bad
+duration_s: [10
+start: {position_m: [0.0, 0.0, 0.4]}
