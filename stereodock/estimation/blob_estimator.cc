@@ -1,0 +1,328 @@
+// Classical baseline: colour blobs -> centres -> bias correction -> triangulation -> Umeyama.
+#include "stereodock/estimation/blob_estimator.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "stereodock/geometry/sphere_silhouette.h"
+
+namespace stereodock::estimation {
+
+using Clock = std::chrono::steady_clock;
+using geometry::Side;
+using geometry::Vec2;
+using geometry::Vec3;
+
+const char* BlobCentreName(BlobCentre c) {
+  switch (c) {
+    case BlobCentre::kMoments: return "moments";
+    case BlobCentre::kEnclosingCircle: return "enclosing_circle";
+    case BlobCentre::kAuto: return "auto";
+  }
+  return "unknown";
+}
+
+bool BlobEstimatorOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (min_area_px < 1) return fail("min_area_px must be >= 1");
+  if (!(epipolar_band_px >= 0.0 && std::isfinite(epipolar_band_px)))
+    return fail("epipolar_band_px must be finite and >= 0");
+  if (centre != BlobCentre::kMoments && centre != BlobCentre::kEnclosingCircle &&
+      centre != BlobCentre::kAuto)
+    return fail("centre must be moments, enclosing_circle or auto");
+  if (!(auto_fill_ratio > 0.0 && auto_fill_ratio <= 1.0)) return fail("auto_fill_ratio must be in (0, 1]");
+  if (bias_iterations < 0 || bias_iterations > 20) return fail("bias_iterations must be in 0..20");
+  if (!(distance_tolerance_m > 0.0 && std::isfinite(distance_tolerance_m)))
+    return fail("distance_tolerance_m must be positive");
+  if (!(max_reprojection_px > 0.0 && std::isfinite(max_reprojection_px)))
+    return fail("max_reprojection_px must be positive");
+  if (!(min_depth_m > 0.0 && std::isfinite(min_depth_m))) return fail("min_depth_m must be positive");
+  if (!(max_fit_rms_m > 0.0 && std::isfinite(max_fit_rms_m)))
+    return fail("max_fit_rms_m must be positive");
+  if (!(detection_threshold > -1.0 && detection_threshold <= 1.0))
+    return fail("detection_threshold must be in (-1, 1]");
+  return fitness.IsValid(why);
+}
+
+namespace {
+
+BlobEstimatorOptions Validated(const BlobEstimatorOptions& o, const marker::MarkerModel& m) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("blob estimator options: " + why);
+  if (!m.IsValid(&why)) throw std::invalid_argument("blob estimator marker: " + why);
+  if (m.size() < 3) throw std::invalid_argument("blob estimator marker: a rigid fit needs >= 3 spheres");
+  return o;
+}
+
+/// Why a frame cannot be processed (empty string: it can). Same wording as PoseEstimator.
+std::string FrameProblem(const cv::Mat* images[2], int width, int height) {
+  for (int c = 0; c < 2; ++c) {
+    const cv::Mat& im = *images[c];
+    const std::string side = geometry::SideName(geometry::kSides[c]);
+    if (im.empty()) return side + " image is empty";
+    if (im.type() != CV_8UC3) return side + " image is not 8-bit 3-channel";
+    if (im.cols != width || im.rows != height)
+      return side + " image is " + std::to_string(im.cols) + "x" + std::to_string(im.rows) +
+             ", calibration expects " + std::to_string(width) + "x" + std::to_string(height);
+  }
+  return {};
+}
+
+/// Centre (px) of component `label` of `labels` inside `box` by the chosen method.
+Vec2 ComponentCentre(const cv::Mat& labels, int label, const cv::Rect& box, BlobCentre method,
+                     const geometry::PinholeCamera& cam, double auto_fill_ratio) {
+  const cv::Rect roi = (box + cv::Point(-1, -1) + cv::Size(2, 2)) & cv::Rect(0, 0, labels.cols, labels.rows);
+  cv::Mat mask = labels(roi) == label;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < contours.size(); ++k)
+    if (contours[k].size() > contours[best].size()) best = k;
+  const Vec2 offset(roi.x, roi.y);
+  if (contours.empty()) return offset;
+  cv::Point2f cc;
+  float cr = 0.0f;
+  cv::minEnclosingCircle(contours[best], cc, cr);
+  const Vec2 circle = offset + Vec2(cc.x, cc.y);
+  if (method == BlobCentre::kEnclosingCircle) return circle;
+  // Holes filled: the highlight's unmatched pixels belong to the sphere's silhouette.
+  cv::Mat filled = cv::Mat::zeros(mask.size(), CV_8UC1);
+  cv::drawContours(filled, contours, static_cast<int>(best), cv::Scalar(255), cv::FILLED);
+  const cv::Moments m = cv::moments(filled, true);
+  if (m.m00 <= 0.0) return circle;
+  const Vec2 centroid = offset + Vec2(m.m10 / m.m00, m.m01 / m.m00);
+  if (method == BlobCentre::kMoments) return centroid;
+  // kAuto: a whole silhouette fills its enclosing circle by b/a = cos(angle of its ray off
+  // the optical axis) (docs/fitness.md: b/a = sqrt(Z² - r²) / sqrt(|c|² - r²)); the
+  // contour runs through pixel centres, so the circle's pixel extent is r + 0.5.
+  const Vec2 xn = cam.PixelToNormalized(circle);
+  const double expected = 1.0 / std::sqrt(1.0 + xn.squaredNorm());
+  const double r_px = cr + 0.5;
+  const double fill = m.m00 / (M_PI * r_px * r_px);
+  return fill >= auto_fill_ratio * expected ? centroid : circle;
+}
+
+/// Where the blob centre of a sphere at `center_C` is expected in the image (px), by the
+/// same method as the measurement: the centre of its exact silhouette ellipse, through the
+/// lens model. Empty if the silhouette does not exist.
+std::optional<Vec2> PredictedBlobCentre(const geometry::PinholeCamera& cam, const Vec3& center_C,
+                                        double radius_m) {
+  const auto e = geometry::SphereSilhouette(center_C, radius_m);
+  if (!e) return std::nullopt;
+  if (!cam.has_distortion()) return cam.NormalizedToPixel(e->center);  // affine: centre maps to centre
+  // Distorted: the image of the ellipse is no ellipse; take the area centroid of its polygon
+  // (for moments) — for the enclosing circle the difference is far below a pixel.
+  const std::vector<Vec2> poly = geometry::SilhouettePolyline(cam, *e, 1.0, 64);
+  double a = 0.0, cx = 0.0, cy = 0.0;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    const Vec2& p = poly[k];
+    const Vec2& q = poly[(k + 1) % poly.size()];
+    const double w = p.x() * q.y() - q.x() * p.y();
+    a += w;
+    cx += (p.x() + q.x()) * w;
+    cy += (p.y() + q.y()) * w;
+  }
+  if (std::abs(a) < 1e-12) return cam.NormalizedToPixel(e->center);
+  return Vec2(cx / (3.0 * a), cy / (3.0 * a));
+}
+
+}  // namespace
+
+BlobEstimator::BlobEstimator(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
+                             const BlobEstimatorOptions& options)
+    : rig_(rig),
+      marker_(marker),
+      options_(Validated(options, marker)),
+      fitness_(rig, marker, options.fitness),
+      masker_(marker) {}
+
+FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                                          BlobDetail* detail_out) {
+  const auto t0 = Clock::now();
+  FrameEstimate out;
+  BlobDetail local;
+  BlobDetail& detail = detail_out ? *detail_out : local;
+  detail = BlobDetail{};
+  const cv::Mat* images[2] = {&left_bgr, &right_bgr};
+  out.message = FrameProblem(images, rig_.width(), rig_.height());
+  if (!out.message.empty()) return out;
+  for (int c = 0; c < 2; ++c) masker_.Compute(*images[c], &codes_.code[c]);
+  out.mask_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.status = FrameStatus::kOk;
+
+  const int n = marker_.size();
+  // Epipolar line in the right normalized plane of a left normalized point x_L:
+  // l = [t]x R (x_L, 1)  (X_R = R X_L + t).
+  const geometry::Mat3& R = rig_.R_R_L();
+  const Vec3& t = rig_.t_R_L();
+  geometry::Mat3 tx;
+  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  const geometry::Mat3 E = tx * R;
+  const auto& camL = rig_.camera(Side::kLeft);
+  const auto& camR = rig_.camera(Side::kRight);
+  const double f_right = 0.5 * (camR.intrinsics().fx + camR.intrinsics().fy);
+
+  // 1. Blobs: the largest component of each sphere's bit, left first; in the right image
+  // the largest inside the left blob's epipolar band.
+  for (int i = 0; i < n; ++i) {
+    BlobSphere& s = detail.spheres[i];
+    for (int c = 0; c < 2; ++c) {
+      cv::bitwise_and(codes_.code[c], cv::Scalar(1 << i), plane_);
+      const int count = cv::connectedComponentsWithStats(plane_, labels_, stats_, centroids_, 8, CV_32S);
+      Vec3 line = Vec3::Zero();
+      const bool gate = c == 1 && options_.epipolar_band_px > 0.0 && s.found[0];
+      if (gate) {
+        const Vec2 xl = camL.PixelToNormalized(s.centre_px[0]);
+        line = E * Vec3(xl.x(), xl.y(), 1.0);
+        const double norm = std::hypot(line.x(), line.y());
+        if (norm > 0.0) line /= norm;
+      }
+      int best = -1, best_area = 0;
+      for (int k = 1; k < count; ++k) {
+        const int area = stats_.at<int>(k, cv::CC_STAT_AREA);
+        if (area < options_.min_area_px || area <= best_area) continue;
+        if (gate) {
+          const Vec2 xr = camR.PixelToNormalized(
+              Vec2(centroids_.at<double>(k, 0), centroids_.at<double>(k, 1)));
+          if (std::abs(line.dot(Vec3(xr.x(), xr.y(), 1.0))) * f_right > options_.epipolar_band_px) continue;
+        }
+        best = k;
+        best_area = area;
+      }
+      if (best < 0) continue;
+      const cv::Rect box(stats_.at<int>(best, cv::CC_STAT_LEFT), stats_.at<int>(best, cv::CC_STAT_TOP),
+                         stats_.at<int>(best, cv::CC_STAT_WIDTH), stats_.at<int>(best, cv::CC_STAT_HEIGHT));
+      s.found[c] = true;
+      s.area_px[c] = best_area;
+      s.centre_px[c] = ComponentCentre(labels_, best, box, options_.centre,
+                                       rig_.camera(geometry::kSides[c]), options_.auto_fill_ratio);
+    }
+  }
+
+  // 2. Triangulation with the perspective-bias correction: the blob centre is the centre
+  // of the silhouette ellipse, not the projection of the sphere centre (SPEC §4); the
+  // offset depends on the (unknown) centre, so iterate: triangulate, predict the offset
+  // at that centre, subtract it from the measurement, triangulate again.
+  cv::Mat P[2];
+  for (int c = 0; c < 2; ++c) {
+    const Eigen::Matrix<double, 3, 4> m = rig_.C_T_H(geometry::kSides[c]).matrix().topRows<3>();
+    P[c] = cv::Mat(3, 4, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 4; ++k) P[c].at<double>(r, k) = m(r, k);
+  }
+  auto triangulate = [&](const Vec2 px[2], Vec3* X_H) {
+    cv::Mat pts[2], X;
+    for (int c = 0; c < 2; ++c) {
+      const Vec2 xn = rig_.camera(geometry::kSides[c]).PixelToNormalized(px[c]);
+      pts[c] = (cv::Mat_<double>(2, 1) << xn.x(), xn.y());
+    }
+    cv::triangulatePoints(P[0], P[1], pts[0], pts[1], X);
+    const double w = X.at<double>(3, 0);
+    if (!(std::abs(w) > 1e-12)) return false;
+    *X_H = Vec3(X.at<double>(0, 0), X.at<double>(1, 0), X.at<double>(2, 0)) / w;
+    return X_H->allFinite();
+  };
+
+  int triangulated = 0;
+  std::string problem;
+  for (int i = 0; i < n; ++i) {
+    BlobSphere& s = detail.spheres[i];
+    if (!s.found[0] || !s.found[1]) {
+      if (problem.empty())
+        problem = "sphere " + marker_.spheres[i].name + " not found in the " +
+                  (s.found[0] ? "right" : "left") + " image";
+      continue;
+    }
+    const double r = marker_.spheres[i].radius_m;
+    Vec2 px[2] = {s.centre_px[0], s.centre_px[1]};
+    Vec3 X_H;
+    bool ok = triangulate(px, &X_H);
+    for (int it = 0; ok && it < options_.bias_iterations; ++it) {
+      for (int c = 0; c < 2 && ok; ++c) {
+        const Side side = geometry::kSides[c];
+        const Vec3 c_C = rig_.C_T_H(side) * X_H;
+        const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
+        const auto proj = rig_.camera(side).Project(c_C);
+        ok = pred && proj;
+        if (ok) px[c] = s.centre_px[c] - (*pred - *proj);
+      }
+      ok = ok && triangulate(px, &X_H);
+    }
+    if (!ok) {
+      if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " did not triangulate";
+      continue;
+    }
+    // Plausibility: in front of both cameras, reprojects onto both blobs.
+    double reproj = 0.0;
+    for (int c = 0; c < 2 && ok; ++c) {
+      const Side side = geometry::kSides[c];
+      const Vec3 c_C = rig_.C_T_H(side) * X_H;
+      if (!(c_C.z() > std::max(options_.min_depth_m, r))) {
+        ok = false;
+        break;
+      }
+      const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
+      ok = pred.has_value();
+      if (ok) reproj = std::max(reproj, (*pred - s.centre_px[c]).norm());
+    }
+    s.centre_H = X_H;
+    s.reprojection_px = reproj;
+    if (!ok) {
+      if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " behind a camera";
+      continue;
+    }
+    if (reproj > options_.max_reprojection_px) {
+      if (problem.empty())
+        problem = "sphere " + marker_.spheres[i].name + " reprojects " + std::to_string(reproj) + " px off";
+      continue;
+    }
+    s.triangulated = true;
+    ++triangulated;
+  }
+
+  if (triangulated < n) {
+    out.message = problem;
+    out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  }
+
+  // 3. Rigid fit of the model centres onto the triangulated ones (least squares, no scale).
+  Eigen::Matrix3Xd src(3, n), dst(3, n);
+  for (int i = 0; i < n; ++i) {
+    src.col(i) = marker_.spheres[i].center_M;
+    dst.col(i) = detail.spheres[i].centre_H;
+  }
+  out.H_T_M = geometry::Isometry3(Eigen::umeyama(src, dst, false));
+  double sq = 0.0;
+  for (int i = 0; i < n; ++i) sq += (out.H_T_M * src.col(i) - dst.col(i)).squaredNorm();
+  detail.fit_rms_m = std::sqrt(sq / n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double d = (dst.col(i) - dst.col(j)).norm() - (src.col(i) - src.col(j)).norm();
+      detail.max_distance_error_m = std::max(detail.max_distance_error_m, std::abs(d));
+    }
+  out.fitness = fitness_.Evaluate(codes_, out.H_T_M);
+  if (detail.max_distance_error_m > options_.distance_tolerance_m) {
+    out.message = "inter-centre distances off the model's by " +
+                  std::to_string(detail.max_distance_error_m * 1e3) + " mm";
+  } else if (detail.fit_rms_m > options_.max_fit_rms_m) {
+    out.message = "rigid fit RMS " + std::to_string(detail.fit_rms_m * 1e3) + " mm";
+  } else if (out.fitness < options_.detection_threshold) {
+    out.message = "model fitness below the detection threshold";
+  } else {
+    out.detected = true;
+  }
+  out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace stereodock::estimation
