@@ -6,6 +6,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "stereodock/common/check.h"
@@ -163,6 +164,12 @@ cv::FileStorage OpenStorage(const std::string& text, const std::string& source) 
       throw InputError(source, "",
                        "not an OpenCV FileStorage file (the first line must be %YAML:1.0)");
     throw InputError(source, "", "cannot parse: " + (e.err.empty() ? e.msg : e.err));
+  } catch (const std::logic_error& e) {
+    // OpenCV 4.6's YAML parser lets some malformed text escape as a standard-library error,
+    // e.g. an empty key inside a nested map ("a:\n  b: 1\n  :x") makes it build a string of
+    // negative length (std::length_error). Found by fuzz/fuzz_calibration.
+    throw InputError(source, "", std::string("malformed YAML (the OpenCV parser failed: ") +
+                                     e.what() + ")");
   }
 }
 

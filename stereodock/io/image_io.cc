@@ -70,6 +70,47 @@ std::string JpegProblem(const std::string& b) {
   return "truncated JPEG: no end-of-image marker (FF D9) at the end of the file";
 }
 
+/// Decoded images above this many pixels are refused before decoding: the header's size is
+/// all an attacker needs to make cv::imdecode allocate up to 1 Gpx (OpenCV's own limit) for a
+/// file of a few hundred bytes. 2^26 px is 8192x8192, far above any camera of the rig.
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t(1) << 26;
+
+std::uint32_t BigEndian16(const std::string& b, std::size_t pos) {
+  return (std::uint32_t(static_cast<unsigned char>(b[pos])) << 8) |
+         std::uint32_t(static_cast<unsigned char>(b[pos + 1]));
+}
+
+/// Width and height from the header of a structurally intact PNG (IHDR) or JPEG (the first
+/// SOFn segment before SOS); {0, 0} when the header does not give them (imdecode then fails).
+std::pair<std::uint64_t, std::uint64_t> HeaderSize(const std::string& b) {
+  if (IsPng(b)) {
+    if (b.size() < 24 || BigEndian32(b, 8) < 8) return {0, 0};
+    return {BigEndian32(b, 16), BigEndian32(b, 20)};
+  }
+  std::size_t pos = 2;  // after SOI
+  while (pos + 4 <= b.size()) {
+    if (static_cast<unsigned char>(b[pos]) != 0xFF) return {0, 0};
+    const unsigned m = static_cast<unsigned char>(b[pos + 1]);
+    if (m == 0xFF) {  // fill byte
+      ++pos;
+      continue;
+    }
+    if (m == 0x01 || (m >= 0xD0 && m <= 0xD7)) {  // segments without a length
+      pos += 2;
+      continue;
+    }
+    if (m == 0xD9 || m == 0xDA) return {0, 0};  // EOI or SOS before any SOF
+    const std::size_t len = BigEndian16(b, pos + 2);
+    if (len < 2) return {0, 0};
+    if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+      if (pos + 9 > b.size()) return {0, 0};
+      return {BigEndian16(b, pos + 7), BigEndian16(b, pos + 5)};  // X, then Y
+    }
+    pos += 2 + len;
+  }
+  return {0, 0};
+}
+
 std::string SizeText(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);
 }
@@ -90,6 +131,12 @@ cv::Mat DecodeColorImage(const std::string& bytes, const std::string& path) {
   if (bytes.empty()) throw InputError(path, "format", "file is empty");
   const std::string problem = ImageStructureProblem(bytes);
   if (!problem.empty()) throw InputError(path, "format", problem);
+  const auto [w, h] = HeaderSize(bytes);
+  if (w * h > kMaxImagePixels)
+    throw InputError(path, "image size",
+                     std::to_string(w) + "x" + std::to_string(h) + " in the file header exceeds " +
+                         std::to_string(kMaxImagePixels) + " pixels (8192x8192); refused before "
+                         "decoding");
   cv::Mat image;
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,

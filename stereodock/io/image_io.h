@@ -21,9 +21,12 @@ namespace stereodock::io {
 /// CV_8UC3: greyscale, alpha or 16-bit images are errors, not converted, because the hue
 /// masks need true colour and a silent conversion would hide a wrong input.
 ///
+/// Images larger than 2^26 pixels (8192x8192) by their PNG/JPEG header are refused before
+/// decoding, so that a small file cannot make the decoder allocate gigabytes.
+///
 /// Throws stereodock::InputError(path, field, reason); field is "" for a missing or
-/// unreadable file, "format" for a bad or truncated file, "channels" or "depth" for a
-/// decoded image of the wrong type.
+/// unreadable file, "format" for a bad or truncated file, "image size" for a header size
+/// above the limit, "channels" or "depth" for a decoded image of the wrong type.
 cv::Mat LoadColorImage(const std::string& path);
 
 /// As LoadColorImage, from the bytes of a file; `source` names it in errors.
