@@ -128,6 +128,7 @@ bool SceneRenderOptions::IsValid(std::string* why) const {
 namespace {
 
 constexpr int kTile = 16;                // culling tile, px
+constexpr int kBlock = 4;                // culling block inside a tile, px (kTile / kBlock blocks a side)
 constexpr float kLutStep = 0.002f;       // transmittance table step, m
 constexpr float kLutMax = 8.0f;          // longest path in the table (pool diagonal x 2), m
 constexpr float kNear = 0.005f;          // nearest visible distance from a camera, m
@@ -176,6 +177,10 @@ struct SmallObject {
   float reach2 = 0.f; // sphere: (r + 1 px)², beyond it a ray neither hits nor covers
   unsigned occluders = 3;  // boxes that may be in front of it (bit 0 block, bit 1 plate)
   Cylinder cyl;
+  // Block culling (RenderCamera): a ray within angle θ of a block's axis a can reach the
+  // object only if some point p of it (sphere: the centre; cylinder: its axis segment) is
+  // closer to the line of a than cull_r + cull_far · 2 sin(θ/2).
+  float cull_r = 0.f, cull_far = 0.f;
 };
 
 struct Led {
@@ -240,6 +245,9 @@ struct Scratch {
   std::vector<std::uint8_t> ext_id;  // reduced ids with a replicated border
   std::vector<std::pair<int, int>> edge_px;
   std::vector<cv::Vec3b> edge_col;
+  std::vector<std::uint64_t> block_small;  // per culling block: small objects that may reach it
+  std::vector<std::int32_t> deferred_px;   // pixels (y·w + x) interpolated in the second sweep
+  std::vector<std::int32_t> full_px;       // ray-cast pixels of disagreeing cells, row-major
 };
 
 enum : std::uint8_t {
@@ -266,6 +274,24 @@ void BuildTransmittance(const cv::Vec3d& c, std::vector<V3>* lut) {
     (*lut)[i] = V3(static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]));
     for (int k = 0; k < 3; ++k) t[k] *= q[k];
   }
+}
+
+// Can a ray of a culling block (unit axis a, spread sp = max |d - a| over its rays) reach
+// the small object, i.e. pass within its coverage reach? Conservative: for any point p,
+// dist(p, line d) >= dist(p, line a) - |p| |d - a|; for a cylinder the point of its axis
+// segment nearest to the line of a (distance to a line is convex along the segment).
+bool BlockMayReach(const SmallObject& ob, const V3& a, float sp) {
+  V3 p = ob.c;
+  if (ob.kind == SmallObject::Kind::kCylinder) {
+    const Cylinder& k = ob.cyl;
+    const float du = Dot(a, k.u), n2 = 1.f - du * du;
+    if (!(n2 > 1e-6f)) return true;
+    const float sc = std::clamp((Dot(a, k.b) * du - k.bu) / n2, 0.f, k.len);
+    p = k.b + k.u * sc;
+  }
+  const V3 q = p - a * Dot(p, a);
+  const float R = ob.cull_r + ob.cull_far * sp;
+  return Dot(q, q) < R * R;
 }
 
 // One output row of the vertical interpolation: (h0·w0 + h1·w1 + 64·noise + 32) / 64,
@@ -351,6 +377,11 @@ struct SceneRenderer::Impl {
   std::vector<RayEntry> rays[2], low_rays[2];
   std::vector<float> low_soa[2][4];  // low_rays as structure of arrays: d.x, d.y, d.z, vig
   ViewCone cone[2];  // bounds of every pixel ray, for culling
+  // Culling blocks of kBlock x kBlock pixels: unit axis and max |d - axis| over their rays
+  // (= 2 sin(θ/2), θ the largest angle between the axis and a pixel ray of the block).
+  int blocks_x = 0, blocks_y = 0;
+  std::vector<V3> block_axis[2];
+  std::vector<float> block_spread[2];
   internal::PoolTextures tex;
   internal::NoiseTexture noise;
   std::vector<V3> lut;  // transmittance at options' turbidity
@@ -617,6 +648,33 @@ SceneRenderer::Impl::Impl(const geometry::StereoRig& r, const world::World& wo,
     }
   }
   fp_scale = static_cast<float>(s / rig.camera(Side::kLeft).intrinsics().fx);
+  blocks_x = (w + kBlock - 1) / kBlock;
+  blocks_y = (h + kBlock - 1) / kBlock;
+  for (int c = 0; c < 2; ++c) {
+    block_axis[c].resize(static_cast<std::size_t>(blocks_x) * blocks_y);
+    block_spread[c].resize(block_axis[c].size());
+    for (int by = 0; by < blocks_y; ++by)
+      for (int bx = 0; bx < blocks_x; ++bx) {
+        const int x0 = bx * kBlock, y0 = by * kBlock;
+        const int x1 = std::min(w, x0 + kBlock), y1 = std::min(h, y0 + kBlock);
+        Vec3 sum = Vec3::Zero();
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const V3& d = rays[c][static_cast<std::size_t>(y) * w + x].d;
+            sum += Vec3(d.x, d.y, d.z);
+          }
+        const Vec3 a = sum.normalized();
+        double spread = 0.0;
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const V3& d = rays[c][static_cast<std::size_t>(y) * w + x].d;
+            spread = std::max(spread, (Vec3(d.x, d.y, d.z) - a).norm());
+          }
+        const std::size_t b = static_cast<std::size_t>(by) * blocks_x + bx;
+        block_axis[c][b] = V3::From(a);
+        block_spread[c][b] = static_cast<float>(spread * 1.01 + 1e-6);
+      }
+  }
 
   // Pixel <-> reduced grid (the mapping of bilinear resizing: x_src = (x + 0.5)/s - 0.5).
   auto axis = [&](int n, int ln, std::vector<int>* c, std::vector<float>* f, std::vector<int>* p0,
@@ -1166,6 +1224,8 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     ob.kappa = static_cast<float>(camera.intrinsics().fx / std::sqrt(std::max(1e-12, c_C.squaredNorm() - r * r)));
     ob.c2 = static_cast<float>(c_C.squaredNorm());
     ob.reach2 = (ob.r + 1.5f / ob.kappa) * (ob.r + 1.5f / ob.kappa);
+    ob.cull_r = std::sqrt(ob.reach2) * 1.01f + 1e-5f;
+    ob.cull_far = std::sqrt(ob.c2);
     f->small_rect.emplace_back(static_cast<int>(f->small.size()), rect);
     f->small.push_back(ob);
   };
@@ -1182,6 +1242,8 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     ob.albedo = albedo;
     ob.spec = sp;
     ob.cyl = Cylinder::Make(V3::From(a_C), V3::From(b_C), static_cast<float>(r));
+    ob.cull_far = static_cast<float>(std::max(a_C.norm(), b_C.norm())) * 1.001f;
+    ob.cull_r = ob.cyl.r + ob.cull_far * 1.05f / static_cast<float>(camera.intrinsics().fx) + 1e-5f;
     f->small.push_back(ob);
   };
   const auto& st = world.station;
@@ -1408,9 +1470,44 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       sc->span1[y] = std::max(sc->span1[y], x1);
     }
   };
+  // Culling blocks: the small objects of a tile that may reach each of its blocks' rays;
+  // only the parts of the objects' rectangles in such blocks are ray-cast.
+  sc->block_small.assign(static_cast<std::size_t>(blocks_x) * blocks_y, 0);
+  {
+    constexpr int bpt = kTile / kBlock;
+    const V3* ba = block_axis[cam].data();
+    const float* bs = block_spread[cam].data();
+    for (int ty = 0; ty < tiles_y; ++ty)
+      for (int tx = 0; tx < tiles_x; ++tx) {
+        const std::uint64_t m = f.tile_small[static_cast<std::size_t>(ty) * tiles_x + tx];
+        if (!m) continue;
+        for (int by = ty * bpt; by < std::min(blocks_y, (ty + 1) * bpt); ++by)
+          for (int bx = tx * bpt; bx < std::min(blocks_x, (tx + 1) * bpt); ++bx) {
+            const std::size_t b = static_cast<std::size_t>(by) * blocks_x + bx;
+            std::uint64_t bm = 0;
+            for (std::uint64_t mm = m; mm; mm &= mm - 1) {
+              const int k = __builtin_ctzll(mm);
+              if (BlockMayReach(f.small[k], ba[b], bs[b])) bm |= std::uint64_t{1} << k;
+            }
+            sc->block_small[b] = bm;
+          }
+      }
+  }
   for (const auto& kr : f.small_rect) {
     const cv::Rect& r = kr.second;
-    mark_rect(r.x, r.y, r.x + r.width, r.y + r.height, kNeedSmall);
+    const std::uint64_t bit = std::uint64_t{1} << kr.first;
+    const int rx1 = r.x + r.width, ry1 = r.y + r.height;
+    for (int by = r.y / kBlock; by <= (ry1 - 1) / kBlock; ++by) {
+      const std::uint64_t* bm = &sc->block_small[static_cast<std::size_t>(by) * blocks_x];
+      const int y0 = std::max(r.y, by * kBlock), y1 = std::min(ry1, (by + 1) * kBlock);
+      for (int bx = r.x / kBlock; bx <= (rx1 - 1) / kBlock; ++bx) {
+        if (!(bm[bx] & bit)) continue;
+        int bx1 = bx + 1;  // a run of blocks that may see the object
+        while (bx1 <= (rx1 - 1) / kBlock && (bm[bx1] & bit)) ++bx1;
+        mark_rect(std::max(r.x, bx * kBlock), y0, std::min(rx1, bx1 * kBlock), y1, kNeedSmall);
+        bx = bx1;
+      }
+    }
   }
   for (int ci = 0; ci < eh; ++ci)
     for (int cj = 0; cj < ew; ++cj)
@@ -1556,16 +1653,20 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     p[2] = Sat8(c.z + (nz ? nz[2] : 0));
   };
   long detail = 0;
+  sc->deferred_px.clear();
+  sc->full_px.clear();
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
     std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
-    const std::size_t trow = static_cast<std::size_t>(y / kTile) * tiles_x;
+    const std::uint64_t* brow = &sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x];
+    const std::uint64_t rmask = f.row_small[y];
     for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
       if (!n[x]) continue;
       ++detail;
       const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
       const bool full = (n[x] & kNeedFull) != 0;
-      const std::uint64_t mask = f.tile_small[trow + x / kTile] & f.row_small[y] & f.col_small[x];
+      if (full) sc->full_px.push_back(y * w + x);
+      const std::uint64_t mask = brow[x / kBlock] & rmask & f.col_small[x];
       SmallSample qs[8];
       const int nq = mask ? small_query(re.d, mask, qs) : 0;
       if (nq == 0) {
@@ -1603,6 +1704,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         // Smooth inside the object: interpolated from the even grid in the second sweep.
         ids[x] = f.small[q.k].id;
         nb |= kDeferred;
+        sc->deferred_px.push_back(y * w + x);
         continue;
       }
       const V3 cf = shade_small(re.d, q) * re.vig;
@@ -1628,10 +1730,10 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // Second sweep: interior pixels between anchors of the same object take their mean;
   // the others are shaded after all.
   long shaded_late = 0;
-  for (int y = 0; y < h; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * w;
-    for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
-      if (!(sc->need[row + x] & kDeferred)) continue;
+  for (const std::int32_t px : sc->deferred_px) {
+    {
+      const int y = px / w, x = px - y * w;
+      const std::size_t row = static_cast<std::size_t>(y) * w;
       const std::uint8_t id = sc->id[row + x];
       int ax[4], ay[4], na = 0;
       if (x & 1) {
@@ -1660,7 +1762,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       const RayEntry& re = fr[row + x];
       SmallSample qs[8];
       const int nq = small_query(
-          re.d, f.tile_small[static_cast<std::size_t>(y / kTile) * tiles_x + x / kTile] & f.row_small[y] & f.col_small[x], qs);
+          re.d, sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x + x / kBlock] & f.row_small[y] & f.col_small[x], qs);
       int front = 0;
       for (int i = 1; i < nq; ++i)
         if (qs[i].depth < qs[front].depth) front = i;
@@ -1684,26 +1786,24 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     auto mark_edge = [&](std::size_t i) {
       if (!(sc->need[i] & kHasSmall)) sc->need[i] |= kNeedEdge;
     };
-    for (int y = 0; y < h; ++y) {
-      for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        if (!(sc->need[i] & kNeedFull)) continue;
-        if (x + 1 < w && is_edge(i, i + 1)) {
-          mark_edge(i);
-          mark_edge(i + 1);
-        }
-        if (y + 1 < h && is_edge(i, i + w)) {
-          mark_edge(i);
-          mark_edge(i + w);
-        }
+    for (const std::int32_t px : sc->full_px) {
+      const int y = px / w, x = px - y * w;
+      const std::size_t i = static_cast<std::size_t>(px);
+      if (x + 1 < w && is_edge(i, i + 1)) {
+        mark_edge(i);
+        mark_edge(i + 1);
+      }
+      if (y + 1 < h && is_edge(i, i + w)) {
+        mark_edge(i);
+        mark_edge(i + w);
       }
     }
     const float inv_n = 1.0f / (ss * ss);
     sc->edge_px.clear();
-    for (int y = 0; ss > 1 && y < h; ++y) {
-      const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
-      for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
-        if (!(n[x] & kNeedEdge)) continue;
+    for (std::size_t e = 0; ss > 1 && e < sc->full_px.size(); ++e) {
+      const int y = sc->full_px[e] / w, x = sc->full_px[e] - y * w;
+      {
+        if (!(sc->need[sc->full_px[e]] & kNeedEdge)) continue;
         ++edges;
         const float vig = fr[static_cast<std::size_t>(y) * w + x].vig;
         const std::size_t tile = static_cast<std::size_t>(y / kTile) * tiles_x + x / kTile;
@@ -1735,11 +1835,8 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       }
     }
     if (ss == 1) {
-      for (int y = 0; y < h; ++y) {
-        const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
-        for (int x = sc->span0[y]; x < sc->span1[y]; ++x)
-          if (n[x] & kNeedEdge) sc->edge_px.emplace_back(x, y);
-      }
+      for (const std::int32_t px : sc->full_px)
+        if (sc->need[px] & kNeedEdge) sc->edge_px.emplace_back(px % w, px / w);
       // 70 % own colour, 30 % the mean of the 4-neighbours with another id.
       sc->edge_col.resize(sc->edge_px.size());
       for (std::size_t e = 0; e < sc->edge_px.size(); ++e) {
