@@ -1,6 +1,7 @@
 // OpenCV FileStorage stereo calibration <-> geometry::StereoRig, with field-level checks.
 #include "stereodock/io/calibration_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <regex>
@@ -148,9 +149,35 @@ class Reader {
   std::string source_;
 };
 
+/// In a YAML calibration, the first node after the %YAML directive (and `---`, blank and
+/// comment lines) must start in column 1, as cv::FileStorage writes it. OpenCV 4.6's YAML
+/// parser loops forever on some documents whose first top-level key is indented, e.g.
+/// "%YAML:1.0\n r: L\n-:--\nm" (found by fuzz/fuzz_calibration); they are refused first.
+void CheckTopLevelIndent(const std::string& text, const std::string& source) {
+  if (text.rfind("%YAML", 0) != 0) return;
+  std::size_t pos = 0;
+  int line = 0;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    const std::string l = text.substr(pos, end - pos);
+    ++line;
+    pos = end + 1;
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (first == std::string::npos || l[first] == '#' || l.rfind("%YAML", 0) == 0 ||
+        l.rfind("---", 0) == 0)
+      continue;
+    if (first != 0)
+      throw InputError(source, "",
+                       "malformed YAML at line " + std::to_string(line) +
+                           ": the top-level nodes (image_width, K1, ...) must start in column 1");
+    return;
+  }
+}
+
 cv::FileStorage OpenStorage(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(source, "", "file is empty");
+  CheckTopLevelIndent(text, source);
   try {
     return cv::FileStorage(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {

@@ -42,6 +42,32 @@ TEST(FuzzRegressions, CalibrationMutatedMatrixKeyIsAnInputError) {
   EXPECT_TRUE(Contains(e.reason(), "malformed YAML")) << e.what();
 }
 
+// fuzz_calibration: OpenCV 4.6's YAML parser never returned (libFuzzer timeout) on this
+// 78-byte input, minimised to 20 bytes; the reader now refuses an indented first top-level
+// node before parsing. The test would hang without the fix (ctest's timeout catches it).
+TEST(FuzzRegressions, CalibrationIndentedTopLevelDoesNotHang) {
+  for (const std::string text : {std::string("%YAML:1.\n r:L\n-:--\nm"),
+                                 std::string("%YAML:1.0\n  r: L\n-:--\nm\n")}) {
+    const InputError e = CatchInputError([&] { ParseStereoCalibration(text, "fuzz.yaml"); });
+    EXPECT_TRUE(Contains(e.reason(), "must start in column 1")) << e.what();
+    EXPECT_TRUE(Contains(e.reason(), "line 2")) << e.what();
+  }
+  // The fuzzer's own input, stored as found.
+  const InputError e = CatchInputError(
+      [&] { LoadStereoCalibration(DataPath("fuzz/calib_hang_indented_top_level.yaml")); });
+  EXPECT_TRUE(Contains(e.reason(), "malformed YAML")) << e.what();
+}
+
+// Files as cv::FileStorage writes them (top level in column 1, comments and --- allowed)
+// still load.
+TEST(FuzzRegressions, CalibrationConfigStillLoads) {
+  const geometry::StereoRig rig = LoadStereoCalibration(testing::ConfigPath("stereo_calib.yaml"));
+  EXPECT_EQ(rig.width(), 640);
+  const geometry::StereoRig back =
+      ParseStereoCalibration(FormatStereoCalibration(rig), "written.yaml");
+  EXPECT_EQ(back.height(), 480);
+}
+
 // fuzz_image_pair: a 632-byte JPEG whose SOF0 header claims 30000x30000 made cv::imdecode
 // allocate 2.7 GB (libFuzzer out-of-memory at -rss_limit_mb=2048). The size is now read from
 // the header and refused before decoding.
