@@ -119,10 +119,12 @@ PoolTextures BuildPoolTextures(const world::Pool& pool, const AppearanceOptions&
     }
   }
 
-  // Pad every level with a replicated column and row (bilinear reads texel + 1).
+  // Pad every level with a replicated column and row (bilinear reads texel + 1), and one
+  // float at the end.
   for (int f = 0; f < 6; ++f) {
     for (TextureLevel& lv : out.face[f].levels) {
-      std::vector<float> padded(3 * static_cast<std::size_t>(lv.w + 1) * (lv.h + 1));
+      // One float more: 4-wide loads of a texel's 3 channels (scene renderer).
+      std::vector<float> padded(3 * static_cast<std::size_t>(lv.w + 1) * (lv.h + 1) + 1, 0.f);
       for (int iv = 0; iv <= lv.h; ++iv)
         for (int iu = 0; iu <= lv.w; ++iu)
           for (int c = 0; c < 3; ++c)

@@ -58,10 +58,17 @@ struct RippleMap {
   float period_m = 0.f, inv_texel_m = 0.f;
   std::vector<float> data;  ///< 3 floats per texel: slope x, slope y, brightness
   const float* Fetch(float x, float y) const {
-    int ix = static_cast<int>(std::floor(x * inv_texel_m)) % n;
-    int iy = static_cast<int>(std::floor(y * inv_texel_m)) % n;
-    if (ix < 0) ix += n;
-    if (iy < 0) iy += n;
+    int ix = static_cast<int>(std::floor(x * inv_texel_m));
+    int iy = static_cast<int>(std::floor(y * inv_texel_m));
+    if ((n & (n - 1)) == 0) {  // power of two (the default): wrap with a mask, no division
+      ix &= n - 1;
+      iy &= n - 1;
+    } else {
+      ix %= n;
+      iy %= n;
+      if (ix < 0) ix += n;
+      if (iy < 0) iy += n;
+    }
     return &data[3 * (static_cast<std::size_t>(iy) * n + ix)];
   }
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #if defined(__SSE2__)
@@ -266,7 +267,8 @@ std::uint8_t Sat8(float v) {
 
 void BuildTransmittance(const cv::Vec3d& c, std::vector<V3>* lut) {
   const int n = static_cast<int>(kLutMax / kLutStep) + 1;
-  lut->resize(n);
+  // One entry more than indexed (a copy of the last): 4-wide loads of an entry's 3 floats.
+  lut->resize(n + 1);
   // Recurrence in double: T(k+1) = T(k) · exp(-c·step).
   double q[3], t[3] = {1.0, 1.0, 1.0};
   for (int k = 0; k < 3; ++k) q[k] = std::exp(-c[k] * kLutStep);
@@ -274,6 +276,7 @@ void BuildTransmittance(const cv::Vec3d& c, std::vector<V3>* lut) {
     (*lut)[i] = V3(static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]));
     for (int k = 0; k < 3; ++k) t[k] *= q[k];
   }
+  (*lut)[n] = (*lut)[n - 1];
 }
 
 // Can a ray of a culling block (unit axis a, spread sp = max |d - a| over its rays) reach
@@ -563,6 +566,62 @@ void SceneRenderer::Impl::PoolRow(const CameraFrame& f, const float* dxc, const 
     }
   }
   // Gather stage: textures and transmittance tables.
+#if defined(__SSE2__)
+  {
+    // One ray's (B, G, R, -) in a register: the same operations in the same order as the
+    // scalar loop below (bit-identical). Loads and stores of 4 floats read/write one float
+    // past the 3 of a texel, table entry or output sample: the texture levels and the
+    // transmittance table carry a padding float, the caller's buffer one sample more.
+    auto load3 = [](const float* p) { return _mm_loadu_ps(p); };
+    const float* Tf = &f.T[0].x;
+    const float tscale = 1.0f / kLutStep;
+    auto trans = [&](float d) {
+      int i = static_cast<int>(d * tscale);
+      i = std::clamp(i, 0, f.T_last);
+      return load3(Tf + 3 * static_cast<std::size_t>(i));
+    };
+    const __m128 v255 = _mm_set1_ps(255.f);
+    const __m128 ledc = _mm_setr_ps(f.led_col.x, f.led_col.y, f.led_col.z, 0.f);
+    const __m128 binf = _mm_setr_ps(f.binf.x, f.binf.y, f.binf.z, 0.f);
+    const bool veil = f.led_veil > 0.f;
+    for (j = 0; j < n; ++j) {
+      float* out = bgr + 3 * j;
+      const int face = FA[j];
+      __m128 c;
+      if (face == 4) {
+        const V3 cs = TracePool(f, V3(dxc[j], dyc[j], dzc[j]));
+        c = _mm_setr_ps(cs.x, cs.y, cs.z, 0.f);
+      } else {
+        const int level = std::clamp(internal::FloorLog2(FP[j]), 0, tex.levels - 1);
+        const internal::TextureLevel& Lv = tex.face[face].levels[level];
+        const float fu = std::min(std::max(U[j] * Lv.inv_texel_m - 0.5f, 0.f), Lv.max_u);
+        const float fv = std::min(std::max(VV[j] * Lv.inv_texel_m - 0.5f, 0.f), Lv.max_v);
+        const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+        const float a = fu - iu, b = fv - iv;
+        const float* p = &Lv.bgr[3 * (static_cast<std::size_t>(iv) * Lv.stride + iu)];
+        const float* q = p + 3 * static_cast<std::size_t>(Lv.stride);
+        const __m128 w00 = _mm_set1_ps((1 - a) * (1 - b)), w10 = _mm_set1_ps(a * (1 - b));
+        const __m128 w01 = _mm_set1_ps((1 - a) * b), w11 = _mm_set1_ps(a * b);
+        const __m128 albedo = _mm_add_ps(
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(w00, load3(p)), _mm_mul_ps(w10, load3(p + 3))),
+                       _mm_mul_ps(w01, load3(q))),
+            _mm_mul_ps(w11, load3(q + 3)));
+        const __m128 Tz = trans(std::max(0.f, PZ[j]));
+        const __m128 Td = trans(DI[j]);
+        const __m128 Tt = trans(T[j]);
+        const __m128 E = _mm_add_ps(_mm_mul_ps(Tz, _mm_set1_ps(f.pool_E[face])),
+                                    _mm_mul_ps(_mm_mul_ps(ledc, Td), _mm_set1_ps(EL[j])));
+        const __m128 Lr = _mm_mul_ps(_mm_mul_ps(albedo, E), v255);
+        __m128 B = binf;
+        if (veil) B = _mm_add_ps(B, _mm_mul_ps(ledc, _mm_set1_ps(VE[j])));
+        c = _mm_add_ps(B, _mm_mul_ps(_mm_sub_ps(Lr, B), Tt));
+      }
+      c = _mm_mul_ps(c, _mm_set1_ps(vig[j]));
+      _mm_storeu_ps(out, _mm_min_ps(c, v255));
+    }
+    return;
+  }
+#endif
   for (j = 0; j < n; ++j) {
     float* out = bgr + 3 * j;
     const int face = FA[j];
@@ -1331,7 +1390,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   auto noise_row = [&](int y) -> const std::int8_t* { return sc->noise_rows[y]; };
 
   // 1. Reduced background pass: pool, block, plate.
-  sc->low.resize(3 * static_cast<std::size_t>(lw) * lh);
+  sc->low.resize(3 * static_cast<std::size_t>(lw) * lh + 1);  // + 1: PoolRow's 4-wide stores
   sc->low_id.resize(static_cast<std::size_t>(lw) * lh);
   const RayEntry* lr = low_rays[cam].data();
   for (int i = 0; i < lh; ++i) {
@@ -1345,7 +1404,12 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     for (int j = 0; j < lw; ++j) {
       const int xs = std::min(w - 1, s * j + (s - 1) / 2);
       const unsigned bits = tb[xs / kTile];
-      if (!bits) continue;
+      if (!bits) {
+        // Skip to the first sample of the next tile.
+        const int next = (xs / kTile + 1) * kTile;  // first pixel of the next tile
+        j = std::max(j, (next - (s - 1) / 2 + s - 1) / s - 1);
+        continue;
+      }
       const std::size_t k = k0 + j;
       const RayEntry& r = lr[k];
       BoxHit bh;
@@ -1661,7 +1725,12 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     const std::uint64_t* brow = &sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x];
     const std::uint64_t rmask = f.row_small[y];
     for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
-      if (!n[x]) continue;
+      if (!n[x]) {
+        // Skip runs of unmarked pixels 8 at a time.
+        std::uint64_t eight;
+        while (x + 8 <= sc->span1[y] && (std::memcpy(&eight, n + x, 8), eight == 0)) x += 8;
+        if (x >= sc->span1[y] || !n[x]) continue;
+      }
       ++detail;
       const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
       const bool full = (n[x] & kNeedFull) != 0;
