@@ -4,7 +4,8 @@
 Reads DIR/telemetry.csv (SI units, one row per 33 ms control period) and writes into DIR:
 fitness.png, errors.png, position.png, thrust.png, trajectory_3d.png, trajectory_xy.png,
 trajectory_xz.png. Plots show millimetres and degrees, as the paper does; the states
-A (approach), B (visual servoing), C (docking), D (docked), L (safe, marker lost) and
+A (approach), B (visual servoing), C (docking), D (docked), L (safe, marker lost), S
+(search), X (aborted) and
 R (back off) are shaded.
 
 Usage: plot_run.py DIR [--title TITLE]
@@ -27,6 +28,8 @@ STATE_COLOURS = {
     "D": ("#fff2cc", "D docked"),
     "L": ("#f4cccc", "L safe (marker lost)"),
     "R": ("#ead1dc", "R back off"),
+    "S": ("#fce5cd", "S search (marker left the view)"),
+    "X": ("#999999", "X aborted (no progress)"),
 }
 
 

@@ -18,6 +18,8 @@ const char* DockingStateName(DockingState s) {
     case DockingState::kDocked: return "docked";
     case DockingState::kSafe: return "safe";
     case DockingState::kBackOff: return "back_off";
+    case DockingState::kSearch: return "search";
+    case DockingState::kAborted: return "aborted";
   }
   return "unknown";
 }
@@ -30,6 +32,8 @@ const char* DockingStateLetter(DockingState s) {
     case DockingState::kDocked: return "D";
     case DockingState::kSafe: return "L";
     case DockingState::kBackOff: return "R";
+    case DockingState::kSearch: return "S";
+    case DockingState::kAborted: return "X";
   }
   return "?";
 }
@@ -41,7 +45,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   };
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
-                   safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s})
+                   safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
+                   search_yaw_offset_v, no_progress_s, progress_step_m})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
   if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
@@ -53,6 +58,10 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {approach_surge_v, back_off_surge_v})
     if (v < control::kMinVolts || v > control::kMaxVolts) return fail("voltages must be in 0..5 V");
   if (!(max_pose_age_s > 0.0)) return fail("max_pose_age_s must be positive");
+  if (!(search_bearing_rad >= 0.0 && search_s >= 0.0 && search_lookahead_s >= 0.0)) return fail("search_bearing_rad and search_s must be >= 0");
+  if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
+  if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
+  if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
   return true;
 }
 
@@ -70,10 +79,26 @@ DockingStateMachine::DockingStateMachine(const DockingOptions& options,
 
 void DockingStateMachine::Enter(DockingState s, double t, std::string cause) {
   transitions_.push_back({t, state_, s, std::move(cause)});
+  const DockingState from = state_;
   state_ = s;
   state_entered_s_ = t;
   stable_count_ = 0;
   docked_count_ = 0;
+  detect_count_ = 0;  // a re-approach needs detect_frames fresh detections again
+  if (s == DockingState::kServoing && from != DockingState::kDocking) {
+    // A fresh start of the pose-using phase: the watchdog measures from here.
+    progress_s_ = t;
+    best_error_m_ = 1e9;
+  }
+  if (s == DockingState::kDocking) {
+    ++docking_attempts_;
+    progress_s_ = t;
+  }
+}
+
+double DockingStateMachine::ExpectedBearing() const {
+  const double rate = std::clamp(bearing_rate_rps_, -1.0, 1.0);
+  return last_bearing_rad_ + rate * options_.search_lookahead_s;
 }
 
 bool DockingStateMachine::FreshDetection(const Measurement& m) const {
@@ -86,9 +111,26 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   const bool fresh = FreshDetection(m);
   if (fresh) {
     last_seen_s_ = t;
+    const double b = std::atan2(m.H_T_M.translation().y(), m.H_T_M.translation().x());
+    const double gap = t - last_bearing_s_;
+    if (gap > 1e-6 && gap <= 0.2) {  // consecutive-ish detections: update the rate (tau ~0.1 s)
+      const double a = std::min(1.0, gap / 0.1);
+      bearing_rate_rps_ += a * ((b - last_bearing_rad_) / gap - bearing_rate_rps_);
+    } else {
+      bearing_rate_rps_ = 0.0;
+    }
+    last_bearing_rad_ = b;
+    last_bearing_s_ = t;
     if (first_detection_s_ < 0.0) first_detection_s_ = t;
   }
   DockingCommand cmd;
+  if (state_ == DockingState::kAborted) {
+    cmd.voltages = AxisVoltages::Neutral();
+    cmd.setpoint = {x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
+    cmd.thrusters = controller_.ToThrusters(cmd.voltages);
+    cmd.state = state_;
+    return cmd;
+  }
 
   // Marker lost while using it: the safety branch (beyond the paper).
   const bool uses_pose = state_ == DockingState::kServoing || state_ == DockingState::kDocking ||
@@ -113,7 +155,22 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       if (fresh) {
         Enter(DockingState::kServoing, t, "marker detected again");
       } else if (t - state_entered_s_ >= options_.safe_hold_s) {
-        Enter(DockingState::kBackOff, t, "safe hold elapsed, backing off");
+        if (options_.search_s > 0.0 && std::abs(ExpectedBearing()) >= options_.search_bearing_rad) {
+          std::ostringstream os;
+          os << "safe hold elapsed; marker last seen at bearing " << last_bearing_rad_ * 180.0 / M_PI
+             << " deg moving " << bearing_rate_rps_ * 180.0 / M_PI << " deg/s: searching towards "
+             << ExpectedBearing() * 180.0 / M_PI << " deg";
+          Enter(DockingState::kSearch, t, os.str());
+        } else {
+          Enter(DockingState::kBackOff, t, "safe hold elapsed, backing off");
+        }
+      }
+      break;
+    case DockingState::kSearch:
+      if (fresh) {
+        Enter(DockingState::kServoing, t, "marker found by the search");
+      } else if (t - state_entered_s_ >= options_.search_s) {
+        Enter(DockingState::kBackOff, t, "search found nothing, backing off");
       }
       break;
     case DockingState::kBackOff:
@@ -130,6 +187,12 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       control::Setpoint sp{x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
       const control::PoseError e = control::ComputeError(sp, m.H_T_M);
       const bool aligned = std::abs(e.y_m) <= options_.tolerance_m && std::abs(e.z_m) <= options_.tolerance_m;
+      const double misalignment = std::max({std::abs(e.y_m), std::abs(e.z_m),
+                                            std::abs(e.x_m) - options_.start_x_tolerance_m});
+      if (misalignment < best_error_m_ - options_.progress_step_m) {
+        best_error_m_ = misalignment;
+        progress_s_ = t;
+      }
       if (state_ == DockingState::kServoing) {
         const bool settled = aligned && std::abs(e.x_m) <= options_.start_x_tolerance_m;
         stable_count_ = settled ? stable_count_ + 1 : 0;
@@ -148,12 +211,31 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
              << " mm): docking suspended";
           Enter(DockingState::kServoing, t, os.str());
         } else {
+          const double before = x_d_m_;
           x_d_m_ = std::max(options_.docked_x_m, x_d_m_ - options_.x_rate_mps * dt);
+          if (x_d_m_ < before) progress_s_ = t;
           if (x_d_m_ <= options_.docked_x_m && std::abs(e.x_m) <= options_.docked_x_tolerance_m) {
             if (++docked_count_ >= options_.docked_periods) Enter(DockingState::kDocked, t, "x_d = docked pose reached and held");
           } else {
             docked_count_ = 0;
           }
+        }
+      }
+      if (options_.dock_enabled && state_ != DockingState::kDocked) {
+        std::ostringstream os;
+        if (t - progress_s_ > options_.no_progress_s) {
+          os << "no progress towards docking for " << options_.no_progress_s
+             << " s (alignment error " << 1000 * misalignment << " mm): aborted";
+        } else if (docking_attempts_ > options_.max_docking_attempts) {
+          os << "docking suspended " << docking_attempts_ - 1 << " times: aborted";
+        }
+        if (!os.str().empty()) {
+          Enter(DockingState::kAborted, t, os.str());
+          cmd.setpoint = sp;
+          cmd.voltages = AxisVoltages::Neutral();
+          cmd.thrusters = controller_.ToThrusters(cmd.voltages);
+          cmd.state = state_;
+          return cmd;
         }
       }
       sp.x_m = x_d_m_;
@@ -172,6 +254,16 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   } else if (state_ == DockingState::kBackOff) {
     cmd.voltages = AxisVoltages::Neutral();
     cmd.voltages.surge_v = options_.back_off_surge_v;
+  } else if (state_ == DockingState::kSearch) {
+    // Turn towards the side where the marker was last seen: a marker at +y_H (starboard)
+    // needs a positive yaw about z_H (down). The controller's yaw loop turns the vehicle
+    // by -sign(e_yaw) (e_yaw = yaw_d - yaw of M in H, docs/control.md), so ask it for the
+    // direction and scale to the search voltage.
+    control::PoseError turn;
+    turn.yaw_rad = ExpectedBearing() > 0.0 ? -1.0 : 1.0;
+    const double dir = controller_.Compute(turn).yaw_v - control::kNeutralVolts;
+    cmd.voltages = AxisVoltages::Neutral();
+    if (dir != 0.0) cmd.voltages.yaw_v = control::kNeutralVolts + std::copysign(options_.search_yaw_offset_v, dir);
   } else {
     cmd.voltages = AxisVoltages::Neutral();  // safe
   }

@@ -19,9 +19,13 @@ enum class DockingState {
   kDocked,    ///< D: x_d = 0.350 m reached and held
   kSafe,      ///< marker lost too long: zero thrust for safe_hold_s
   kBackOff,   ///< then reverse slowly for back_off_s, then approach again
+  kSearch,    ///< after the safe hold, when the marker left the view near its edge: yaw
+              ///< towards the side it left for up to search_s, then back off
+  kAborted,   ///< no progress towards docking (e.g. a failed thruster): zero thrust, terminal
 };
 const char* DockingStateName(DockingState s);
-/// The paper's letters A-D for the first four states; "L" (safe) and "R" (back off).
+/// The paper's letters A-D for the first four states; "L" (safe), "R" (back off), "S"
+/// (search), "X" (aborted).
 const char* DockingStateLetter(DockingState s);
 
 struct DockingOptions {
@@ -46,6 +50,23 @@ struct DockingOptions {
   double back_off_s = 3.0;         ///< then reverse for this long
   double back_off_surge_v = 2.9;   ///< v1 while backing off (slow reverse), V
   double max_pose_age_s = 0.050;   ///< a pose older than this (> one 33 ms frame) is stale
+  /// Search: when the marker's bearing atan2(y, x) in H, extrapolated from its last
+  /// detections by search_lookahead_s, is at least this (rad; the cameras' half field of
+  /// view is ~0.67 rad, a marker hidden while servoing sits within ~0.03 rad), it most
+  /// likely left the view sideways, and after the safe hold the vehicle yaws towards it.
+  double search_bearing_rad = 0.15;
+  double search_lookahead_s = 0.3;
+  double search_s = 8.0;           ///< longest search before backing off, s
+  double search_yaw_offset_v = 0.6;  ///< |v3 - 2.5| (yaw) while searching, V
+  /// Watchdog (dock mode only): servoing or docking without progress for this long aborts
+  /// the run with zero thrust. Progress: the alignment error max(|e_y|, |e_z|, |e_x| beyond
+  /// start_x_tolerance_m) reaching a new low by progress_step_m, docking starting, or x_d
+  /// falling while docking. Catches what the vehicle cannot correct, e.g. a dead thruster.
+  double no_progress_s = 30.0;
+  double progress_step_m = 0.005;
+  /// More docking attempts than this abort the run. The sway loop's on/off limit cycle is
+  /// about ±20 mm, so a calm docking from the front already suspends 3-6 times.
+  int max_docking_attempts = 20;
   bool dock_enabled = true;        ///< false: regulate at the servoing pose only (paper §6.3)
 
   bool IsValid(std::string* why) const;
@@ -91,6 +112,11 @@ class DockingStateMachine {
   /// Time of the first detection, s (negative before it).
   double first_detection_time_s() const { return first_detection_s_; }
   const DockingOptions& options() const { return options_; }
+  /// Dockings started so far (1 + the number of retries).
+  int docking_attempts() const { return docking_attempts_; }
+  /// Where the marker is expected to be now that it is lost: the last bearing extrapolated
+  /// by search_lookahead_s (rad, atan2(y, x) in H).
+  double ExpectedBearing() const;
 
  private:
   void Enter(DockingState s, double t, std::string cause);
@@ -105,6 +131,12 @@ class DockingStateMachine {
   int docked_count_ = 0;
   int detect_count_ = 0;
   double last_seen_s_ = -1e9;
+  double last_bearing_rad_ = 0.0;   ///< atan2(y, x) of the marker in H at its last detection
+  double bearing_rate_rps_ = 0.0;   ///< its rate over the last detections (low-passed), rad/s
+  double last_bearing_s_ = -1e9;
+  double progress_s_ = 0.0;         ///< time of the last progress (watchdog)
+  double best_error_m_ = 1e9;       ///< lowest alignment error since entering servoing
+  int docking_attempts_ = 0;
   double first_detection_s_ = -1.0;
   std::vector<Transition> transitions_;
 };

@@ -106,8 +106,10 @@ FrameCheck FrameGuard::Check(const cv::Mat& left, const cv::Mat& right, double t
     black |= d.mean <= options_.black_max_mean;
   }
   have_last_ = true;
-  if (frozen) return FrameCheck::kFrozen;
+  // A dead camera delivers the same black frame again and again: report the more specific
+  // cause.
   if (black) return FrameCheck::kBlack;
+  if (frozen) return FrameCheck::kFrozen;
   return FrameCheck::kFresh;
 }
 

@@ -134,7 +134,8 @@ class ScenarioParser {
         root, "docking", "docking",
         {"servo_x_m", "docked_x_m", "y_m", "z_m", "yaw_deg", "tolerance_m", "start_x_tolerance_m", "stable_periods",
          "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
-         "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v"});
+         "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
+         "search_bearing_deg", "search_s", "search_yaw_offset_v", "no_progress_s", "max_docking_attempts"});
     const std::string p = "docking.";
     auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
     auto pos = [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); };
@@ -166,6 +167,15 @@ class ScenarioParser {
     r_.Maybe(n, "safe_hold_s", p, &d->safe_hold_s, nn);
     r_.Maybe(n, "back_off_s", p, &d->back_off_s, nn);
     r_.Maybe(n, "back_off_surge_v", p, &d->back_off_surge_v, volts);
+    r_.Maybe(n, "max_pose_age_ms", p, &d->max_pose_age_s,
+             [&](const YAML::Node& x, const std::string& f) { return 1e-3 * r_.InRange(x, f, 1.0, 1000.0); });
+    r_.Maybe(n, "search_bearing_deg", p, &d->search_bearing_rad,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 90.0) * M_PI / 180.0; });
+    r_.Maybe(n, "search_s", p, &d->search_s, nn);
+    r_.Maybe(n, "search_yaw_offset_v", p, &d->search_yaw_offset_v,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
+    r_.Maybe(n, "no_progress_s", p, &d->no_progress_s, pos);
+    r_.Maybe(n, "max_docking_attempts", p, &d->max_docking_attempts, count);
   }
 
   void Image(const YAML::Node& root, sim::ImageParams* im) {
@@ -331,9 +341,9 @@ class ScenarioParser {
   }
 
   void Faults(const YAML::Node& root, Scenario* s) {
-    const YAML::Node n = r_.Map(root, "faults", "faults", {"camera", "thruster_failures"});
+    const YAML::Node n = r_.Map(root, "faults", "faults", {"camera", "thruster_failures", "nan_pose"});
     if (!n.IsDefined()) return;
-    const YAML::Node cam = r_.Map(n, "camera", "faults.camera", {"drop_probability", "drop_bursts", "freezes", "black"});
+    const YAML::Node cam = r_.Map(n, "camera", "faults.camera", {"drop_probability", "drop_bursts", "freezes", "black", "disconnects"});
     if (cam.IsDefined()) {
       const std::string f = "faults.camera.";
       r_.Maybe(cam, "drop_probability", f, &s->camera.drop_probability,
@@ -347,6 +357,14 @@ class ScenarioParser {
       }
       CameraWindows(cam, "freezes", f, &s->camera.freezes);
       CameraWindows(cam, "black", f, &s->camera.black);
+      CameraWindows(cam, "disconnects", f, &s->camera.disconnects);
+    }
+    const YAML::Node nan = r_.List(n, "nan_pose", "faults.nan_pose");
+    for (std::size_t i = 0; i < nan.size(); ++i) {
+      const std::string g = "faults.nan_pose[" + std::to_string(i) + "]";
+      if (!nan[i].IsMap()) r_.Fail(g, "must be a map");
+      r_.CheckKeys(nan[i], g + ".", {"start_s", "duration_s"});
+      s->nan_pose.push_back(Window(nan[i], g));
     }
     const YAML::Node tf = r_.List(n, "thruster_failures", "faults.thruster_failures");
     for (std::size_t i = 0; i < tf.size(); ++i) {
@@ -437,7 +455,13 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "lost_timeout_s" << YAML::Value << d.lost_timeout_s
     << YAML::Key << "safe_hold_s" << YAML::Value << d.safe_hold_s
     << YAML::Key << "back_off_s" << YAML::Value << d.back_off_s
-    << YAML::Key << "back_off_surge_v" << YAML::Value << d.back_off_surge_v << YAML::EndMap;
+    << YAML::Key << "back_off_surge_v" << YAML::Value << d.back_off_surge_v
+    << YAML::Key << "max_pose_age_ms" << YAML::Value << 1e3 * d.max_pose_age_s
+    << YAML::Key << "search_bearing_deg" << YAML::Value << d.search_bearing_rad * 180.0 / M_PI
+    << YAML::Key << "search_s" << YAML::Value << d.search_s
+    << YAML::Key << "search_yaw_offset_v" << YAML::Value << d.search_yaw_offset_v
+    << YAML::Key << "no_progress_s" << YAML::Value << d.no_progress_s
+    << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts << YAML::EndMap;
   e << YAML::Key << "image" << YAML::Value << YAML::BeginMap
     << YAML::Key << "turbidity" << YAML::Value << s.image.turbidity
     << YAML::Key << "light_gain" << YAML::Value << s.image.light_gain
@@ -509,7 +533,8 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::EndMap;
   }
   e << YAML::EndSeq;
-  for (const auto& [key, list] : {std::pair{"freezes", &s.camera.freezes}, std::pair{"black", &s.camera.black}}) {
+  for (const auto& [key, list] : {std::pair{"freezes", &s.camera.freezes}, std::pair{"black", &s.camera.black},
+                                  std::pair{"disconnects", &s.camera.disconnects}}) {
     e << YAML::Key << key << YAML::Value << YAML::BeginSeq;
     for (const auto& w : *list) {
       e << YAML::BeginMap;
@@ -523,6 +548,13 @@ std::string FormatScenario(const Scenario& s) {
   for (const auto& t : s.thruster_failures)
     e << YAML::BeginMap << YAML::Key << "time_s" << YAML::Value << t.time_s << YAML::Key << "thruster"
       << YAML::Value << kThrusterNames[static_cast<int>(t.thruster)] << YAML::EndMap;
+  e << YAML::EndSeq;
+  e << YAML::Key << "nan_pose" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : s.nan_pose) {
+    e << YAML::BeginMap;
+    EmitWindow(e, w);
+    e << YAML::EndMap;
+  }
   e << YAML::EndSeq << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

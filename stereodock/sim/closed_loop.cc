@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,6 +25,8 @@ const char* OutcomeName(Outcome o) {
     case Outcome::kTimeout: return "timeout";
     case Outcome::kCompleted: return "completed";
     case Outcome::kInterrupted: return "interrupted";
+    case Outcome::kAborted: return "aborted";
+    case Outcome::kDiverged: return "diverged";
   }
   return "unknown";
 }
@@ -178,6 +181,12 @@ void ClosedLoop::ApplyCameraFaults(double t, render::StereoImages* im, std::stri
       frozen_[c].copyTo(im->image[c]);
     }
   }
+  for (const auto& w : cam.disconnects) {
+    if (!w.when.Contains(t)) continue;
+    for (int c = 0; c < 2; ++c)
+      if (w.camera == CameraSel::kBoth || static_cast<int>(w.camera) == c) im->image[c] = cv::Mat();
+    add(std::string("disconnected_") + CameraSelName(w.camera));
+  }
   for (const auto& w : cam.black) {
     if (!w.when.Contains(t)) continue;
     for (int c = 0; c < 2; ++c) {
@@ -204,6 +213,9 @@ void ClosedLoop::LogWindows(double t) {
   for (const auto& w : scenario_.camera.drop_bursts) all.push_back({"camera frames dropped", w});
   for (const auto& w : scenario_.camera.freezes) all.push_back({std::string("camera frozen (") + CameraSelName(w.camera) + ")", w.when});
   for (const auto& w : scenario_.camera.black) all.push_back({std::string("camera black (") + CameraSelName(w.camera) + ")", w.when});
+  for (const auto& w : scenario_.camera.disconnects)
+    all.push_back({std::string("camera disconnected (") + CameraSelName(w.camera) + ")", w.when});
+  for (const auto& w : scenario_.nan_pose) all.push_back({"estimator output NaN", w});
   if (window_active_.size() != all.size()) window_active_.assign(all.size(), false);
   for (std::size_t i = 0; i < all.size(); ++i) {
     const bool active = all[i].when.Contains(t);
@@ -249,6 +261,14 @@ const TelemetryRow& ClosedLoop::Step() {
     double latency = scenario_.estimator.latency_s;
     if (row.frame == estimation::FrameCheck::kFresh) {
       estimate_ = estimator_->ProcessFrame(images_.image[0], images_.image[1], scenario_.estimator.budget);
+      for (const auto& w : scenario_.nan_pose) {
+        if (!w.Contains(t)) continue;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        estimate_.H_T_M.translation() = Vec3(nan, nan, nan);
+        estimate_.fitness = nan;
+        row.fault += std::string(row.fault.empty() ? "" : ";") + "nan_pose";
+        break;
+      }
       row.estimated = estimate_.status == estimation::FrameStatus::kOk;
       row.detected = estimate_.detected;
       row.refined = estimate_.refined;
@@ -302,7 +322,7 @@ const TelemetryRow& ClosedLoop::Step() {
       if (!ph.failed_applied[i] && ts >= f.time_s) {
         ph.thrusters.set_failed(f.thruster, true);
         ph.failed_applied[i] = true;
-        Log(ts, "fault", "thruster " + std::to_string(static_cast<int>(f.thruster)) + " stops responding");
+        Log(ts, "fault", std::string("thruster ") + ThrusterName(f.thruster) + " stops responding");
       }
     }
     ph.thrusters.Update(applied_, dt);
@@ -319,6 +339,10 @@ const TelemetryRow& ClosedLoop::Step() {
     wall |= c.wall_contact;
     docked_contact = c.docked;  // at the end of the period
   }
+  for (std::size_t i = 0; i < scenario_.thruster_failures.size(); ++i)
+    if (ph.failed_applied[i])
+      row.fault += std::string(row.fault.empty() ? "" : ";") + "thruster_failed_" +
+                   ThrusterName(scenario_.thruster_failures[i].thruster);
   const auto thrusts = ph.thrusters.thrusts_n();
   for (int i = 0; i < 4; ++i) row.thrust_n[i] = thrusts[i];
   const Vec6 w = ph.thrusters.Wrench_V();
@@ -338,13 +362,22 @@ const TelemetryRow& ClosedLoop::Step() {
   collision_prev_ = collision;
 
   // --- end conditions -------------------------------------------------------------------------
+  if (sm_->state() == docking::DockingState::kAborted && aborted_at_s_ < 0.0) aborted_at_s_ = t;
+  if (!physics_->vehicle.state().IsFinite()) {
+    outcome_ = Outcome::kDiverged;
+    Log(t, "fault", "vehicle state is not finite: simulation stopped");
+  }
   if (sm_->state() == docking::DockingState::kDocked && docked_at_s_ < 0.0) {
     docked_at_s_ = t;
     Log(t, "docked", row.rod.docked ? "rod in the hole at insertion depth" : "state machine docked, rod not yet at depth");
   }
   ++period_;
   t_s_ = period_ * T;
-  if (docked_at_s_ >= 0.0 && t_s_ - docked_at_s_ >= scenario_.stop_after_docked_s) {
+  if (outcome_ != Outcome::kRunning) {
+    // diverged: already decided
+  } else if (aborted_at_s_ >= 0.0 && t_s_ - aborted_at_s_ >= scenario_.stop_after_docked_s) {
+    outcome_ = Outcome::kAborted;
+  } else if (docked_at_s_ >= 0.0 && t_s_ - docked_at_s_ >= scenario_.stop_after_docked_s) {
     outcome_ = row.rod.docked ? Outcome::kDocked : Outcome::kFalseDock;
   } else if (t_s_ >= scenario_.duration_s - 1e-9) {
     outcome_ = scenario_.mode == RunMode::kDock ? Outcome::kTimeout : Outcome::kCompleted;

@@ -35,6 +35,8 @@ enum class Outcome {
   kTimeout,      ///< duration reached without docking (dock mode)
   kCompleted,    ///< regulate mode ran its duration
   kInterrupted,  ///< stopped from outside (Ctrl-C)
+  kAborted,      ///< the state machine aborted (no progress, e.g. a failed thruster)
+  kDiverged,     ///< the simulated vehicle state became non-finite (a simulator fault)
 };
 const char* OutcomeName(Outcome o);
 
@@ -90,6 +92,7 @@ class ClosedLoop {
   control::AxisVoltages applied_axis_;   ///< v1..v4 of the command acting now
   control::ThrusterVoltages applied_;    ///< thruster voltages acting now
   double docked_at_s_ = -1.0;
+  double aborted_at_s_ = -1.0;
   bool collision_prev_ = false;
   Outcome outcome_ = Outcome::kRunning;
   // Bubbles currently in front of the cameras (H), with their rise.

@@ -35,8 +35,9 @@ struct TimeWindow {
 enum class CameraSel { kLeft, kRight, kBoth };
 const char* CameraSelName(CameraSel c);
 
-/// Camera faults. A dropped frame delivers no image; a frozen camera delivers its last
-/// image again; a black camera delivers a dark frame.
+/// Camera faults. A dropped frame delivers no image from either camera; a disconnected
+/// camera delivers no image (the other camera still does); a frozen camera delivers its
+/// last image again; a black camera delivers a dark frame.
 struct CameraFaultParams {
   double drop_probability = 0.0;         ///< independent per frame, 0..1
   std::vector<TimeWindow> drop_bursts;   ///< every frame dropped inside
@@ -46,6 +47,7 @@ struct CameraFaultParams {
   };
   std::vector<Window> freezes;
   std::vector<Window> black;
+  std::vector<Window> disconnects;
 };
 
 /// Disturbances of the images (rendered effects).
@@ -114,6 +116,9 @@ struct Scenario {
   ImageDisturbanceParams image_disturbances;
   ImageParams image;
   std::vector<ThrusterFailure> thruster_failures;
+  /// Corrupted estimator output: inside these windows the estimate's pose and fitness are
+  /// replaced by NaN (a numerical fault anywhere upstream), to prove that it is never used.
+  std::vector<TimeWindow> nan_pose;
 
   /// Everything consistent: positive times, start pose inside the pool, options valid.
   /// On failure `field` names the scenario field and `why` the reason.

@@ -2,6 +2,9 @@
 // the x_d ramp, and that no thrust ever comes from a stale or missing pose.
 #include "stereodock/docking/docking_state_machine.h"
 
+#include <cmath>
+#include <random>
+
 #include <gtest/gtest.h>
 
 namespace stereodock::docking {
@@ -174,6 +177,153 @@ TEST(DockingDebounceTest, ApproachNeedsConsecutiveDetections) {
   EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
   EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
   EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kServoing);
+}
+
+TEST(DockingDebounceTest, ReapproachNeedsConsecutiveDetectionsAgain) {
+  DockingOptions o;
+  o.safe_hold_s = 0.1;
+  o.back_off_s = 0.1;
+  o.search_s = 0.0;  // straight to back-off
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  auto step = [&](const Measurement& m) {
+    t = m.time_s + kDt;
+    return sm.Update(m, kDt);
+  };
+  for (int k = 0; k < 3; ++k) step(Seen(t, Vec3(0.6, 0, -0.067)));
+  ASSERT_EQ(sm.state(), DockingState::kServoing);
+  while (sm.state() != DockingState::kApproach) step(Unseen(t));
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);  // one is not enough
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0, 0))).state, DockingState::kServoing);
+}
+
+// The search turns the vehicle towards the side where the marker was last seen, with the
+// sign the controller itself uses: a marker at +y_H needs a positive yaw rate, which the
+// yaw loop produces for a negative yaw error (e_yaw = yaw_d - yaw of M in H).
+TEST_F(DockingTest, MarkerLostAtTheEdgeOfTheViewIsSearchedTowardsThatSide) {
+  const control::PController ctl{control::ControllerOptions{}};
+  control::PoseError turn_right;  // the error the yaw loop sees when the vehicle must turn to +yaw
+  turn_right.yaw_rad = -0.2;
+  const double right_sign = ctl.Compute(turn_right).yaw_v - 2.5;
+  ASSERT_NE(right_sign, 0.0);
+  for (const double side : {+1.0, -1.0}) {
+    DockingStateMachine sm(SingleFrameDetection(), ctl);
+    double t = 0.0;
+    auto step = [&](const Measurement& m) {
+      t = m.time_s + kDt;
+      return sm.Update(m, kDt);
+    };
+    step(Seen(t, Vec3(0.6, side * 0.35, -0.067)));  // bearing 30 deg, near the edge
+    DockingCommand c;
+    while (sm.state() != DockingState::kSearch && t < 10.0) c = step(Unseen(t));
+    ASSERT_EQ(sm.state(), DockingState::kSearch) << side;
+    c = step(Unseen(t));
+    EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), sm.options().search_yaw_offset_v, 1e-12);
+    EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign * side, 0.0) << "turns away from the marker, side " << side;
+    EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
+    EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+    c = step(Seen(t, Vec3(0.6, side * 0.2, -0.067)));
+    EXPECT_EQ(c.state, DockingState::kServoing);
+  }
+}
+
+TEST_F(DockingTest, MarkerLostMidViewIsNotSearchedAndSearchTimesOut) {
+  Step(Seen(t_, Vec3(0.6, 0.02, -0.067)));  // bearing 2 deg: lost in view (occluded)
+  DockingCommand c;
+  while (sm_.state() != DockingState::kBackOff && t_ < 10.0) {
+    c = Step(Unseen(t_));
+    EXPECT_NE(c.state, DockingState::kSearch);
+  }
+  EXPECT_EQ(sm_.state(), DockingState::kBackOff);
+
+  DockingStateMachine sm(SingleFrameDetection(), control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  sm.Update(Seen(t, Vec3(0.6, -0.4, -0.067)), kDt);
+  while (sm.state() != DockingState::kSearch && t < 10.0) sm.Update(Unseen(t += kDt), kDt);
+  const double search_from = t;
+  while (sm.state() == DockingState::kSearch && t < 30.0) sm.Update(Unseen(t += kDt), kDt);
+  EXPECT_EQ(sm.state(), DockingState::kBackOff);
+  EXPECT_NEAR(t - search_from, sm.options().search_s, 2 * kDt);
+}
+
+TEST_F(DockingTest, NoProgressAbortsWithZeroThrustForGood) {
+  // A constant 40 mm heave error (a dead vertical thruster) never improves.
+  DockingCommand c = Step(Seen(t_, Vec3(0.6, 0.0, -0.027)));
+  ASSERT_EQ(c.state, DockingState::kServoing);
+  const double from = t_;
+  while (sm_.state() == DockingState::kServoing && t_ < 60.0) {
+    c = Step(Seen(t_, Vec3(0.6, 0.0, -0.027)));
+    if (c.state == DockingState::kServoing) EXPECT_TRUE(c.pose_used);
+  }
+  EXPECT_EQ(c.state, DockingState::kAborted);
+  EXPECT_NEAR(t_ - from, sm_.options().no_progress_s, 0.1);
+  EXPECT_TRUE(c.voltages.IsNeutral());
+  EXPECT_NE(sm_.transitions().back().cause.find("no progress"), std::string::npos);
+  for (int k = 0; k < 100; ++k) {  // terminal: a good pose does not restart it
+    c = Step(Seen(t_, Vec3(0.6, 0.0, -0.067)));
+    EXPECT_EQ(c.state, DockingState::kAborted);
+    EXPECT_TRUE(c.voltages.IsNeutral());
+    EXPECT_FALSE(c.pose_used);
+  }
+}
+
+TEST_F(DockingTest, SlowSteadyProgressIsNotAborted) {
+  // The error falls by 1 mm per second from 100 mm: progress every 5 s, never aborted.
+  double e = 0.100;
+  for (int k = 0; k < 30 * 60; ++k) {
+    const DockingCommand c = Step(Seen(t_, Vec3(0.6, 0.0, -0.067 + e)));
+    ASSERT_NE(c.state, DockingState::kAborted) << t_;
+    e = std::max(0.025, e - 0.001 * kDt);
+  }
+}
+
+TEST_F(DockingTest, RegulationNeverAborts) {
+  DockingOptions o = SingleFrameDetection();
+  o.dock_enabled = false;
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  for (int k = 0; k < 30 * 120; ++k) {
+    ASSERT_NE(sm.Update(Seen(t, Vec3(0.6, 0.0, -0.027)), kDt).state, DockingState::kAborted);
+    t += kDt;
+  }
+}
+
+// Property: whatever sequence of good, missing, stale, NaN and inf measurements arrives,
+// a command is only ever computed from a fresh, finite pose; otherwise the voltages
+// are neutral except for the fixed approach/back-off/search levels, and they are always
+// finite and within 0..5 V.
+TEST(DockingPropertyTest, OnlyFreshFinitePosesEverDriveTheController) {
+  std::mt19937_64 rng(11);
+  for (int run = 0; run < 20; ++run) {
+    DockingStateMachine sm(DockingOptions{}, control::PController(control::ControllerOptions{}));
+    double t = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      Measurement m = Seen(t, Vec3(0.6 + 0.05 * std::sin(0.01 * k), 0.01 * std::cos(0.02 * k), -0.067));
+      const int kind = static_cast<int>(rng() % 8);
+      bool usable = true;
+      switch (kind) {
+        case 0: m.valid = false; usable = false; break;
+        case 1: m.age_s = 0.2; usable = false; break;
+        case 2: m.H_T_M.translation().x() = NAN; usable = false; break;
+        case 3: m.H_T_M.translation().y() = INFINITY; usable = false; break;
+        case 4: m.fitness = NAN; usable = false; break;
+        case 5: m.H_T_M.linear()(0, 1) = NAN; usable = false; break;
+        default: break;
+      }
+      const DockingCommand c = sm.Update(m, kDt);
+      t += kDt;
+      if (!usable) EXPECT_FALSE(c.pose_used) << "kind " << kind;
+      for (double v : {c.voltages.surge_v, c.voltages.sway_v, c.voltages.yaw_v, c.voltages.heave_v}) {
+        EXPECT_TRUE(std::isfinite(v));
+        EXPECT_GE(v, 0.0);
+        EXPECT_LE(v, 5.0);
+      }
+      if (!c.pose_used && c.state != DockingState::kApproach && c.state != DockingState::kBackOff &&
+          c.state != DockingState::kSearch)
+        EXPECT_TRUE(c.voltages.IsNeutral()) << DockingStateName(c.state);
+    }
+  }
 }
 
 TEST(DockingOptionsTest, InvalidOptionsThrow) {

@@ -37,6 +37,8 @@ TEST(FrameGuardTest, RepeatedImageOfOneCameraIsFrozen) {
 TEST(FrameGuardTest, BlackCameraIsRecognised) {
   FrameGuard g;
   EXPECT_EQ(g.Check(cv::Mat::zeros(480, 640, CV_8UC3), Noisy(1), 0.0), FrameCheck::kBlack);
+  // ... also when the black frame repeats (identical bytes): black, not merely frozen
+  EXPECT_EQ(g.Check(cv::Mat::zeros(480, 640, CV_8UC3), Noisy(2), 0.1), FrameCheck::kBlack);
 }
 
 TEST(FrameGuardTest, TimeThatDoesNotAdvanceIsStale) {

@@ -48,6 +48,13 @@ TEST(ScenarioIoTest, StartOutsideThePoolIsNamed) { ExpectError("start_outside_po
 TEST(ScenarioIoTest, MalformedYamlGivesTheLine) { ExpectError("malformed.yaml", "", "line"); }
 TEST(ScenarioIoTest, UnknownSphereIsNamed) { ExpectError("unknown_sphere.yaml", "disturbances.occluders[0].sphere", "purple"); }
 TEST(ScenarioIoTest, BothBudgetsAreRejected) { ExpectError("both_budgets.yaml", "estimator.budget_ms", "either"); }
+TEST(ScenarioIoTest, LatencyBeyondThePoseAgeLimitIsNamed) {
+  ExpectError("latency_too_old.yaml", "estimator.latency_ms", "max_pose_age");
+}
+TEST(ScenarioIoTest, SearchBearingOutOfRangeIsNamed) {
+  ExpectError("search_bearing_out_of_range.yaml", "docking.search_bearing_deg", "");
+}
+TEST(ScenarioIoTest, NegativeNanWindowIsNamed) { ExpectError("nan_window_bad.yaml", "faults.nan_pose[0].duration_s", "positive"); }
 TEST(ScenarioIoTest, MissingFileIsNamed) {
   try {
     LoadScenario(kData + "nope.yaml");

@@ -8,41 +8,15 @@
 
 #include <gtest/gtest.h>
 
-#include "stereodock/io/scenario_io.h"
-#include "stereodock/report/run_summary.h"
+#include "tests/sim/closed_loop_util.h"
 #include "tests/test_util.h"
 
 namespace stereodock::sim {
 namespace {
 
-struct RunResult {
-  std::vector<TelemetryRow> rows;
-  std::vector<Event> events;
-  Outcome outcome = Outcome::kRunning;
-  report::RunSummary summary;
-  bool Has(const std::string& kind, const std::string& text) const {
-    for (const auto& e : events)
-      if (e.kind == kind && e.text.find(text) != std::string::npos) return true;
-    return false;
-  }
-};
-
-Scenario Load(const std::string& name) {
-  return io::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
-}
-
-RunResult RunScenario(const Scenario& s) {
-  ClosedLoop loop(s, geometry::StereoRig::Default());
-  RunResult r;
-  while (!loop.Finished()) r.rows.push_back(loop.Step());
-  r.events = loop.events();
-  r.outcome = loop.outcome();
-  r.summary = report::Summarize(s, r.rows, r.events, r.outcome, loop.state_machine().first_detection_time_s(), 0.0);
-  std::printf("%s: %s", s.name.c_str(), OutcomeName(r.outcome));
-  if (r.summary.time_to_dock_s >= 0) std::printf(" in %.1f s", r.summary.time_to_dock_s);
-  std::printf(", lost %.1f s, collisions %d\n", r.summary.lost_marker_s, r.summary.collisions);
-  return r;
-}
+using testing_util::Load;
+using testing_util::RunResult;
+using testing_util::RunScenario;
 
 // Largest |true error| on axis a (0 x, 1 y, 2 z, 3 yaw) over rows in [t0, t1).
 double MaxError(const RunResult& r, int a, double t0, double t1) {

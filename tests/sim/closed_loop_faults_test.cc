@@ -1,0 +1,160 @@
+// Closed-loop fault handling (issue 4): for each fault a scenario in scenarios/ is run
+// headless and the safe behaviour asserted — what the system detects, how fast, what the
+// vehicle does, that no thrust ever comes from a stale or invalid pose, and that the
+// telemetry records the fault.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/sim/closed_loop_util.h"
+#include "tests/test_util.h"
+
+namespace stereodock::sim {
+namespace {
+
+using docking::DockingState;
+using testing_util::Load;
+using testing_util::RunResult;
+using testing_util::RunScenario;
+
+bool UsesPose(DockingState s) {
+  return s == DockingState::kServoing || s == DockingState::kDocking || s == DockingState::kDocked;
+}
+
+// The invariant of every run: a period whose voltages did not come from this period's
+// fresh pose thrusts only with the fixed open-loop levels of approach, back-off and search;
+// in the pose-using, safe and aborted states it is neutral. Every used pose was fresh.
+void ExpectNoThrustWithoutAFreshPose(const RunResult& r) {
+  int checked = 0;
+  for (const auto& row : r.rows) {
+    if (row.pose_used) {
+      EXPECT_EQ(row.frame, estimation::FrameCheck::kFresh) << row.t_s;
+      EXPECT_TRUE(row.estimated && row.detected) << row.t_s;
+      EXPECT_TRUE(std::isfinite(row.est_H_T_M.translation().norm())) << row.t_s;
+      continue;
+    }
+    if (UsesPose(row.state) || row.state == DockingState::kSafe || row.state == DockingState::kAborted) {
+      ++checked;
+      EXPECT_TRUE(row.axis_v.IsNeutral()) << "t = " << row.t_s << " s, state " << docking::DockingStateName(row.state);
+    }
+  }
+  EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
+  EXPECT_GT(checked, 0);
+}
+
+int Count(const RunResult& r, double t0, double t1, const std::string& fault) {
+  int n = 0;
+  for (const auto& row : r.rows)
+    if (row.t_s >= t0 && row.t_s < t1 && row.fault.find(fault) != std::string::npos) ++n;
+  return n;
+}
+
+TEST(ClosedLoopFaultTest, HalfTheFramesDroppedStillDocks) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  const RunResult r = RunScenario(Load("dock-front-drops-50"));
+  int dropped = 0;
+  for (const auto& row : r.rows) dropped += row.frame == estimation::FrameCheck::kDropped;
+  const double fraction = static_cast<double>(dropped) / r.rows.size();
+  EXPECT_NEAR(fraction, 0.5, 0.05);
+  EXPECT_EQ(Count(r, 0, 1e9, "frame_dropped"), dropped);  // recorded in the telemetry
+  ExpectNoThrustWithoutAFreshPose(r);
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+}
+
+// One camera gone (empty image, or black) for 3 s while docking: no pose without both
+// images, the vehicle coasts, goes safe after lost_timeout_s, and resumes and docks.
+void ExpectOneCameraOutageHandled(const std::string& scenario, estimation::FrameCheck check,
+                                  const std::string& fault) {
+  const Scenario s = Load(scenario);
+  const RunResult r = RunScenario(s);
+  const double t0 = 8.0, t1 = 11.0;
+  for (const auto& row : r.rows) {
+    if (row.t_s < t0 || row.t_s >= t1) continue;
+    EXPECT_EQ(row.frame, check) << row.t_s;
+    EXPECT_NE(row.fault.find(fault), std::string::npos) << row.t_s;
+    EXPECT_FALSE(row.pose_used) << row.t_s;
+  }
+  const double safe_at = r.When("transition", "-> safe");
+  ASSERT_GT(safe_at, 0.0);
+  EXPECT_NEAR(safe_at, t0 + s.docking.lost_timeout_s, 0.1);  // detected within a period
+  EXPECT_TRUE(r.Has("disturbance", "begins"));
+  ExpectNoThrustWithoutAFreshPose(r);
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+}
+
+TEST(ClosedLoopFaultTest, DisconnectedCameraGoesSafeAndResumes) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  ExpectOneCameraOutageHandled("dock-front-disconnect", estimation::FrameCheck::kDropped, "disconnected_right");
+}
+
+TEST(ClosedLoopFaultTest, BlackCameraGoesSafeAndResumes) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  ExpectOneCameraOutageHandled("dock-front-black", estimation::FrameCheck::kBlack, "black_left");
+}
+
+TEST(ClosedLoopFaultTest, NanEstimatesAreNeverUsed) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  const RunResult r = RunScenario(Load("dock-front-nan"));
+  int nan_rows = 0;
+  for (const auto& row : r.rows) {
+    if (row.fault.find("nan_pose") == std::string::npos) continue;
+    ++nan_rows;
+    EXPECT_FALSE(row.pose_used) << row.t_s;
+    EXPECT_TRUE(row.axis_v.IsNeutral()) << row.t_s;
+    EXPECT_GE(row.t_s, 8.0);
+    EXPECT_LT(row.t_s, 10.0);
+  }
+  EXPECT_EQ(nan_rows, 60);  // 2 s of frames, each recorded
+  EXPECT_NEAR(r.When("transition", "-> safe"), 9.0, 0.1);
+  ExpectNoThrustWithoutAFreshPose(r);
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+}
+
+TEST(ClosedLoopFaultTest, MarkerTurnedOutOfViewIsFoundBySearchingTowardsIt) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  const RunResult r = RunScenario(Load("dock-front-fov"));
+  const double safe_at = r.When("transition", "-> safe");
+  const double search_at = r.When("transition", "-> search");
+  const double found_at = r.When("transition", "search -> servoing");
+  ASSERT_GT(safe_at, 7.0);
+  ASSERT_GT(search_at, safe_at);
+  ASSERT_GT(found_at, search_at);
+  // While the marker was out of view no pose was used; the search turned the vehicle back:
+  // its true yaw error shrank from the push's 60 degrees.
+  double yaw_at_search = 0.0, yaw_at_found = 0.0;
+  for (const auto& row : r.rows) {
+    if (std::abs(row.t_s - search_at) < 1e-6) yaw_at_search = std::abs(row.true_error.yaw_rad);
+    if (std::abs(row.t_s - found_at) < 1e-6) yaw_at_found = std::abs(row.true_error.yaw_rad);
+    if (row.t_s > safe_at && row.t_s < found_at) EXPECT_FALSE(row.pose_used) << row.t_s;
+  }
+  EXPECT_GT(yaw_at_search, 0.6);  // rad: far out of the ±17 deg the estimator searches
+  EXPECT_LT(yaw_at_found, yaw_at_search - 0.3);
+  ExpectNoThrustWithoutAFreshPose(r);
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+}
+
+TEST(ClosedLoopFaultTest, DeadThrusterIsCaughtByTheWatchdogWhichStopsThrusting) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a long run: Release only";
+  const Scenario s = Load("dock-front-thruster");
+  const RunResult r = RunScenario(s);
+  const double failed_at = r.When("fault", "horizontal_left stops responding");
+  const double aborted_at = r.When("transition", "-> aborted");
+  ASSERT_NEAR(failed_at, 6.0, 0.05);
+  ASSERT_GT(aborted_at, failed_at + s.docking.no_progress_s - 1.0);
+  EXPECT_LT(aborted_at, failed_at + s.docking.no_progress_s + 20.0);
+  EXPECT_TRUE(r.Has("transition", "no progress"));
+  for (const auto& row : r.rows) {
+    if (row.t_s >= failed_at + 0.05) EXPECT_NE(row.fault.find("thruster_failed_horizontal_left"), std::string::npos);
+    if (row.t_s >= aborted_at) {
+      EXPECT_EQ(row.state, DockingState::kAborted);
+      EXPECT_TRUE(row.axis_v.IsNeutral()) << row.t_s;
+    }
+  }
+  ExpectNoThrustWithoutAFreshPose(r);
+  EXPECT_EQ(r.outcome, Outcome::kAborted);
+  EXPECT_EQ(r.summary.outcome, "aborted");
+}
+
+}  // namespace
+}  // namespace stereodock::sim
