@@ -33,7 +33,7 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void OnSigint(int) { g_interrupted = true; }
 
 struct SimulateArgs {
-  std::string scenario, out, calib;
+  std::string scenario, out, calib, estimator;
   long long seed = -1;
   int generations = 0;
   double budget_ms = 0.0;
@@ -61,6 +61,7 @@ int RunSimulation(const SimulateArgs& a) {
     s.seed = static_cast<std::uint64_t>(a.seed);
     s.disturbances.current.seed = s.seed * 7919 + 1;
   }
+  if (!a.estimator.empty()) s.estimator.kind = estimation::ParseEstimatorKind(a.estimator);
   if (a.generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(a.generations);
   if (a.budget_ms > 0) s.estimator.budget = estimation::FrameBudget::Seconds(1e-3 * a.budget_ms);
   const geometry::StereoRig rig = a.calib.empty()
@@ -162,6 +163,8 @@ Command AddSimulateCommand(CLI::App& app) {
                   ->check(CLI::PositiveNumber);
   gen->excludes(bud);
   sub->add_option("--calib", args->calib, "stereo calibration (default: the SPEC rig)");
+  sub->add_option("--estimator", args->estimator, "override the scenario's estimator.kind")
+      ->check(CLI::IsMember({"rmga", "blob"}));
   sub->add_flag("--video", args->video, "also write video.mp4 of both cameras with the estimate overlaid");
   sub->add_flag("--no-plots", args->no_plots, "skip the PNG plots");
   sub->add_flag("--quiet", args->quiet, "no progress bar");

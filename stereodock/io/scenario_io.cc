@@ -85,8 +85,12 @@ class ScenarioParser {
 
   void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
     const YAML::Node n = r_.Map(root, "estimator", "estimator",
-                                {"generations", "budget_ms", "latency_ms", "dof", "refine", "threads"});
+                                {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads"});
     if (!n.IsDefined()) return;
+    r_.Maybe(n, "kind", "estimator.", &e->kind, [&](const YAML::Node& x, const std::string& f) {
+      return r_.Choice(x, f, {"rmga", "blob"}) == 0 ? estimation::EstimatorKind::kRmga
+                                                    : estimation::EstimatorKind::kBlob;
+    });
     const bool has_gen = YamlReader::Optional(n, "generations").IsDefined();
     const bool has_budget = YamlReader::Optional(n, "budget_ms").IsDefined();
     if (has_gen && has_budget) r_.Fail("estimator.budget_ms", "give either generations or budget_ms, not both");
@@ -419,6 +423,7 @@ std::string FormatScenario(const Scenario& s) {
   EmitPose(e, "start", s.start_W_T_H);
   EmitPose(e, "marker_pose", s.world.station.W_T_M);
   e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "kind" << YAML::Value << estimation::EstimatorKindName(s.estimator.kind);
   if (s.estimator.budget.generations > 0) {
     e << YAML::Key << "generations" << YAML::Value << s.estimator.budget.generations;
   } else {

@@ -88,8 +88,9 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const geometry::StereoRig& rig)
   ro.sensor.noise_sigma = scenario_.image.noise_sigma;
   ro.sensor.seed = scenario_.seed;
   renderer_ = std::make_unique<render::SceneRenderer>(rig_, scenario_.world, ro);
-  estimator_ = std::make_unique<estimation::PoseEstimator>(rig_, scenario_.world.marker,
-                                                           scenario_.estimator.options, scenario_.seed);
+  estimator_ = std::make_unique<estimation::AnyEstimator>(
+      estimation::AnyEstimator::Make(scenario_.estimator.kind, rig_, scenario_.world.marker,
+                                     scenario_.estimator.options, scenario_.estimator.blob, scenario_.seed));
   docking::DockingOptions dock = scenario_.docking;
   dock.dock_enabled = scenario_.mode == RunMode::kDock;
   sm_ = std::make_unique<docking::DockingStateMachine>(dock, control::PController(scenario_.controller));

@@ -13,6 +13,7 @@
 
 #include "stereodock/docking/docking_state_machine.h"
 #include "stereodock/estimation/frame_guard.h"
+#include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/sim/scenario.h"
@@ -74,7 +75,7 @@ class ClosedLoop {
   Scenario scenario_;
   geometry::StereoRig rig_;
   std::unique_ptr<render::SceneRenderer> renderer_;
-  std::unique_ptr<estimation::PoseEstimator> estimator_;
+  std::unique_ptr<estimation::AnyEstimator> estimator_;
   std::unique_ptr<docking::DockingStateMachine> sm_;
   std::unique_ptr<Physics> physics_;
   estimation::FrameGuard guard_;

@@ -10,6 +10,7 @@
 
 #include "stereodock/control/p_controller.h"
 #include "stereodock/docking/docking_state_machine.h"
+#include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/sim/contact.h"
 #include "stereodock/sim/disturbance.h"
@@ -81,7 +82,11 @@ struct ImageParams {
 };
 
 struct EstimatorConfig {
+  /// Which estimator the vehicle runs: the paper's RM-GA (with refinement, `options`) or the
+  /// classical blob + triangulation baseline (`blob`, docs/baseline.md).
+  estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga;
   estimation::EstimatorOptions options;
+  estimation::BlobEstimatorOptions blob;
   estimation::FrameBudget budget = estimation::FrameBudget::Generations(9);  ///< the paper's 9
   /// Capture-to-command delay charged to the simulated clock when the budget is a fixed
   /// generation count, s. In time-budget mode the estimator's measured compute time is

@@ -152,6 +152,17 @@ TEST(ClosedLoopTest, DroppedAndFrozenFramesNeverDriveThrust) {
   EXPECT_EQ(r.outcome, Outcome::kDocked);
 }
 
+TEST(ClosedLoopTest, TheBlobBaselineEstimatorAlsoDocksFromTheFront) {
+  // The same loop with the classical estimator selected in the scenario (estimator.kind).
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  const Scenario s = Load("dock-front-blob");
+  ASSERT_EQ(s.estimator.kind, estimation::EstimatorKind::kBlob);
+  const RunResult r = RunScenario(s);
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+  EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
+  for (const auto& row : r.rows) EXPECT_EQ(row.generations, 0);  // no GA ran
+}
+
 TEST(ClosedLoopTest, SameSeedSameRun) {
   Scenario s = Load("regulate");
   s.duration_s = 3.0;
