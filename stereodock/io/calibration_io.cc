@@ -153,8 +153,18 @@ class Reader {
 /// comment lines) must start in column 1, as cv::FileStorage writes it. OpenCV 4.6's YAML
 /// parser loops forever on some documents whose first top-level key is indented, e.g.
 /// "%YAML:1.0\n r: L\n-:--\nm" (found by fuzz/fuzz_calibration); they are refused first.
+///
+/// Base64 data (`!!binary`) is refused too: the format's matrices are text (`data: [...]`),
+/// and OpenCV 4.6 loops forever decoding some malformed base64, e.g.
+/// "%YAML:1.\nK:!!binary 0.,950000000000000e+02, 0., 040.,\n" (also found by the fuzzer).
 void CheckTopLevelIndent(const std::string& text, const std::string& source) {
   if (text.rfind("%YAML", 0) != 0) return;
+  const std::size_t binary = text.find("!!binary");
+  if (binary != std::string::npos)
+    throw InputError(source, "",
+                     "base64 data (!!binary) at line " +
+                         std::to_string(1 + std::count(text.begin(), text.begin() + binary, '\n')) +
+                         " is not supported; write matrices as text (dt: d, data: [...])");
   std::size_t pos = 0;
   int line = 0;
   while (pos < text.size()) {

@@ -58,6 +58,19 @@ TEST(FuzzRegressions, CalibrationIndentedTopLevelDoesNotHang) {
   EXPECT_TRUE(Contains(e.reason(), "malformed YAML")) << e.what();
 }
 
+// fuzz_calibration: OpenCV 4.6 looped forever decoding malformed base64 (`!!binary`) data
+// (libFuzzer timeout; 555-byte input stored, minimised to 56 bytes). Base64 data is refused
+// before parsing.
+TEST(FuzzRegressions, CalibrationBase64DataDoesNotHang) {
+  const std::string text = "%YAML:1.\nK:!!binary 0.,950000000000000e+02, 0., 040.,\n";
+  const InputError e = CatchInputError([&] { ParseStereoCalibration(text, "fuzz.yaml"); });
+  EXPECT_TRUE(Contains(e.reason(), "!!binary")) << e.what();
+  EXPECT_TRUE(Contains(e.reason(), "line 2")) << e.what();
+  const InputError f =
+      CatchInputError([&] { LoadStereoCalibration(DataPath("fuzz/calib_hang_binary.yaml")); });
+  EXPECT_TRUE(Contains(f.reason(), "!!binary")) << f.what();
+}
+
 // Files as cv::FileStorage writes them (top level in column 1, comments and --- allowed)
 // still load.
 TEST(FuzzRegressions, CalibrationConfigStillLoads) {
