@@ -1,0 +1,117 @@
+// `stereodock simulate`: a bad scenario fails before anything runs (one line, exit 2, no
+// outputs); a short run writes every output; Ctrl-C (SIGINT) stops a run with its
+// telemetry flushed and readable and summary.json saying "interrupted".
+#include <signal.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/apps/cli_runner.h"
+
+namespace stereodock::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Scenario(const std::string& name) {
+  return std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+std::string WriteScenario(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::size_t Columns(const std::string& line) { return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1; }
+
+TEST(CliSimulate, UnknownKeyFailsBeforeAnythingRuns) {
+  const std::string dir = MakeTempDir("sim_bad");
+  const std::string path = WriteScenario(dir, "bad.yaml",
+                                         "name: bad\nduration_s: 5\nstart: {position_m: [0, 0, 0.4]}\n"
+                                         "docking: {tolerance_mm: 20}\n");
+  const std::string out = dir + "/out";
+  const CliResult r = RunCli({"simulate", path, "--out", out, "--quiet"});
+  ExpectOneLineError(r, {path, "docking.tolerance_mm"});
+  EXPECT_FALSE(fs::exists(out)) << "outputs were written for a bad scenario";
+}
+
+TEST(CliSimulate, WrongTypeAndNegativeDurationAreNamed) {
+  const std::string dir = MakeTempDir("sim_bad2");
+  const std::string a = WriteScenario(dir, "a.yaml", "name: a\nduration_s: five\nstart: {position_m: [0, 0, 0.4]}\n");
+  ExpectOneLineError(RunCli({"simulate", a, "--out", dir + "/oa", "--quiet"}), {a, "duration_s"});
+  const std::string b = WriteScenario(dir, "b.yaml", "name: b\nduration_s: -3\nstart: {position_m: [0, 0, 0.4]}\n");
+  ExpectOneLineError(RunCli({"simulate", b, "--out", dir + "/ob", "--quiet"}), {b, "duration_s"});
+  const std::string c = WriteScenario(dir, "c.yaml", "name: c\nduration_s: 3\nstart: {position_m: [9, 0, 0.4]}\n");
+  ExpectOneLineError(RunCli({"simulate", c, "--out", dir + "/oc", "--quiet"}), {c, "start.position_m", "outside the pool"});
+}
+
+TEST(CliSimulate, ShortRunWritesEveryOutput) {
+  const std::string dir = MakeTempDir("sim_run");
+  const std::string path = WriteScenario(dir, "short.yaml",
+                                         "name: short\nmode: dock\nduration_s: 1.0\nseed: 3\n"
+                                         "start: {position_m: [0.65, 0.0, 0.417], yaw_deg: 0}\n"
+                                         "estimator: {generations: 9}\n");
+  const std::string out = dir + "/out";
+  const CliResult r = RunCli({"simulate", path, "--out", out, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"scenario.yaml", "telemetry.csv", "events.log", "summary.json"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const auto rows = Lines(ReadText(out + "/telemetry.csv"));
+  ASSERT_EQ(rows.size(), 31u);  // header + 30 periods of 33.3 ms
+  for (const auto& row : rows) EXPECT_EQ(Columns(row), Columns(rows[0]));
+  const auto summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
+  EXPECT_EQ(summary.at("outcome"), "timeout");  // dock mode, 1 s is too short to dock
+  EXPECT_EQ(summary.at("seed"), 3);
+  EXPECT_EQ(summary.at("thrust_on_stale_pose"), 0);
+  // The resolved scenario reproduces the run's settings.
+  const std::string resolved = ReadText(out + "/scenario.yaml");
+  EXPECT_NE(resolved.find("seed: 3"), std::string::npos);
+  EXPECT_NE(ReadText(out + "/events.log").find("outcome: timeout"), std::string::npos);
+}
+
+TEST(CliSimulate, CtrlCKeepsTheTelemetryFlushedAndSaysInterrupted) {
+  const std::string dir = MakeTempDir("sim_sigint");
+  const std::string out = dir + "/out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    const std::string scenario = Scenario("dock-front");
+    execl(STEREODOCK_CLI_PATH, STEREODOCK_CLI_PATH, "simulate", scenario.c_str(), "--out", out.c_str(), "--quiet",
+          "--no-plots", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until some periods are written, then interrupt.
+  const std::string csv = out + "/telemetry.csv";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline && Lines(ReadText(csv)).size() < 40)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string text = ReadText(csv);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "last row cut";
+  const auto rows = Lines(text);
+  ASSERT_GE(rows.size(), 40u);
+  for (const auto& row : rows) EXPECT_EQ(Columns(row), Columns(rows[0]));
+  const auto summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
+  EXPECT_EQ(summary.at("outcome"), "interrupted");
+  EXPECT_EQ(summary.at("frames").get<std::size_t>(), rows.size() - 1);  // summary and CSV agree
+}
+
+}  // namespace
+}  // namespace stereodock::testing
