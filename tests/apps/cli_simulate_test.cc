@@ -13,6 +13,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "tests/apps/cli_runner.h"
 
@@ -76,6 +77,24 @@ TEST(CliSimulate, ShortRunWritesEveryOutput) {
   const std::string resolved = ReadText(out + "/scenario.yaml");
   EXPECT_NE(resolved.find("seed: 3"), std::string::npos);
   EXPECT_NE(ReadText(out + "/events.log").find("outcome: timeout"), std::string::npos);
+}
+
+TEST(CliSimulate, VideoHoldsBothCameraViewsOfEveryPeriod) {
+  const std::string dir = MakeTempDir("sim_video");
+  const std::string path = WriteScenario(dir, "short.yaml",
+                                         "name: short\nmode: regulate\nduration_s: 1.0\n"
+                                         "start: {position_m: [0.65, 0.0, 0.417], yaw_deg: 0}\n");
+  const std::string out = dir + "/out";
+  const CliResult r = RunCli({"simulate", path, "--out", out, "--quiet", "--no-plots", "--video"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  if (r.err.find("cannot open an MP4 writer") != std::string::npos) GTEST_SKIP() << "OpenCV without an MP4 codec";
+  cv::VideoCapture cap(out + "/video.mp4");
+  ASSERT_TRUE(cap.isOpened());
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_WIDTH), 1280);  // left | right
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_HEIGHT), 480);
+  int frames = 0;
+  for (cv::Mat f; cap.read(f);) ++frames;
+  EXPECT_EQ(frames, 30);
 }
 
 TEST(CliSimulate, CtrlCKeepsTheTelemetryFlushedAndSaysInterrupted) {
