@@ -1,3 +1,0 @@
-name: bad
-duration_s: [10
-start: {position_m: [0.0, 0.0, 0.4]}
