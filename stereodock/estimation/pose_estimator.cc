@@ -1,6 +1,7 @@
 // Pose estimator: masks -> RM-GA -> refinement, one stereo frame at a time.
 #include "stereodock/estimation/pose_estimator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -17,6 +18,10 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   if (!refine.IsValid(why)) return false;
   if (!(detection_threshold > -1.0 && detection_threshold <= 1.0)) {
     if (why) *why = "detection_threshold must be in (-1, 1]";
+    return false;
+  }
+  if (!(unconfirmed_detection_threshold >= 0.0 && unconfirmed_detection_threshold <= 1.0)) {
+    if (why) *why = "unconfirmed_detection_threshold must be in [0, 1]";
     return false;
   }
   if (!(boundary_margin_fraction >= 0.0 && boundary_margin_fraction < 0.5)) {
@@ -165,7 +170,10 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
       out.on_boundary |= p[d] < lo[d] + margin || p[d] > hi[d] - margin;
     }
   }
-  out.detected = out.fitness >= options_.detection_threshold && !out.on_boundary;
+  const bool unconfirmed = options_.refine_enabled && !out.refined;
+  const double threshold = unconfirmed ? std::max(options_.detection_threshold, options_.unconfirmed_detection_threshold)
+                                       : options_.detection_threshold;
+  out.detected = out.fitness >= threshold && !out.on_boundary;
   if (out.on_boundary && out.message.empty()) out.message = "best pose on the search box's edge";
   out.status = FrameStatus::kOk;
   out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();

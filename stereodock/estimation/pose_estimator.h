@@ -28,6 +28,13 @@ struct EstimatorOptions {
   /// is not "detected": the true optimum is then most likely outside the box (e.g. the
   /// marker still beyond x_max while approaching) and the pose is clamped, not measured.
   double boundary_margin_fraction = 0.01;
+  /// With refinement enabled, a pose the refinement could not confirm (spheres not
+  /// localised, fit rejected) counts as detected only when F >= this. Measured over the 100
+  /// closed-loop runs of docs/results.md: unconfirmed poses with F in 0.5-0.8 were off by
+  /// 21-36 mm (median) and up to 115 mm (the marker beyond x_max, matched at the box's
+  /// edge), with F >= 0.9 by 1.5 mm (median). Refinement off (the paper's GA alone): only
+  /// detection_threshold applies.
+  double unconfirmed_detection_threshold = 0.85;
   int threads = 1;                   ///< threads evaluating one generation (OpenMP)
 
   bool IsValid(std::string* why) const;
