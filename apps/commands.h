@@ -19,5 +19,6 @@ Command AddRenderCommand(CLI::App& app);
 Command AddLandscapeCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
+Command AddSweepCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

@@ -35,6 +35,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddLandscapeCommand(app),
       stereodock::apps::AddSimulateCommand(app),
       stereodock::apps::AddReportCommand(app),
+      stereodock::apps::AddSweepCommand(app),
   };
   try {
     app.parse(argc, argv);

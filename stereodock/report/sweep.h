@@ -1,0 +1,139 @@
+// Robustness sweep (issue 4): both estimators (RM-GA + refinement, blob baseline) on frames
+// of the pool renderer with known truth, per disturbance and severity. Pure pieces: the
+// config (sweeps/*.yaml), the seeded poses, the image disturbances applied after rendering,
+// one cell's evaluation, and its CSV / markdown rows. `stereodock sweep` (apps/cmd_sweep.cc)
+// runs them and plots with scripts/plot_sweep.py; docs/robustness.md has the results.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "stereodock/estimation/estimator_select.h"
+#include "stereodock/geometry/stereo_rig.h"
+#include "stereodock/render/scene_renderer.h"
+#include "stereodock/world/world.h"
+
+namespace stereodock::report {
+
+/// What is disturbed; the meaning and unit of a severity per kind (docs/robustness.md):
+enum class DisturbanceKind {
+  kClean,         ///< nothing (severity 0)
+  kBubbles,       ///< air bubbles per frame in front of the marker (count, r 2-5 mm)
+  kOcclusion,     ///< hidden fraction 0..1 of `sphere` (a name or "all"), grey occluder
+  kTurbidity,     ///< water turbidity τ 0..1
+  kLight,         ///< global light gain (1 = default)
+  kLed,           ///< LED power relative to the default (0 = LEDs off)
+  kNoise,         ///< Gaussian sensor noise σ, DN
+  kSaltPepper,    ///< fraction 0..1 of pixels set to black or white
+  kDistractors,   ///< count of spheres in the marker's colours (cycling red, green, blue) off the marker
+  kMotionBlur,    ///< horizontal linear blur kernel length, px
+  kNoMarkerAway,  ///< vehicle turned away (60-120° yaw): no marker; severity = distractor count
+  kNoMarkerFar,   ///< marker 1.15-1.6 m ahead, outside the search range; severity = distractor count
+};
+const char* DisturbanceKindName(DisturbanceKind kind);
+/// True for the kinds whose frames have no marker inside the search range.
+bool IsNoMarker(DisturbanceKind kind);
+
+struct DisturbanceSpec {
+  DisturbanceKind kind = DisturbanceKind::kClean;
+  std::string name;    ///< unique label (default: the kind's name, "occlusion_<sphere>")
+  std::string sphere;  ///< kOcclusion only: a marker sphere's name or "all"
+  std::vector<double> severities{0.0};
+};
+
+struct SweepConfig {
+  std::uint64_t seed = 1;     ///< poses, estimator seeds, noise, bubbles, distractors
+  int poses = 40;             ///< N per cell
+  int frames = 10;            ///< K frames of the still scene per pose for the RM-GA (cold start)
+  int generations = 30;       ///< RM-GA generations per frame (fixed: reproducible)
+  double marker_min_m = 0.4;  ///< marker distance ahead (x of H_T_M), m
+  double marker_max_m = 0.9;
+  double yaw_abs_deg = 10.0;         ///< relative yaw uniform in ±this, deg
+  double roll_pitch_abs_deg = 2.0;   ///< relative roll and pitch, deg
+  double false_lock_mm = 20.0;       ///< a detection farther than this from the truth is a false lock
+  std::vector<estimation::EstimatorKind> estimators{estimation::EstimatorKind::kRmga,
+                                                    estimation::EstimatorKind::kBlob};
+  std::vector<DisturbanceSpec> disturbances;
+
+  /// `field` (dotted path) and `why` on failure.
+  bool IsValid(std::string* field, std::string* why) const;
+};
+
+/// Parses a sweep file's text (`source` names it in errors). Unknown keys, wrong types,
+/// out-of-range severities and unknown sphere names are InputErrors naming file and field.
+SweepConfig ParseSweepConfig(const std::string& yaml_text, const std::string& source,
+                             const marker::MarkerModel& marker = marker::MarkerModel::Default());
+SweepConfig LoadSweepConfig(const std::string& path,
+                            const marker::MarkerModel& marker = marker::MarkerModel::Default());
+
+/// The N marker poses H_T_M of a sweep: x uniform in [marker_min_m, marker_max_m], y and z
+/// uniform with every sphere at least 4 px inside both images and no part of a sphere hidden
+/// from either camera by the docking block or the vehicle's rod, yaw/roll/pitch uniform in
+/// their ranges. `far` draws x in 1.15..1.6 m instead (beyond the search range).
+std::vector<geometry::Isometry3> SweepPoses(const SweepConfig& config, const geometry::StereoRig& rig,
+                                            const world::World& world, bool far = false);
+
+/// Sets `fraction` of the pixels (chosen by a generator seeded with `seed`) to black or
+/// white (half each, all channels). CV_8UC3.
+void ApplySaltPepper(cv::Mat* bgr, double fraction, std::uint64_t seed);
+/// Horizontal linear motion blur: cv::filter2D with a 1 × length_px box kernel (centred,
+/// border replicated). length_px <= 1 leaves the image unchanged.
+void ApplyMotionBlur(cv::Mat* bgr, int length_px);
+
+/// Fraction (0..1) of the marker spheres' silhouettes covered by `bubbles` (in H), mean over
+/// both cameras (rays through a grid on each sphere's cross-section disc).
+double BubbleCoverage(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
+                      const geometry::Isometry3& H_T_M, const std::vector<render::Bubble>& bubbles);
+
+/// One cell: a disturbance at one severity, one estimator.
+struct CellResult {
+  std::string disturbance;  ///< DisturbanceSpec::name
+  DisturbanceKind kind = DisturbanceKind::kClean;
+  double severity = 0.0;
+  estimation::EstimatorKind estimator = estimation::EstimatorKind::kRmga;
+  bool marker_present = true;  ///< false in the no-marker cells
+  int poses = 0;
+  int detected = 0;            ///< poses with the (last) frame detected
+  int false_locks = 0;         ///< detected but > false_lock_mm from the truth (marker cells)
+  double detection_rate = 0.0; ///< detected / poses (marker cells)
+  double false_detection_rate = 0.0;  ///< detected / poses in no-marker cells, false_locks / poses else
+  double pos_median_mm = 0.0, pos_p95_mm = 0.0;    ///< over detected poses (NaN if none)
+  double rot_median_deg = 0.0, rot_p95_deg = 0.0;
+  double time_ms = 0.0;        ///< mean estimator time per frame
+  std::string measure_name;    ///< what `measure` is ("" if nothing)
+  double measure = 0.0;        ///< mean over poses: hidden fraction, bubble coverage, transmittance...
+};
+
+/// Evaluates cells: holds the rig, the world and the default renderer. Const, thread-safe.
+class SweepEvaluator {
+ public:
+  SweepEvaluator(const SweepConfig& config, const geometry::StereoRig& rig, const world::World& world);
+  ~SweepEvaluator();
+
+  /// Every pose of the config under `spec` at `severity`, once per estimator of the config
+  /// (same frames for all). Per pose the RM-GA starts cold (a fresh PoseEstimator seeded
+  /// with seed and pose index) and gets `frames` frames of the still scene (fresh noise,
+  /// bubbles and salt-and-pepper per frame) at `generations` each; its last frame counts.
+  /// The blob estimator gets the last frame only.
+  std::vector<CellResult> Evaluate(const DisturbanceSpec& spec, double severity) const;
+
+  const std::vector<geometry::Isometry3>& poses() const { return poses_; }
+
+ private:
+  SweepConfig config_;
+  geometry::StereoRig rig_;
+  world::World world_;
+  std::unique_ptr<render::SceneRenderer> renderer_;
+  std::vector<geometry::Isometry3> poses_, far_poses_;
+};
+
+std::string SweepCsvHeader();
+std::string SweepCsvRow(const CellResult& r);
+/// Markdown: one table per disturbance (severity, measure, both estimators side by side).
+std::string SweepMarkdown(const SweepConfig& config, const std::vector<CellResult>& results);
+
+}  // namespace stereodock::report

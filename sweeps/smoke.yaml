@@ -1,0 +1,13 @@
+# Tiny sweep for the CLI test (tests/apps/cli_sweep_test.cc): seconds, not minutes.
+seed: 3
+poses: 2
+frames: 3
+generations: 20
+estimators: [rmga, blob]
+disturbances:
+  - kind: clean
+  - kind: occlusion
+    sphere: red
+    severities: [0.5]
+  - kind: no_marker_away
+    severities: [3]
