@@ -12,6 +12,7 @@
 
 #include "stereodock/common/errors.h"
 #include "stereodock/io/file_util.h"
+#include "stereodock/io/yaml_reader.h"
 
 namespace stereodock::io {
 
@@ -27,66 +28,25 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-std::string LineOf(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.is_null() ? std::string() : " (line " + std::to_string(m.line + 1) + ")";
-}
+std::string LineOf(const YAML::Node& n) { return YamlReader::LineOf(n); }
+const char* KindName(const YAML::Node& n) { return YamlReader::KindName(n); }
 
-const char* KindName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Undefined:
-      return "nothing";
-  }
-  return "nothing";
-}
-
+// The strict scalar readers are YamlReader's; this parser adds where each field was read
+// (", got VALUE (line N)"), for the errors of the checks that run on the finished model.
 class Parser {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+  explicit Parser(std::string source) : r_(std::move(source)) {}
 
-  [[noreturn]] void Fail(const std::string& field, const std::string& reason) const {
-    throw InputError(source_, field, reason);
+  [[noreturn]] void Fail(const std::string& field, const std::string& reason) const { r_.Fail(field, reason); }
+  void CheckKeys(const YAML::Node& n, const std::string& prefix, const std::vector<std::string>& allowed) const {
+    r_.CheckKeys(n, prefix, allowed);
   }
-
-  /// Rejects keys outside `allowed`, duplicate keys and non-scalar keys of map `n`.
-  void CheckKeys(const YAML::Node& n, const std::string& prefix,
-                 const std::vector<std::string>& allowed) const {
-    std::set<std::string> seen;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      if (!it->first.IsScalar()) Fail(prefix.empty() ? "<key>" : prefix, "keys must be names");
-      const std::string key = it->first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        Fail(prefix + key,
-             "unknown key (expected one of: " + Join(allowed) + ")" + LineOf(it->first));
-      if (!seen.insert(key).second) Fail(prefix + key, "duplicate key" + LineOf(it->first));
-    }
-  }
-
-  YAML::Node Required(const YAML::Node& map, const std::string& key,
-                      const std::string& field) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined()) Fail(field, "missing" + LineOf(map));
-    if (n.IsNull()) Fail(field, "has no value" + LineOf(n));
-    return n;
+  YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& field) const {
+    return r_.Required(map, key, field);
   }
 
   double Number(const YAML::Node& n, const std::string& field) {
-    if (!n.IsScalar()) Fail(field, std::string("must be a number, got ") + KindName(n) + LineOf(n));
-    // A quoted scalar has the non-specific tag "!": it is a string, even if it looks numeric.
-    if (n.Tag() == "!")
-      Fail(field, "must be a number, got the quoted string \"" + n.Scalar() + "\"" + LineOf(n));
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v))
-      Fail(field, "must be a number, got '" + n.Scalar() + "'" + LineOf(n));
-    if (!std::isfinite(v)) Fail(field, "must be finite, got '" + n.Scalar() + "'" + LineOf(n));
+    const double v = r_.Number(n, field);
     where_[field] = ", got " + n.Scalar() + LineOf(n);
     return v;
   }
@@ -166,7 +126,7 @@ class Parser {
   }
 
  private:
-  std::string source_;
+  YamlReader r_;
   std::map<std::string, std::string> where_;  // field -> ", got VALUE (line N)"
 };
 
