@@ -1,8 +1,8 @@
 # Tiny sweep for the CLI test (tests/apps/cli_sweep_test.cc): seconds, not minutes.
 seed: 3
 poses: 2
-frames: 3
-generations: 20
+frames: 8
+generations: 30
 estimators: [rmga, blob]
 disturbances:
   - kind: clean

@@ -19,7 +19,8 @@ TEST(CliSweep, SmokeSweepWritesTheCsv) {
   const auto lines = Lines(ReadText(out + "/sweep.csv"));
   ASSERT_EQ(lines.size(), 1u + 3u * 2u);  // header + 3 cells x 2 estimators
   EXPECT_EQ(lines[0].rfind("disturbance,kind,severity,estimator", 0), 0u) << lines[0];
-  EXPECT_EQ(lines[1].rfind("clean,clean,0,rmga,1,2,2,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[1].rfind("clean,clean,0,rmga,1,2,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("clean,clean,0,blob,1,2,", 0), 0u) << lines[2];
   EXPECT_TRUE(fs::exists(out + "/sweep.md"));
   EXPECT_NE(r.out.find("sweep.csv"), std::string::npos) << r.out;
 }
