@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FormatStrFormatter  # noqa: E402
 
 COLOURS = {"rmga": "tab:blue", "blob": "tab:orange"}
 LABELS = {"rmga": "RM-GA + refinement", "blob": "blob + triangulation"}
@@ -78,6 +79,9 @@ def main(argv):
                 axes[0].axhline(num(clean[est]["pos_p95_mm"]), color=c, ls=":", lw=1,
                                 label=lab + " clean p95")
         axes[0].set_yscale("log")
+        axes[0].yaxis.set_major_formatter(FormatStrFormatter("%g"))
+        axes[0].yaxis.set_minor_formatter(FormatStrFormatter("%g"))
+        axes[0].tick_params(axis="y", which="minor", labelsize=7)
         axes[0].set_ylabel("position error (mm)")
         axes[1].set_ylabel("rotation error (deg)")
         axes[2].set_ylabel(("detection" if present else "false-detection") + " rate (%)")

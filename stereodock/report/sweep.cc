@@ -224,6 +224,7 @@ bool SweepConfig::IsValid(std::string* field, std::string* why) const {
   if (!(yaw_abs_deg >= 0 && yaw_abs_deg <= 17)) return fail("yaw_abs_deg", "must be in 0..17");
   if (!(roll_pitch_abs_deg >= 0 && roll_pitch_abs_deg <= 10)) return fail("roll_pitch_abs_deg", "must be in 0..10");
   if (!(false_lock_mm > 0)) return fail("false_lock_mm", "must be > 0");
+  if (rmga_unconfirmed_threshold > 1.0) return fail("rmga_unconfirmed_threshold", "must be in 0..1");
   if (estimators.empty()) return fail("estimators", "must name at least one estimator");
   if (disturbances.empty()) return fail("disturbances", "must list at least one disturbance");
   std::set<std::string> names;
@@ -249,7 +250,8 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
   const io::YamlReader r(source);
   const YAML::Node root = r.LoadMap(text);
   r.CheckKeys(root, "", {"seed", "poses", "frames", "generations", "marker_distance_m", "yaw_abs_deg",
-                         "roll_pitch_abs_deg", "false_lock_mm", "estimators", "disturbances"});
+                         "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "estimators",
+                         "disturbances"});
   SweepConfig c;
   auto integer = [&](const YAML::Node& n, const std::string& f, long long lo, long long hi) {
     const long long v = r.Integer(n, f);
@@ -277,6 +279,8 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
   r.Maybe(root, "roll_pitch_abs_deg", "", &c.roll_pitch_abs_deg,
           [&](const YAML::Node& n, const std::string& f) { return r.Number(n, f); });
   r.Maybe(root, "false_lock_mm", "", &c.false_lock_mm, [&](const YAML::Node& n, const std::string& f) { return r.Number(n, f); });
+  r.Maybe(root, "rmga_unconfirmed_threshold", "", &c.rmga_unconfirmed_threshold,
+          [&](const YAML::Node& n, const std::string& f) { return r.InRange(n, f, 0.0, 1.0); });
   if (const YAML::Node n = io::YamlReader::Optional(root, "estimators"); n.IsDefined()) {
     if (!n.IsSequence()) r.Fail("estimators", "must be a list of rmga, blob" + io::YamlReader::LineOf(n));
     c.estimators.clear();
@@ -459,7 +463,9 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     default: break;
   }
 
-  const estimation::EstimatorOptions rmga_options;  // defaults: 6-DoF, refinement on, 1 thread
+  estimation::EstimatorOptions rmga_options;  // defaults: 6-DoF, refinement on, 1 thread
+  if (config_.rmga_unconfirmed_threshold >= 0.0)
+    rmga_options.unconfirmed_detection_threshold = config_.rmga_unconfirmed_threshold;
   const estimation::BlobEstimatorOptions blob_options;
   const std::vector<Vec3> eyes_H = EyesH(rig_);
   render::StereoImages im;

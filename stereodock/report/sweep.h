@@ -55,6 +55,10 @@ struct SweepConfig {
   double yaw_abs_deg = 10.0;         ///< relative yaw uniform in ±this, deg
   double roll_pitch_abs_deg = 2.0;   ///< relative roll and pitch, deg
   double false_lock_mm = 20.0;       ///< a detection farther than this from the truth is a false lock
+  /// Overrides EstimatorOptions::unconfirmed_detection_threshold of the RM-GA (< 0: keep the
+  /// estimator's default). For experiments: with 0.5 a GA pose the refinement could not
+  /// confirm (e.g. one sphere fully hidden) counts as detected at the paper's F >= 0.5.
+  double rmga_unconfirmed_threshold = -1.0;
   std::vector<estimation::EstimatorKind> estimators{estimation::EstimatorKind::kRmga,
                                                     estimation::EstimatorKind::kBlob};
   std::vector<DisturbanceSpec> disturbances;

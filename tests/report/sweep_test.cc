@@ -73,6 +73,7 @@ TEST(SweepConfigTest, BadFilesNameFileAndField) {
   ExpectError("estimators: [rmga, sift]\ndisturbances:\n  - kind: clean\n", "estimators[1]", "sift");
   ExpectError("disturbances:\n  - kind: clean\n  - kind: clean\n", "disturbances[1].name", "duplicate");
   ExpectError("marker_distance_m: [0.9, 0.4]\ndisturbances:\n  - kind: clean\n", "marker_distance_m", "min < max");
+  ExpectError("rmga_unconfirmed_threshold: 2\ndisturbances:\n  - kind: clean\n", "rmga_unconfirmed_threshold", "");
   ExpectError("seed: 1\n", "disturbances", "at least one");
   ExpectError("disturbances: [\n", "", "malformed YAML");
 }
