@@ -148,7 +148,9 @@ class TinySweep : public ::testing::Test {
   static void SetUpTestSuite() {
     config_ = new SweepConfig(ParseSweepConfig(kMinimal, "tiny.yaml"));
     config_->poses = 2;
-    config_->frames = testing::Sanitized() ? 4 : 8;
+    // Fixed count: fewer cold-start frames would test the GA's convergence, not the sweep
+    // (2 poses x 8 frames stay fast under the sanitizers too).
+    config_->frames = 8;
     config_->generations = 30;
     evaluator_ = new SweepEvaluator(*config_, geometry::StereoRig::Default(), world::DefaultWorld());
   }
