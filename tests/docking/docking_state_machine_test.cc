@@ -254,7 +254,9 @@ TEST_F(DockingTest, NoProgressAbortsWithZeroThrustForGood) {
   const double from = t_;
   while (sm_.state() == DockingState::kServoing && t_ < 60.0) {
     c = Step(Seen(t_, Vec3(0.6, 0.0, -0.027)));
-    if (c.state == DockingState::kServoing) EXPECT_TRUE(c.pose_used);
+    if (c.state == DockingState::kServoing) {
+      EXPECT_TRUE(c.pose_used);
+    }
   }
   EXPECT_EQ(c.state, DockingState::kAborted);
   EXPECT_NEAR(t_ - from, sm_.options().no_progress_s, 0.1);
@@ -313,15 +315,18 @@ TEST(DockingPropertyTest, OnlyFreshFinitePosesEverDriveTheController) {
       }
       const DockingCommand c = sm.Update(m, kDt);
       t += kDt;
-      if (!usable) EXPECT_FALSE(c.pose_used) << "kind " << kind;
+      if (!usable) {
+        EXPECT_FALSE(c.pose_used) << "kind " << kind;
+      }
       for (double v : {c.voltages.surge_v, c.voltages.sway_v, c.voltages.yaw_v, c.voltages.heave_v}) {
         EXPECT_TRUE(std::isfinite(v));
         EXPECT_GE(v, 0.0);
         EXPECT_LE(v, 5.0);
       }
       if (!c.pose_used && c.state != DockingState::kApproach && c.state != DockingState::kBackOff &&
-          c.state != DockingState::kSearch)
+          c.state != DockingState::kSearch) {
         EXPECT_TRUE(c.voltages.IsNeutral()) << DockingStateName(c.state);
+      }
     }
   }
 }

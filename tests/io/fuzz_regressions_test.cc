@@ -46,7 +46,7 @@ TEST(FuzzRegressions, CalibrationMutatedMatrixKeyIsAnInputError) {
 // 78-byte input, minimised to 20 bytes; the reader now refuses an indented first top-level
 // node before parsing. The test would hang without the fix (ctest's timeout catches it).
 TEST(FuzzRegressions, CalibrationIndentedTopLevelDoesNotHang) {
-  for (const std::string text : {std::string("%YAML:1.\n r:L\n-:--\nm"),
+  for (const std::string& text : {std::string("%YAML:1.\n r:L\n-:--\nm"),
                                  std::string("%YAML:1.0\n  r: L\n-:--\nm\n")}) {
     const InputError e = CatchInputError([&] { ParseStereoCalibration(text, "fuzz.yaml"); });
     EXPECT_TRUE(Contains(e.reason(), "must start in column 1")) << e.what();

@@ -126,7 +126,9 @@ TEST(ClosedLoopFaultTest, MarkerTurnedOutOfViewIsFoundBySearchingTowardsIt) {
   for (const auto& row : r.rows) {
     if (std::abs(row.t_s - search_at) < 1e-6) yaw_at_search = std::abs(row.true_error.yaw_rad);
     if (std::abs(row.t_s - found_at) < 1e-6) yaw_at_found = std::abs(row.true_error.yaw_rad);
-    if (row.t_s > safe_at && row.t_s < found_at) EXPECT_FALSE(row.pose_used) << row.t_s;
+    if (row.t_s > safe_at && row.t_s < found_at) {
+      EXPECT_FALSE(row.pose_used) << row.t_s;
+    }
   }
   EXPECT_GT(yaw_at_search, 0.6);  // rad: far out of the ±17 deg the estimator searches
   EXPECT_LT(yaw_at_found, yaw_at_search - 0.3);
@@ -145,7 +147,9 @@ TEST(ClosedLoopFaultTest, DeadThrusterIsCaughtByTheWatchdogWhichStopsThrusting) 
   EXPECT_LT(aborted_at, failed_at + s.docking.no_progress_s + 20.0);
   EXPECT_TRUE(r.Has("transition", "no progress"));
   for (const auto& row : r.rows) {
-    if (row.t_s >= failed_at + 0.05) EXPECT_NE(row.fault.find("thruster_failed_horizontal_left"), std::string::npos);
+    if (row.t_s >= failed_at + 0.05) {
+      EXPECT_NE(row.fault.find("thruster_failed_horizontal_left"), std::string::npos);
+    }
     if (row.t_s >= aborted_at) {
       EXPECT_EQ(row.state, DockingState::kAborted);
       EXPECT_TRUE(row.axis_v.IsNeutral()) << row.t_s;
