@@ -95,6 +95,16 @@ std::string CpuModel() {
   return "unknown CPU";
 }
 
+// The source revision the binary was built from (STEREODOCK_GIT_REVISION, set by CMake at
+// configure time), so that a results file names the code that produced it.
+std::string Revision() {
+#ifdef STEREODOCK_GIT_REVISION
+  return STEREODOCK_GIT_REVISION;
+#else
+  return "unknown revision";
+#endif
+}
+
 // RMS of the true y and z errors while in the docking state (mm).
 std::pair<double, double> DockingRms(const report::RunSummary& s) {
   for (const auto& p : s.phases)
@@ -249,7 +259,7 @@ int RunReport(const ReportArgs& a) {
   std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
   md << "# Results: the paper's experiments in simulation\n\n"
      << "Written by `stereodock report` (`build/release/bin/stereodock report --seeds " << a.seeds
-     << "`), " << date << ", on " << CpuModel() << " (" << std::thread::hardware_concurrency()
+     << "`), " << date << ", code at `" << Revision() << "`, on " << CpuModel() << " (" << std::thread::hardware_concurrency()
      << " cores), " << a.threads << " runs in parallel, one core each; " << F(total_s / 60.0) << " min in all. "
      << "Every number below comes from that command; the raw runs (telemetry.csv, events.log, summary.json, plots) "
      << "are in `" << a.out << "/<scenario>/seed_<n>/`.\n\n"
