@@ -55,7 +55,10 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
     prev_collision = r.collision;
     if (r.state == docking::DockingState::kDocking && prev_state != docking::DockingState::kDocking) ++s.docking_attempts;
     prev_state = r.state;
-    if (first_detection_s >= 0.0 && r.t_s >= first_detection_s && !r.detected) s.lost_marker_s += T;
+    // A period skipped because the estimator is still busy (time-budget mode) did not lose
+    // the marker: it was never looked at.
+    if (first_detection_s >= 0.0 && r.t_s >= first_detection_s && !r.detected && r.fault != "estimator_busy")
+      s.lost_marker_s += T;
     // Thrust that the state machine computed from a pose it did not have this period.
     if (!r.pose_used && r.fault != "estimator_busy" && (r.state == docking::DockingState::kServoing || r.state == docking::DockingState::kDocking ||
                          r.state == docking::DockingState::kDocked) &&
