@@ -12,6 +12,7 @@
 #include "stereodock/io/image_io.h"
 #include "stereodock/io/marker_io.h"
 #include "stereodock/io/pose_io.h"
+#include "stereodock/marker/marker_view.h"
 #include "stereodock/render/marker_renderer.h"
 
 namespace stereodock::apps {
@@ -23,23 +24,6 @@ struct RenderArgs {
   double noise = 0.0;
   std::uint64_t seed = 1;
 };
-
-/// True when the silhouette of every sphere lies wholly inside the image of `side`.
-bool AllInside(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-               const geometry::Isometry3& H_T_M, geometry::Side side, std::string* which) {
-  const auto& cam = rig.camera(side);
-  for (const auto& s : marker.spheres) {
-    const auto e = geometry::SphereSilhouette(rig.C_T_H(side) * (H_T_M * s.center_M), s.radius_m);
-    bool inside = e.has_value();
-    if (e)
-      for (const auto& p : geometry::SilhouettePolyline(cam, *e, 1.0, 48)) inside &= cam.InImage(p);
-    if (!inside) {
-      *which = s.name;
-      return false;
-    }
-  }
-  return true;
-}
 
 int RunRender(const RenderArgs& a) {
   const geometry::Isometry3 H_T_M = io::ParsePoseString(a.pose, "command line", "--pose");
@@ -54,9 +38,9 @@ int RunRender(const RenderArgs& a) {
   io::SaveImage(a.left, images.image[0], "--left");
   io::SaveImage(a.right, images.image[1], "--right");
   for (geometry::Side side : geometry::kSides) {
-    std::string which;
-    if (!AllInside(rig, marker, H_T_M, side, &which))
-      std::cerr << "warning: sphere '" << which << "' is not wholly inside the "
+    // margin -0.5 px: the image's pixel squares (PinholeCamera::InImage)
+    if (const auto which = marker::FirstSphereOutside(rig, marker, H_T_M, side, -0.5))
+      std::cerr << "warning: sphere '" << *which << "' is not wholly inside the "
                 << geometry::SideName(side) << " image\n";
   }
   const geometry::Vec3 p = H_T_M.translation() * 1e3;

@@ -1,6 +1,8 @@
 // Shared helpers of the test suite.
 #include "tests/test_util.h"
 
+#include "stereodock/marker/marker_view.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,23 +14,6 @@ namespace stereodock::testing {
 using geometry::Isometry3;
 using geometry::Vec3;
 
-bool AllSpheresInside(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-                      const Isometry3& H_T_M, double margin_px) {
-  for (geometry::Side s : geometry::kSides) {
-    const auto& cam = rig.camera(s);
-    for (const auto& sp : marker.spheres) {
-      const auto e = geometry::SphereSilhouette(rig.C_T_H(s) * (H_T_M * sp.center_M), sp.radius_m);
-      if (!e) return false;
-      for (const auto& p : geometry::SilhouettePolyline(cam, *e, 1.0, 48)) {
-        if (p.x() < margin_px || p.y() < margin_px || p.x() > cam.width() - 1 - margin_px ||
-            p.y() > cam.height() - 1 - margin_px)
-          return false;
-      }
-    }
-  }
-  return true;
-}
-
 Isometry3 RandomVisiblePose(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                             const PoseRanges& r, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -39,7 +24,7 @@ Isometry3 RandomVisiblePose(const geometry::StereoRig& rig, const marker::Marker
     const double roll = r.roll_abs_deg * d2r * u(rng), pitch = r.pitch_abs_deg * d2r * u(rng),
                  yaw = r.yaw_abs_deg * d2r * u(rng);
     const Isometry3 T = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(roll, pitch, yaw), p);
-    if (AllSpheresInside(rig, marker, T, r.margin_px)) return T;
+    if (marker::AllSpheresInside(rig, marker, T, r.margin_px)) return T;
   }
   return Isometry3::Identity();
 }

@@ -20,10 +20,6 @@ struct PoseRanges {
   double margin_px = 2.0;  ///< every sphere's silhouette at least this far inside
 };
 
-/// True when every sphere's silhouette lies at least `margin_px` inside both images.
-bool AllSpheresInside(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-                      const geometry::Isometry3& H_T_M, double margin_px);
-
 /// A random pose in `ranges` with all spheres inside both images (rejection sampling).
 geometry::Isometry3 RandomVisiblePose(const geometry::StereoRig& rig,
                                       const marker::MarkerModel& marker,

@@ -16,6 +16,7 @@
 #include "stereodock/geometry/sphere_silhouette.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
+#include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
 
 namespace stereodock::report {
@@ -63,21 +64,6 @@ double Quantile(std::vector<double> v, double q) {
   return v[std::min(k, v.size() - 1)];
 }
 
-bool SpheresInside(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-                   const Isometry3& H_T_M, double margin_px) {
-  for (geometry::Side s : geometry::kSides) {
-    const auto& cam = rig.camera(s);
-    for (const auto& sp : marker.spheres) {
-      const auto e = geometry::SphereSilhouette(rig.C_T_H(s) * (H_T_M * sp.center_M), sp.radius_m);
-      if (!e) return false;
-      for (const auto& p : geometry::SilhouettePolyline(cam, *e, 1.0, 32))
-        if (p.x() < margin_px || p.y() < margin_px || p.x() > cam.width() - 1 - margin_px ||
-            p.y() > cam.height() - 1 - margin_px)
-          return false;
-    }
-  }
-  return true;
-}
 
 // Distance from point p to the segment [a, b].
 double PointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -355,7 +341,7 @@ std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRi
           geometry::RotationFromRollPitchYaw(rp * u(rng), rp * u(rng), c.yaw_abs_deg * kDegToRad * u(rng)), p);
       // Inside the RM-GA's search box (y ±0.4, z ±0.2 m) with a margin, as docking starts.
       if (std::abs(p.y()) > 0.36 || std::abs(p.z()) > 0.17) continue;
-      if (SpheresInside(rig, marker, T, 4.0) && SpheresUnobstructed(rig, world, T)) break;
+      if (marker::AllSpheresInside(rig, marker, T, 4.0, 32) && SpheresUnobstructed(rig, world, T)) break;
     }
     out.push_back(T);
   }

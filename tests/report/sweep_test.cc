@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "stereodock/common/errors.h"
+#include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
 #include "tests/test_util.h"
 
@@ -138,7 +139,7 @@ TEST(SweepEvaluatorTest, PosesKeepTheMarkerInRangeAndVisible) {
   for (const auto& T : poses) {
     EXPECT_GE(T.translation().x(), 0.4);
     EXPECT_LE(T.translation().x(), 0.9);
-    EXPECT_TRUE(testing::AllSpheresInside(rig, marker::MarkerModel::Default(), T, 3.0));
+    EXPECT_TRUE(marker::AllSpheresInside(rig, marker::MarkerModel::Default(), T, 3.0));
     EXPECT_LE(std::abs(geometry::RollPitchYaw(T.rotation()).z()), 10.0 * M_PI / 180.0 + 1e-9);
   }
 }
