@@ -198,7 +198,7 @@ class ScenarioParser {
     r_.Maybe(n, "dead_band_v", "thruster.", &t->dead_band_v,
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.0); });
     r_.Maybe(n, "time_constant_s", "thruster.", &t->time_constant_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); });
+             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); });  // 0: no lag
   }
 
   sim::Vec6 Six(const YAML::Node& n, const std::string& f) {

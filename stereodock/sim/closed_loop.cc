@@ -114,7 +114,6 @@ render::FrameEffects ClosedLoop::EffectsAt(double t) {
   fx.noise_seed = scenario_.seed * 1000003ull + static_cast<std::uint64_t>(period_);
   // Bubbles: released below and in front of the cameras, rising through the view.
   const double T = scenario_.control_period_s;
-  for (auto& b : bubbles_) b.center_H.z() -= 0.0;  // moved below with their own speed
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const auto& spec : scenario_.image_disturbances.bubbles) {
     if (!spec.when.Contains(t)) continue;
@@ -123,16 +122,16 @@ render::FrameEffects ClosedLoop::EffectsAt(double t) {
       render::Bubble b;
       b.center_H = Vec3(0.06 + 0.25 * u(rng_), -0.18 + 0.36 * u(rng_), 0.14 + 0.04 * u(rng_));
       b.radius_m = spec.radius_min_m + (spec.radius_max_m - spec.radius_min_m) * u(rng_);
-      bubbles_.push_back(b);
+      bubbles_.push_back({b, spec.rise_speed_mps});
     }
   }
-  double rise = 0.0;
-  for (const auto& spec : scenario_.image_disturbances.bubbles) rise = std::max(rise, spec.rise_speed_mps);
-  for (auto& b : bubbles_) b.center_H.z() -= rise * T;
+  // Each bubble rises at the speed of the window that released it (z_H is down).
+  for (auto& rb : bubbles_) rb.bubble.center_H.z() -= rb.rise_mps * T;
   bubbles_.erase(std::remove_if(bubbles_.begin(), bubbles_.end(),
-                                [](const render::Bubble& b) { return b.center_H.z() < -0.2; }),
+                                [](const RisingBubble& rb) { return rb.bubble.center_H.z() < -0.2; }),
                  bubbles_.end());
-  fx.bubbles = bubbles_;
+  fx.bubbles.reserve(bubbles_.size());
+  for (const auto& rb : bubbles_) fx.bubbles.push_back(rb.bubble);
   // Occluders: a grey sphere 5 cm in front of the named marker sphere, offset sideways so
   // that about `fraction` of the sphere's disc is covered as seen from the vehicle.
   const auto& station = scenario_.world.station;

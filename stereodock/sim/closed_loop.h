@@ -96,8 +96,12 @@ class ClosedLoop {
   double aborted_at_s_ = -1.0;
   bool collision_prev_ = false;
   Outcome outcome_ = Outcome::kRunning;
-  // Bubbles currently in front of the cameras (H), with their rise.
-  std::vector<render::Bubble> bubbles_;
+  // Bubbles currently in front of the cameras (H), each with its rise speed (m/s).
+  struct RisingBubble {
+    render::Bubble bubble;
+    double rise_mps = 0.0;
+  };
+  std::vector<RisingBubble> bubbles_;
 };
 
 }  // namespace stereodock::sim

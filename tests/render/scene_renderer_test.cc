@@ -476,6 +476,30 @@ TEST(SceneRendererTest, RenderIntoReusesBuffersAndMatchesRender) {
   EXPECT_GT(st.detail_pixels, 0);
 }
 
+// Same frame effects, same image, whatever was rendered before (with bubbles too): the
+// simulator's reproducibility rests on it.
+TEST(SceneRendererTest, BubbleFramesAreReproducibleWhateverCameBefore) {
+  const Scene s;
+  const SceneRenderer renderer(s.rig, s.world, SceneRenderOptions{});
+  const Isometry3 W_T_H = renderer.VehiclePoseFor(kDocked);
+  FrameEffects fx;
+  fx.noise_seed = 5;
+  for (int k = 0; k < 30; ++k)
+    fx.bubbles.push_back({Vec3(0.06 + 0.008 * k, -0.18 + 0.012 * k, 0.14 - 0.01 * k), 0.002 + 0.0002 * k});
+  const StereoImages a = renderer.Render(W_T_H, fx);
+  StereoImages reused;
+  FrameEffects other;
+  other.noise_seed = 77;
+  other.bubbles = {{Vec3(0.1, 0.05, 0.0), 0.006}};
+  renderer.RenderInto(renderer.VehiclePoseFor(kServoing), other, &reused);
+  renderer.RenderInto(W_T_H, fx, &reused);
+  const StereoImages b = renderer.Render(W_T_H, fx);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_EQ(cv::norm(a.image[c], b.image[c], cv::NORM_L1), 0.0) << "camera " << c;
+    EXPECT_EQ(cv::norm(a.image[c], reused.image[c], cv::NORM_L1), 0.0) << "camera " << c;
+  }
+}
+
 TEST(SceneRendererTest, InvalidOptionsAreRejected) {
   const Scene s;
   std::string why;
