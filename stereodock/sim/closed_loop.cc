@@ -17,6 +17,11 @@ namespace stereodock::sim {
 using geometry::Isometry3;
 using geometry::Vec3;
 
+namespace {
+// Telemetry's `fault` column: active faults, ';'-separated.
+void AddFault(std::string* faults, const std::string& f) { *faults += (faults->empty() ? "" : ";") + f; }
+}  // namespace
+
 const char* OutcomeName(Outcome o) {
   switch (o) {
     case Outcome::kRunning: return "running";
@@ -151,7 +156,7 @@ render::FrameEffects ClosedLoop::EffectsAt(double t) {
 }
 
 void ClosedLoop::ApplyCameraFaults(double t, render::StereoImages* im, std::string* fault) {
-  auto add = [&](const std::string& f) { *fault += (fault->empty() ? "" : ";") + f; };
+  auto add = [&](const std::string& f) { AddFault(fault, f); };
   const auto& cam = scenario_.camera;
   bool drop = false;
   for (const auto& w : cam.drop_bursts) drop |= w.Contains(t);
@@ -266,7 +271,7 @@ const TelemetryRow& ClosedLoop::Step() {
         const double nan = std::numeric_limits<double>::quiet_NaN();
         estimate_.H_T_M.translation() = Vec3(nan, nan, nan);
         estimate_.fitness = nan;
-        row.fault += std::string(row.fault.empty() ? "" : ";") + "nan_pose";
+        AddFault(&row.fault, "nan_pose");
         break;
       }
       row.estimated = estimate_.status == estimation::FrameStatus::kOk;
@@ -341,8 +346,7 @@ const TelemetryRow& ClosedLoop::Step() {
   }
   for (std::size_t i = 0; i < scenario_.thruster_failures.size(); ++i)
     if (ph.failed_applied[i])
-      row.fault += std::string(row.fault.empty() ? "" : ";") + "thruster_failed_" +
-                   ThrusterName(scenario_.thruster_failures[i].thruster);
+      AddFault(&row.fault, std::string("thruster_failed_") + ThrusterName(scenario_.thruster_failures[i].thruster));
   const auto thrusts = ph.thrusters.thrusts_n();
   for (int i = 0; i < 4; ++i) row.thrust_n[i] = thrusts[i];
   const Vec6 w = ph.thrusters.Wrench_V();
