@@ -1956,11 +1956,14 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     if (!cpx) continue;
     constexpr float kDemag = 2.0f;
     const float ucx = static_cast<float>(cpx->x()), ucy = static_cast<float>(cpx->y());
-    // Source region of the refracted view, copied before writing.
-    const int sx0 = std::clamp(static_cast<int>(std::floor(ucx + (rect.x - ucx) * kDemag)) - 1, 0, w - 1);
-    const int sy0 = std::clamp(static_cast<int>(std::floor(ucy + (rect.y - ucy) * kDemag)) - 1, 0, h - 1);
-    const int sx1 = std::clamp(static_cast<int>(std::ceil(ucx + (rect.x + rect.width - ucx) * kDemag)) + 1, 1, w);
-    const int sy1 = std::clamp(static_cast<int>(std::ceil(ucy + (rect.y + rect.height - ucy) * kDemag)) + 1, 1, h);
+    // Source region, copied before writing: the bubble's own pixels (what it is blended
+    // over) and the magnified region its refracted view comes from. The two differ when the
+    // bubble's centre lies outside the image and its rectangle is clipped: the refracted
+    // region can then end before the visible part does.
+    const int sx0 = std::clamp(std::min(rect.x, static_cast<int>(std::floor(ucx + (rect.x - ucx) * kDemag)) - 1), 0, w - 1);
+    const int sy0 = std::clamp(std::min(rect.y, static_cast<int>(std::floor(ucy + (rect.y - ucy) * kDemag)) - 1), 0, h - 1);
+    const int sx1 = std::clamp(std::max(rect.x + rect.width, static_cast<int>(std::ceil(ucx + (rect.x + rect.width - ucx) * kDemag)) + 1), 1, w);
+    const int sy1 = std::clamp(std::max(rect.y + rect.height, static_cast<int>(std::ceil(ucy + (rect.y + rect.height - ucy) * kDemag)) + 1), 1, h);
     const cv::Rect src_rect(sx0, sy0, sx1 - sx0, sy1 - sy0);
     (*out)(src_rect).copyTo(sc->bubble_src);
     auto clean = [&](int x, int y) {  // pixel without its noise, from the copy

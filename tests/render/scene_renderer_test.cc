@@ -500,6 +500,52 @@ TEST(SceneRendererTest, BubbleFramesAreReproducibleWhateverCameBefore) {
   }
 }
 
+// A bubble whose centre lies just outside the image is drawn from its visible part only.
+// Its refracted view comes from a region magnified about the (outside) centre, which can
+// end before the visible part does; the renderer once read past its copy of that region
+// there (one garbage pixel at the image's bottom row in the bubble scenarios, run to run
+// different). Under AddressSanitizer the read is caught; here, each frame must also be the
+// same whatever was rendered before it.
+TEST(SceneRendererTest, BubblesStraddlingTheImageEdgeAreDrawnFromTheirVisiblePart) {
+  const Scene s;
+  const SceneRenderer renderer(s.rig, s.world, SceneRenderOptions{});
+  const Isometry3 W_T_H = renderer.VehiclePoseFor(kServoing);
+  const double depth = 0.15, radius = 0.006;
+  int frames = 0;
+  for (int c = 0; c < 2; ++c) {
+    const Side side = geometry::kSides[c];
+    const auto& cam = s.rig.camera(side);
+    const double r_px = cam.intrinsics().fx * radius / depth;
+    const double W = cam.width(), H = cam.height();
+    for (double beyond : {0.15, 0.5, 0.85}) {
+      const double o = beyond * r_px;
+      const Vec2 centres[] = {{0.5 * W, H + o}, {0.5 * W, -o}, {-o, 0.5 * H}, {W + o, 0.5 * H},
+                              {W + o, H + o}, {-o, -o}};
+      for (const Vec2& px : centres) {
+        const Vec3 ray = cam.PixelRay(px);
+        const Vec3 c_C = ray * (depth / ray.z());
+        FrameEffects fx;
+        fx.noise_seed = 9;
+        fx.bubbles = {{s.rig.C_T_H(side).inverse() * c_C, radius}};
+        const StereoImages a = renderer.Render(W_T_H, fx);
+        FrameEffects other;  // a different, larger bubble in between
+        other.noise_seed = 9;
+        other.bubbles = {{s.rig.C_T_H(side).inverse() * Vec3(0.0, 0.0, 0.12), 0.012}};
+        StereoImages scratch = renderer.Render(W_T_H, other);
+        renderer.RenderInto(W_T_H, fx, &scratch);
+        const StereoImages plain = renderer.Render(W_T_H, [] { FrameEffects f; f.noise_seed = 9; return f; }());
+        EXPECT_EQ(cv::norm(a.image[c], scratch.image[c], cv::NORM_L1), 0.0)
+            << "camera " << c << ", centre at pixel (" << px.x() << ", " << px.y() << ")";
+        // The bubble is visible: it changed some pixels of its camera.
+        EXPECT_GT(cv::norm(a.image[c], plain.image[c], cv::NORM_L1), 0.0)
+            << "camera " << c << ", centre at pixel (" << px.x() << ", " << px.y() << ")";
+        ++frames;
+      }
+    }
+  }
+  EXPECT_EQ(frames, 36);
+}
+
 TEST(SceneRendererTest, InvalidOptionsAreRejected) {
   const Scene s;
   std::string why;

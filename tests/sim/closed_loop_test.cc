@@ -176,5 +176,23 @@ TEST(ClosedLoopTest, SameSeedSameRun) {
   }
 }
 
+// The same with a dense curtain of bubbles, some of them straddling the image edges: the
+// rendered effects must not make a run depend on what happened to be in memory (a bubble
+// whose centre lay outside the image once read past the renderer's copy of its pixels).
+TEST(ClosedLoopTest, SameSeedSameRunThroughBubbles) {
+  Scenario s = Load("dock-front-bubbles");
+  ASSERT_EQ(s.image_disturbances.bubbles.size(), 1u);
+  s.image_disturbances.bubbles[0].when = {0.0, 2.5};
+  s.image_disturbances.bubbles[0].rate_per_s = 120.0;
+  s.duration_s = 2.5;
+  const RunResult a = RunScenario(s), b = RunScenario(s);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    TelemetryRow x = a.rows[i], y = b.rows[i];
+    x.estimator_ms = y.estimator_ms = 0.0;
+    ASSERT_EQ(FormatCsvRow(x), FormatCsvRow(y)) << "period " << i;
+  }
+}
+
 }  // namespace
 }  // namespace stereodock::sim
