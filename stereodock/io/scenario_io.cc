@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,6 +18,18 @@ using geometry::Vec3;
 using sim::Scenario;
 
 namespace {
+
+const std::vector<std::string> kVehiclePresets = {"tethered_box_rov", "bluerov2_scaled", "bluerov2_heavy_scaled"};
+
+// The vehicle of a preset name (docs/vehicle.md); the name is one of kVehiclePresets.
+sim::VehicleParams VehiclePreset(const std::string& name) {
+  if (name == "bluerov2_scaled") return sim::VehicleParams{};
+  if (name == "bluerov2_heavy_scaled") {
+    const sim::VehicleParams d;
+    return sim::VehicleParams::ScaledFrom(sim::VonBenzon2022BlueRov2Heavy(), d.mass_kg, d.length_m, d.width_m, d.height_m);
+  }
+  return sim::VehicleParams::TetheredBoxRov();
+}
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -63,7 +77,7 @@ class ScenarioParser {
     Docking(root, &s.docking);
     Image(root, &s.image);
     Thruster(root, &s.thruster);
-    Vehicle(root, &s.vehicle);
+    Vehicle(root, &s.vehicle, &s.vehicle_preset);
     Disturbances(root, &s);
     Faults(root, &s);
     s.disturbances.current.seed = s.seed * 7919 + 1;
@@ -209,17 +223,11 @@ class ScenarioParser {
     return v;
   }
 
-  void Vehicle(const YAML::Node& root, sim::VehicleParams* v) {
+  void Vehicle(const YAML::Node& root, sim::VehicleParams* v, std::string* preset) {
     const YAML::Node n = r_.Map(root, "vehicle", "vehicle", {"preset", "added_mass", "linear_damping", "quadratic_damping"});
     r_.Maybe(n, "preset", "vehicle.", v, [&](const YAML::Node& x, const std::string& f) {
-      switch (r_.Choice(x, f, {"tethered_box_rov", "bluerov2_scaled", "bluerov2_heavy_scaled"})) {
-        case 0: return sim::VehicleParams::TetheredBoxRov();
-        case 1: return sim::VehicleParams{};
-        default: {
-          const sim::VehicleParams d;
-          return sim::VehicleParams::ScaledFrom(sim::VonBenzon2022BlueRov2Heavy(), d.mass_kg, d.length_m, d.width_m, d.height_m);
-        }
-      }
+      *preset = kVehiclePresets[static_cast<std::size_t>(r_.Choice(x, f, kVehiclePresets))];
+      return VehiclePreset(*preset);
     });
     r_.Maybe(n, "added_mass", "vehicle.", &v->added_mass, [&](const YAML::Node& x, const std::string& f) { return Six(x, f); });
     r_.Maybe(n, "linear_damping", "vehicle.", &v->linear_damping, [&](const YAML::Node& x, const std::string& f) { return Six(x, f); });
@@ -475,9 +483,14 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "thruster" << YAML::Value << YAML::BeginMap
     << YAML::Key << "dead_band_v" << YAML::Value << s.thruster.dead_band_v
     << YAML::Key << "time_constant_s" << YAML::Value << s.thruster.time_constant_s << YAML::EndMap;
-  e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
-  for (const auto& [key, vec] : {std::pair{"added_mass", &s.vehicle.added_mass}, std::pair{"linear_damping", &s.vehicle.linear_damping},
-                                 std::pair{"quadratic_damping", &s.vehicle.quadratic_damping}}) {
+  // The preset, then only the lists the scenario changed (a preset's own values would lose
+  // digits at the emitter's precision and no longer reproduce the run exactly).
+  e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap << YAML::Key << "preset" << YAML::Value << s.vehicle_preset;
+  const sim::VehicleParams preset_vehicle = VehiclePreset(s.vehicle_preset);
+  for (const auto& [key, vec, base] : {std::tuple{"added_mass", &s.vehicle.added_mass, &preset_vehicle.added_mass},
+                                       std::tuple{"linear_damping", &s.vehicle.linear_damping, &preset_vehicle.linear_damping},
+                                       std::tuple{"quadratic_damping", &s.vehicle.quadratic_damping, &preset_vehicle.quadratic_damping}}) {
+    if (*vec == *base) continue;
     e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (int k = 0; k < 6; ++k) e << (*vec)[k];
     e << YAML::EndSeq;

@@ -111,6 +111,9 @@ struct Scenario {
   geometry::Isometry3 start_W_T_H = geometry::Isometry3::Identity();  ///< vehicle camera frame
   world::World world = world::DefaultWorld();
   VehicleParams vehicle = VehicleParams::TetheredBoxRov();
+  /// The preset `vehicle` started from (`vehicle.preset`, docs/vehicle.md); the scenario's
+  /// own added-mass and damping lists override it.
+  std::string vehicle_preset = "tethered_box_rov";
   ThrusterParams thruster;
   ContactParams contact;
   control::ControllerOptions controller;

@@ -39,6 +39,25 @@ TEST(ScenarioIoTest, ShippedScenariosLoadAndRoundTrip) {
   EXPECT_GE(n, 8);
 }
 
+// The resolved scenario names the vehicle preset it started from, and reloading it gives
+// the same vehicle for every preset.
+TEST(ScenarioIoTest, ResolvedScenarioKeepsTheVehiclePreset) {
+  for (const std::string preset : {"tethered_box_rov", "bluerov2_scaled", "bluerov2_heavy_scaled"}) {
+    const std::string text = "name: p\nmode: regulate\nduration_s: 1\nstart: {position_m: [0.3, 0.0, 0.42], yaw_deg: 0}\n"
+                             "vehicle: {preset: " + preset + "}\n";
+    const sim::Scenario s = ParseScenario(text, "inline");
+    EXPECT_EQ(s.vehicle_preset, preset);
+    const std::string resolved = FormatScenario(s);
+    EXPECT_NE(resolved.find("preset: " + preset), std::string::npos) << resolved;
+    const sim::Scenario back = ParseScenario(resolved, "resolved");
+    EXPECT_EQ(back.vehicle_preset, preset);
+    EXPECT_EQ(back.vehicle.added_mass, s.vehicle.added_mass) << preset;
+    EXPECT_EQ(back.vehicle.linear_damping, s.vehicle.linear_damping) << preset;
+    EXPECT_EQ(back.vehicle.quadratic_damping, s.vehicle.quadratic_damping) << preset;
+    EXPECT_EQ(back.vehicle.mass_kg, s.vehicle.mass_kg) << preset;
+  }
+}
+
 TEST(ScenarioIoTest, UnknownKeyIsNamed) { ExpectError("unknown_key.yaml", "estimator.populaton", "unknown key"); }
 TEST(ScenarioIoTest, WrongTypeIsNamed) { ExpectError("wrong_type.yaml", "controller.kp_surge_v_per_m", "must be a number"); }
 TEST(ScenarioIoTest, NegativeDurationIsNamed) {
