@@ -7,14 +7,14 @@ target_link_libraries(stereodock_cli PRIVATE stereodock stereodock_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(stereodock_cli PRIVATE CLI11::CLI11)
 endif()
-# The revision `stereodock report` writes into docs/results.md (taken at configure time).
+# The revision `stereodock report` writes into its documents, taken at every build (a
+# revision taken at configure time goes stale as soon as a commit is made).
 find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
-                  OUTPUT_VARIABLE STEREODOCK_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET RESULT_VARIABLE _git_rc)
-  if(_git_rc EQUAL 0 AND STEREODOCK_GIT_REVISION)
-    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_report.cc PROPERTIES
-      COMPILE_DEFINITIONS "STEREODOCK_GIT_REVISION=\"${STEREODOCK_GIT_REVISION}\"")
-  endif()
-endif()
+set(STEREODOCK_REVISION_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/revision.cc)
+add_custom_target(stereodock_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${STEREODOCK_REVISION_CC}
+          -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/write_revision.cmake
+  BYPRODUCTS ${STEREODOCK_REVISION_CC}
+  COMMENT "source revision")
+target_sources(stereodock_cli PRIVATE ${STEREODOCK_REVISION_CC})
+add_dependencies(stereodock_cli stereodock_revision)

@@ -30,6 +30,8 @@ namespace stereodock::apps {
 
 namespace fs = std::filesystem;
 
+const char* SourceRevision();  // generated: cmake/write_revision.cmake
+
 namespace {
 
 struct ReportArgs {
@@ -39,6 +41,8 @@ struct ReportArgs {
   int seeds = 20;
   int disturbed_seeds = 5;
   int threads = 2;
+  std::string suite = "paper";  ///< paper (docs/results.md) or stress (docs/stress.md)
+  int stress_seeds = 20;
 };
 
 struct Job {
@@ -95,15 +99,9 @@ std::string CpuModel() {
   return "unknown CPU";
 }
 
-// The source revision the binary was built from (STEREODOCK_GIT_REVISION, set by CMake at
-// configure time), so that a results file names the code that produced it.
-std::string Revision() {
-#ifdef STEREODOCK_GIT_REVISION
-  return STEREODOCK_GIT_REVISION;
-#else
-  return "unknown revision";
-#endif
-}
+// The source revision the binary was built from (`git describe --dirty`, written at build
+// time by cmake/write_revision.cmake), so that a results file names the code that made it.
+std::string Revision() { return SourceRevision(); }
 
 // RMS of the true y and z errors while in the docking state (mm).
 std::pair<double, double> DockingRms(const report::RunSummary& s) {
@@ -197,29 +195,20 @@ double GenerationsPer33ms() {
 
 }  // namespace
 
-int RunReport(const ReportArgs& a) {
-  const auto t_start = std::chrono::steady_clock::now();
-  std::vector<std::unique_ptr<Job>> jobs;
-  auto add = [&](const std::string& scenario, std::uint64_t seed) {
-    auto j = std::make_unique<Job>();
-    j->scenario = scenario;
-    j->seed = seed;
-    j->dir = fs::path(a.out) / scenario / ("seed_" + std::to_string(seed));
-    j->plots = seed == 1;
-    jobs.push_back(std::move(j));
-  };
-  const std::vector<std::string> starts = {"dock-front", "dock-left", "dock-right"};
-  const std::vector<std::string> regulation = {"regulate", "regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"};
-  const std::vector<std::string> disturbed = {"dock-front-current", "dock-front-bubbles", "dock-front-occluded",
-                                              "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops"};
-  for (const auto& s : starts)
-    for (int k = 1; k <= a.seeds; ++k) add(s, k);
-  for (const auto& s : regulation) add(s, 1);
-  for (const auto& s : disturbed)
-    for (int k = 1; k <= a.disturbed_seeds; ++k) add(s, k);
-  // Check every scenario before anything runs.
-  for (const auto& j : jobs) io::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
+using Jobs = std::vector<std::unique_ptr<Job>>;
 
+void AddJob(Jobs* jobs, const ReportArgs& a, const std::string& scenario, std::uint64_t seed) {
+  auto j = std::make_unique<Job>();
+  j->scenario = scenario;
+  j->seed = seed;
+  j->dir = fs::path(a.out) / scenario / ("seed_" + std::to_string(seed));
+  j->plots = seed == 1;
+  jobs->push_back(std::move(j));
+}
+
+// Checks every scenario before anything runs, then runs the jobs on a.threads threads.
+void RunJobs(const Jobs& jobs, const ReportArgs& a) {
+  for (const auto& j : jobs) io::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
   std::atomic<std::size_t> next{0};
   std::mutex print;
   auto worker = [&] {
@@ -233,6 +222,94 @@ int RunReport(const ReportArgs& a) {
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, a.threads); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+}
+
+std::string Today() {
+  std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  return date;
+}
+
+// The stress suite (issue 4): closed-loop docking at the worst severity of each disturbance
+// that still docks, a.stress_seeds seeds each (scenarios/stress/, listed in
+// scenarios/stress/README.md), written to a.doc.
+int RunStressReport(const ReportArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(fs::path(a.scenarios) / "stress"))
+    if (e.path().extension() == ".yaml") names.push_back("stress/" + e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  if (names.empty()) throw InputError(a.scenarios + "/stress", "--scenarios", "no stress scenarios (*.yaml) found");
+  Jobs jobs;
+  for (const auto& s : names)
+    for (int k = 1; k <= a.stress_seeds; ++k) AddJob(&jobs, a, s, k);
+  RunJobs(jobs, a);
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::map<std::string, std::vector<const Job*>> by;
+  for (const auto& j : jobs) by[j->scenario].push_back(j.get());
+
+  std::ostringstream md;
+  md << "# Docking at the worst severities that still dock\n\n"
+     << "Written by `stereodock report --suite stress` (`build/release/bin/stereodock report --suite stress --stress-seeds "
+     << a.stress_seeds << " --doc " << a.doc << "`), " << Today() << ", code at `" << Revision() << "`, on " << CpuModel()
+     << " (" << std::thread::hardware_concurrency() << " cores), " << a.threads << " runs in parallel; "
+     << F(total_s / 60.0) << " min in all. Raw runs: `" << a.out << "/stress/<scenario>/seed_<n>/`. "
+     << "Each scenario is `dock-front` with one disturbance at the worst severity at which it still docked in "
+     << "exploratory runs; how the severities were chosen, and what happens one step further, is in docs/robustness.md "
+     << "(\"Closed loop\").\n\n"
+     << "| scenario | disturbance | docked | time to dock median / max [s] | docking attempts median / max | "
+        "lost-marker time median / max [s] | estimation error median / p95 (worst run) [mm] | RMS e_y / e_z docking [mm] | thrust on a stale pose |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& name : names) {
+    const sim::Scenario sc = io::LoadScenario(a.scenarios + "/" + name + ".yaml");
+    std::vector<double> t, att, lost, em, ep, ry, rz;
+    int ok = 0, stale = 0;
+    for (const Job* j : by[name]) {
+      const auto& r = j->summary;
+      ok += r.outcome == "docked";
+      if (r.outcome == "docked") t.push_back(r.time_to_dock_s);
+      att.push_back(r.docking_attempts);
+      lost.push_back(r.lost_marker_s);
+      em.push_back(1000 * r.est_position_error_median_m);
+      ep.push_back(1000 * r.est_position_error_p95_m);
+      const auto [y, z] = DockingRms(r);
+      if (std::isfinite(y)) {
+        ry.push_back(y);
+        rz.push_back(z);
+      }
+      stale += r.thrust_on_stale_pose;
+    }
+    md << "| " << name.substr(7) << " | " << sc.description << " | " << ok << "/" << by[name].size() << " | " << F(Median(t))
+       << " / " << F(Max(t)) << " | " << F(Median(att), 0) << " / " << F(Max(att), 0) << " | " << F(Median(lost)) << " / "
+       << F(Max(lost)) << " | " << F(Median(em), 2) << " / " << F(Max(ep)) << " | " << F(Median(ry)) << " / " << F(Median(rz))
+       << " | " << stale << " |\n";
+  }
+  md << "\nOutcomes other than `docked` per run are in each run's summary.json; the plots of seed 1 are in its "
+        "directory.\n";
+  fs::create_directories(fs::path(a.doc).parent_path().empty() ? fs::path(".") : fs::path(a.doc).parent_path());
+  std::ofstream out(a.doc);
+  if (!out) throw InputError(a.doc, "--doc", "cannot write");
+  out << md.str();
+  std::cout << "wrote " << a.doc << " (" << F(total_s / 60.0) << " min)\n";
+  return 0;
+}
+
+int RunReport(const ReportArgs& a) {
+  if (a.suite == "stress") return RunStressReport(a);
+  const auto t_start = std::chrono::steady_clock::now();
+  Jobs jobs;
+  auto add = [&](const std::string& scenario, std::uint64_t seed) { AddJob(&jobs, a, scenario, seed); };
+  const std::vector<std::string> starts = {"dock-front", "dock-left", "dock-right"};
+  const std::vector<std::string> regulation = {"regulate", "regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"};
+  const std::vector<std::string> disturbed = {"dock-front-current", "dock-front-bubbles", "dock-front-occluded",
+                                              "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops"};
+  for (const auto& s : starts)
+    for (int k = 1; k <= a.seeds; ++k) add(s, k);
+  for (const auto& s : regulation) add(s, 1);
+  for (const auto& s : disturbed)
+    for (int k = 1; k <= a.disturbed_seeds; ++k) add(s, k);
+  RunJobs(jobs, a);
   std::cerr << "comparing the RM-GA with the full search...\n";
   const FullSearchComparison fsc = CompareWithFullSearch(10);
   const double gens = GenerationsPer33ms();
@@ -254,12 +331,9 @@ int RunReport(const ReportArgs& a) {
   };
 
   std::ostringstream md;
-  std::time_t now = std::time(nullptr);
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
   md << "# Results: the paper's experiments in simulation\n\n"
      << "Written by `stereodock report` (`build/release/bin/stereodock report --seeds " << a.seeds
-     << "`), " << date << ", code at `" << Revision() << "`, on " << CpuModel() << " (" << std::thread::hardware_concurrency()
+     << "`), " << Today() << ", code at `" << Revision() << "`, on " << CpuModel() << " (" << std::thread::hardware_concurrency()
      << " cores), " << a.threads << " runs in parallel, one core each; " << F(total_s / 60.0) << " min in all. "
      << "Every number below comes from that command; the raw runs (telemetry.csv, events.log, summary.json, plots) "
      << "are in `" << a.out << "/<scenario>/seed_<n>/`.\n\n"
@@ -436,7 +510,19 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--disturbed-seeds", args->disturbed_seeds, "seeds per disturbed docking")
       ->check(CLI::Range(0, 1000))->capture_default_str();
   sub->add_option("--threads", args->threads, "runs in parallel")->check(CLI::Range(1, 64))->capture_default_str();
-  return {sub, [args] { return RunReport(*args); }};
+  sub->add_option("--suite", args->suite,
+                  "paper: the paper's experiments (docs/results.md); stress: docking at the worst severities that still "
+                  "dock, scenarios/stress/ (docs/stress.md)")
+      ->check(CLI::IsMember({"paper", "stress"}))
+      ->capture_default_str();
+  sub->add_option("--stress-seeds", args->stress_seeds, "seeds per stress scenario")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  return {sub, [args, sub] {
+            ReportArgs a = *args;
+            if (a.suite == "stress" && sub->count("--doc") == 0) a.doc = "docs/stress.md";
+            return RunReport(a);
+          }};
 }
 
 }  // namespace stereodock::apps
