@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "stereodock/common/check.h"
+#include "stereodock/render/occluder_placement.h"
 
 namespace stereodock::sim {
 
@@ -67,18 +68,6 @@ struct ClosedLoop::Physics {
 
 namespace {
 
-// Centre distance (in radii) of two equal discs overlapping by `fraction` of their area.
-double OverlapDistance(double fraction) {
-  auto overlap = [](double d) {  // d in units of r, 0..2
-    return (2.0 * std::acos(d / 2.0) - 0.5 * d * std::sqrt(4.0 - d * d)) / M_PI;
-  };
-  double lo = 0.0, hi = 2.0;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (overlap(mid) > fraction ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 }  // namespace
 
@@ -111,7 +100,7 @@ void ClosedLoop::Log(double t, const std::string& kind, const std::string& text)
   events_.push_back({t, kind, text});
 }
 
-render::FrameEffects ClosedLoop::EffectsAt(double t) {
+render::FrameEffects ClosedLoop::EffectsAt(double t, const Isometry3& W_T_H) {
   render::FrameEffects fx;
   fx.light_gain = scenario_.image.light_gain;
   for (const auto& step : scenario_.image_disturbances.light_steps)
@@ -137,19 +126,22 @@ render::FrameEffects ClosedLoop::EffectsAt(double t) {
                  bubbles_.end());
   fx.bubbles.reserve(bubbles_.size());
   for (const auto& rb : bubbles_) fx.bubbles.push_back(rb.bubble);
-  // Occluders: a grey sphere 5 cm in front of the named marker sphere, offset sideways so
-  // that about `fraction` of the sphere's disc is covered as seen from the vehicle.
+  // Occluders: a grey sphere between the cameras and the named marker sphere, placed each
+  // frame for the cameras' current positions so that it hides `fraction` of the sphere's
+  // silhouette (mean over both cameras; at 1 wholly, from both), the same placement as the
+  // robustness sweep (render/occluder_placement.h). A fixed occluder would uncover the sphere
+  // by parallax as the vehicle moves.
   const auto& station = scenario_.world.station;
+  std::vector<Vec3> eyes_W;
+  for (const auto side : geometry::kSides) eyes_W.push_back(W_T_H * rig_.C_T_H(side).inverse().translation());
   for (const auto& o : scenario_.image_disturbances.occluders) {
     if (!o.when.Contains(t) || o.fraction <= 0.0) continue;
     for (const auto& sp : scenario_.world.marker.spheres) {
       if (sp.name != o.sphere) continue;
-      render::Occluder occ;
-      const double r = sp.radius_m * (o.fraction >= 1.0 ? 1.35 : 1.0);
-      const double d = o.fraction >= 1.0 ? 0.0 : OverlapDistance(o.fraction) * sp.radius_m;
-      occ.center_W = station.W_T_M * (sp.center_M + Vec3(-0.05, d, 0.0));
-      occ.radius_m = r;
-      fx.occluders.push_back(occ);
+      const Vec3 c_W = station.W_T_M * sp.center_M;
+      // Sideways outward (away from the marker's centre), so the other spheres stay clear.
+      const Vec3 side = station.W_T_M.linear() * sp.center_M;
+      fx.occluders.push_back(render::OccluderForFraction(c_W, sp.radius_m, eyes_W, std::min(1.0, o.fraction), side));
     }
   }
   return fx;
@@ -257,7 +249,7 @@ const TelemetryRow& ClosedLoop::Step() {
     row.frame = estimation::FrameCheck::kStale;
     row.fault = "estimator_busy";
   } else {
-    const render::FrameEffects fx = EffectsAt(t);
+    const render::FrameEffects fx = EffectsAt(t, W_T_H);
     renderer_->RenderInto(W_T_H, fx, &images_);
     std::string fault;
     ApplyCameraFaults(t, &images_, &fault);

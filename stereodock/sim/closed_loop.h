@@ -67,7 +67,7 @@ class ClosedLoop {
 
  private:
   struct Physics;
-  render::FrameEffects EffectsAt(double t);
+  render::FrameEffects EffectsAt(double t, const geometry::Isometry3& W_T_H);
   void ApplyCameraFaults(double t, render::StereoImages* im, std::string* fault);
   void Log(double t, const std::string& kind, const std::string& text);
   void LogWindows(double t);

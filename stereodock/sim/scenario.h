@@ -63,7 +63,7 @@ struct ImageDisturbanceParams {
   struct Occluder {
     TimeWindow when;
     std::string sphere;            ///< marker sphere name to hide
-    double fraction = 1.0;         ///< 0..1 of the sphere's silhouette covered (approximate)
+    double fraction = 1.0;         ///< 0..1 of the sphere's silhouette hidden (mean of both cameras, placed each frame)
   };
   std::vector<Occluder> occluders;
   struct LightStep {

@@ -6,7 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include <random>
+
 #include <gtest/gtest.h>
+
+#include "stereodock/vision/hue_masks.h"
 
 #include "tests/sim/closed_loop_util.h"
 #include "tests/test_util.h"
@@ -191,6 +195,54 @@ TEST(ClosedLoopTest, SameSeedSameRunThroughBubbles) {
     TelemetryRow x = a.rows[i], y = b.rows[i];
     x.estimator_ms = y.estimator_ms = 0.0;
     ASSERT_EQ(FormatCsvRow(x), FormatCsvRow(y)) << "period " << i;
+  }
+}
+
+// An occluder hides its sphere as seen from where the cameras are now, frame after frame:
+// a wholly hidden red sphere leaves (almost) no red pixels in either image wherever the
+// vehicle is, while the other spheres stay in view.
+TEST(ClosedLoopTest, OccluderHidesItsSphereFromBothCamerasWhereverTheVehicleIs) {
+  const Scenario base = Load("regulate");
+  const auto& marker = base.world.marker;
+  int red = -1;
+  for (int i = 0; i < marker.size(); ++i) {
+    if (marker.spheres[i].name == "red") red = i;
+  }
+  ASSERT_GE(red, 0);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 8; ++k) {
+    Scenario s = base;
+    ImageDisturbanceParams::Occluder occ;
+    occ.when = {0.0, 100.0};
+    occ.sphere = "red";
+    occ.fraction = 1.0;
+    s.image_disturbances.occluders = {occ};
+    // Around the servoing start: up to ±15 cm in x, ±6 cm in y, ±3 cm in z, ±5° of yaw.
+    const geometry::Vec3 dp(0.15 * u(rng), 0.06 * u(rng), 0.03 * u(rng));
+    s.start_W_T_H = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, 0.087 * u(rng)) * base.start_W_T_H.linear(),
+                                           base.start_W_T_H.translation() + dp);
+    ClosedLoop loop(s, geometry::StereoRig::Default());
+    vision::HueMasker masker(marker);
+    for (int p = 0; p < 3; ++p) loop.Step();
+    for (int c = 0; c < 2; ++c) {
+      vision::CodeImage code;
+      masker.Compute(loop.last_images().image[c], &code);
+      int count[3] = {0, 0, 0};
+      for (int y = 0; y < code.rows; ++y) {
+        const std::uint8_t* row = code.ptr<std::uint8_t>(y);
+        for (int x = 0; x < code.cols; ++x) {
+          for (int i = 0; i < 3; ++i) count[i] += (row[x] >> i) & 1;
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        if (i == red) {
+          EXPECT_LT(count[i], 20) << "pose " << k << ", camera " << c << ": red pixels left";
+        } else {
+          EXPECT_GT(count[i], 300) << "pose " << k << ", camera " << c << ": sphere " << i << " hidden too";
+        }
+      }
+    }
   }
 }
 
