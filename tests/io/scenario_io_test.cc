@@ -3,6 +3,7 @@
 #include "stereodock/io/scenario_io.h"
 
 #include <filesystem>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,11 @@ void ExpectError(const std::string& file, const std::string& field, const std::s
 
 TEST(ScenarioIoTest, ShippedScenariosLoadAndRoundTrip) {
   int n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(STEREODOCK_SOURCE_DIR "/scenarios")) {
+  std::vector<std::filesystem::path> files;
+  for (const char* dir : {STEREODOCK_SOURCE_DIR "/scenarios", STEREODOCK_SOURCE_DIR "/scenarios/stress"})
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) files.push_back(entry.path());
+  for (const auto& path : files) {
+    const std::filesystem::directory_entry entry(path);
     if (entry.path().extension() != ".yaml") continue;
     ++n;
     const sim::Scenario s = LoadScenario(entry.path().string());
@@ -36,7 +41,7 @@ TEST(ScenarioIoTest, ShippedScenariosLoadAndRoundTrip) {
     EXPECT_LT((back.start_W_T_H.matrix() - s.start_W_T_H.matrix()).norm(), 1e-9);
     EXPECT_EQ(back.disturbances.pushes.size(), s.disturbances.pushes.size());
   }
-  EXPECT_GE(n, 8);
+  EXPECT_GE(n, 8 + 6);  // the paper's scenarios, the disturbed ones and the stress suite
 }
 
 // The resolved scenario names the vehicle preset it started from, and reloading it gives
