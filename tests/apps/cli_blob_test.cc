@@ -15,24 +15,15 @@ const std::string kCalib = ConfigPath("stereo_calib.yaml");
 const std::string kMarker = ConfigPath("marker.yaml");
 const std::string kPose = "0.55,-0.04,-0.06,-2,3,-6";  // x,y,z m, roll,pitch,yaw deg
 
-class CliBlob : public ::testing::Test {
+class CliBlob : public RenderedPairTest {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(MakeTempDir("cli_blob"));
-    const CliResult r = RunCli({"render", "--calib", kCalib, "--marker", kMarker, "--pose", kPose,
-                                "--left", Left(), "--right", Right()});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string Left() { return *dir_ + "/left.png"; }
-  static std::string Right() { return *dir_ + "/right.png"; }
+  static void SetUpTestSuite() { RenderPair("cli_blob", kPose); }
+  static void TearDownTestSuite() { DeletePair(); }
   static std::vector<std::string> Args() {
     return {"estimate", "--calib", kCalib, "--marker", kMarker, "--left", Left(), "--right", Right(),
             "--estimator", "blob", "--frames", "3"};
   }
-  static std::string* dir_;
 };
-std::string* CliBlob::dir_ = nullptr;
 
 TEST_F(CliBlob, JsonRecoversTheRenderedPose) {
   auto args = Args();

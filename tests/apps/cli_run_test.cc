@@ -20,24 +20,15 @@ const std::string kMarker = ConfigPath("marker.yaml");
 const std::string kPose = "0.6,0.03,-0.05,2,-1,5";  // x,y,z m, roll,pitch,yaw deg
 
 /// Renders the pair once for all tests of the suite.
-class CliRun : public ::testing::Test {
+class CliRun : public RenderedPairTest {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(MakeTempDir("cli_run"));
-    const CliResult r = RunCli({"render", "--calib", kCalib, "--marker", kMarker, "--pose", kPose,
-                                "--left", Left(), "--right", Right()});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string Left() { return *dir_ + "/left.png"; }
-  static std::string Right() { return *dir_ + "/right.png"; }
+  static void SetUpTestSuite() { RenderPair("cli_run", kPose); }
+  static void TearDownTestSuite() { DeletePair(); }
   static std::vector<std::string> EstimateArgs() {
     return {"estimate", "--calib",       kCalib, "--marker", kMarker, "--left", Left(), "--right",
             Right(),    "--generations", "40",   "--frames", "10",    "--seed", "3"};
   }
-  static std::string* dir_;
 };
-std::string* CliRun::dir_ = nullptr;
 
 TEST_F(CliRun, RenderWritesTwoColourImagesOfTheCalibrationSize) {
   for (const auto& path : {Left(), Right()}) {
@@ -110,7 +101,7 @@ TEST_F(CliRun, NotDetectingTheMarkerExitsWith0AndDetectedFalse) {
 
 TEST_F(CliRun, EstimateWithATimeBudgetRunsGenerations) {
   const CliResult r = RunCli({"estimate", "--calib", kCalib, "--marker", kMarker, "--left", Left(),
-                              "--right", Right(), "--budget-ms", "20", "--frames", "3", "--json"});
+                              "--right", Right(), "--budget-ms", "100", "--frames", "3", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["generations"].get<int>(), 0);

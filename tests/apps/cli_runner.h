@@ -96,4 +96,26 @@ inline std::string ConfigPath(const std::string& name) {
   return std::string(STEREODOCK_SOURCE_DIR) + "/config/" + name;
 }
 
+/// A suite that renders one stereo pair of the shipped calibration and marker once, with
+/// `stereodock render`, for all its tests. Derive, and call RenderPair(tag, pose) from
+/// SetUpTestSuite and DeletePair() from TearDownTestSuite.
+class RenderedPairTest : public ::testing::Test {
+ protected:
+  static void RenderPair(const std::string& tag, const std::string& pose) {
+    dir_ = new std::string(MakeTempDir(tag));
+    const CliResult r = RunCli({"render", "--calib", Calib(), "--marker", Marker(), "--pose", pose,
+                                "--left", Left(), "--right", Right()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void DeletePair() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string Calib() { return ConfigPath("stereo_calib.yaml"); }
+  static std::string Marker() { return ConfigPath("marker.yaml"); }
+  static std::string Left() { return *dir_ + "/left.png"; }
+  static std::string Right() { return *dir_ + "/right.png"; }
+  inline static std::string* dir_ = nullptr;
+};
+
 }  // namespace stereodock::testing
