@@ -243,6 +243,8 @@ struct Scratch {
   // One reduced row of pool hits, structure of arrays (PoolRow).
   std::vector<float> r_t, r_pz, r_u, r_v, r_fp, r_eled, r_dist, r_veil;
   std::vector<std::int32_t> r_face;
+  std::vector<float> r_w00, r_w10, r_w01, r_w11;             // PoolRow's bilinear weights (AVX2)
+  std::vector<std::int32_t> r_p, r_q, r_iz, r_id, r_it;      // ... texel and table offsets
   std::vector<std::uint8_t> ext_id;  // reduced ids with a replicated border
   std::vector<std::pair<int, int>> edge_px;
   std::vector<cv::Vec3b> edge_col;
@@ -370,6 +372,148 @@ int VerticalRow(const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0,
   return VerticalRowSse2(h0, h1, w0, w1, nz, dst, n);
 }
 
+
+// The arithmetic stage of PoolRow (exit of the pool box, hit point, merged-LED term) for a
+// run of rays, 8 at a time. The operations and their order are those of the SSE and
+// scalar loops (no FMA: the same roundings, bit-identical results).
+struct PoolArith {
+  const float *dxc, *dyc, *dzc;
+  float *T, *PZ, *U, *VV, *FP, *EL, *DI;
+  std::int32_t* FA;
+  M3 R;
+  float ox, oy, oz, hx, hy, D, lx, ly, lz, ax, ay, az, P, kb, fps;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// (Helpers instead of lambdas: a lambda would not inherit the target attribute.)
+__attribute__((target("avx2"))) inline __m256 Sel8(__m256 m, __m256 x, __m256 y) {
+  return _mm256_blendv_ps(y, x, m);
+}
+__attribute__((target("avx2"))) inline __m256i TransIndex8(__m256 d, __m256 tscale, __m256i tlast) {
+  __m256i i = _mm256_cvttps_epi32(_mm256_mul_ps(d, tscale));
+  i = _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), tlast);
+  return _mm256_mullo_epi32(i, _mm256_set1_epi32(3));
+}
+
+__attribute__((target("avx2"))) int PoolArithAvx2(const PoolArith& a, int n) {
+#define sel Sel8
+#define set _mm256_set1_ps
+  const __m256 zero = _mm256_setzero_ps(), one = set(1.f), sign = set(-0.f);
+  const M3& R = a.R;
+  const __m256 r00 = set(R.r0.x), r01 = set(R.r0.y), r02 = set(R.r0.z);
+  const __m256 r10 = set(R.r1.x), r11 = set(R.r1.y), r12 = set(R.r1.z);
+  const __m256 r20 = set(R.r2.x), r21 = set(R.r2.y), r22 = set(R.r2.z);
+  const __m256 vox = set(a.ox), voy = set(a.oy), voz = set(a.oz), vhx = set(a.hx), vhy = set(a.hy);
+  const __m256 nxp = set(a.hx - a.ox), nxn = set(-a.hx - a.ox), nyp = set(a.hy - a.oy), nyn = set(-a.hy - a.oy);
+  const __m256 nzp = set(a.D - a.oz), nzn = set(-a.oz);
+  const __m256 vlx = set(a.lx), vly = set(a.ly), vlz = set(a.lz), vax = set(a.ax), vay = set(a.ay), vaz = set(a.az);
+  const __m256 vkb = set(a.kb), vP = set(a.P), vfps = set(a.fps), cmin = set(0.05f);
+  const __m256 f1 = one, f3 = set(3.f), f2 = set(2.f), f5 = set(5.f), f4 = set(4.f);
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    const __m256 cx = _mm256_loadu_ps(a.dxc + j), cy = _mm256_loadu_ps(a.dyc + j), cz = _mm256_loadu_ps(a.dzc + j);
+    const __m256 dx = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r00, cx), _mm256_mul_ps(r01, cy)), _mm256_mul_ps(r02, cz));
+    const __m256 dy = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r10, cx), _mm256_mul_ps(r11, cy)), _mm256_mul_ps(r12, cz));
+    const __m256 dz = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r20, cx), _mm256_mul_ps(r21, cy)), _mm256_mul_ps(r22, cz));
+    const __m256 sx = _mm256_cmp_ps(dx, zero, _CMP_GE_OQ), sy = _mm256_cmp_ps(dy, zero, _CMP_GE_OQ),
+                 sz = _mm256_cmp_ps(dz, zero, _CMP_GE_OQ);
+    const __m256 tx = _mm256_div_ps(sel(sx, nxp, nxn), dx);
+    const __m256 ty = _mm256_div_ps(sel(sy, nyp, nyn), dy);
+    const __m256 tz = _mm256_div_ps(sel(sz, nzp, nzn), dz);
+    const __m256 ym = _mm256_cmp_ps(ty, tz, _CMP_LE_OQ);
+    const __m256 tyz = sel(ym, ty, tz);
+    const __m256 xm = _mm256_cmp_ps(tx, tyz, _CMP_LE_OQ);
+    const __m256 t = _mm256_max_ps(zero, sel(xm, tx, tyz));
+    const __m256 face = sel(xm, sel(sx, f1, zero), sel(ym, sel(sy, f3, f2), sel(sz, f5, f4)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(a.FA + j), _mm256_cvttps_epi32(face));
+    const __m256 px = _mm256_add_ps(vox, _mm256_mul_ps(t, dx));
+    const __m256 py = _mm256_add_ps(voy, _mm256_mul_ps(t, dy));
+    const __m256 pz = _mm256_add_ps(voz, _mm256_mul_ps(t, dz));
+    _mm256_storeu_ps(a.T + j, t);
+    _mm256_storeu_ps(a.PZ + j, pz);
+    _mm256_storeu_ps(a.U + j, sel(xm, _mm256_add_ps(py, vhy), _mm256_add_ps(px, vhx)));
+    _mm256_storeu_ps(a.VV + j, sel(_mm256_or_ps(xm, ym), pz, _mm256_add_ps(py, vhy)));
+    const __m256 cosn = sel(xm, _mm256_andnot_ps(sign, dx), sel(ym, _mm256_andnot_ps(sign, dy), _mm256_andnot_ps(sign, dz)));
+    _mm256_storeu_ps(a.FP + j, _mm256_div_ps(_mm256_mul_ps(t, vfps), _mm256_max_ps(cosn, cmin)));
+    const __m256 vx = _mm256_sub_ps(vlx, px), vy = _mm256_sub_ps(vly, py), vz = _mm256_sub_ps(vlz, pz);
+    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(vx, vx), _mm256_mul_ps(vy, vy)), _mm256_mul_ps(vz, vz));
+    const __m256 dist = _mm256_sqrt_ps(d2);
+    const __m256 inv = _mm256_div_ps(one, dist);
+    const __m256 nxv = _mm256_xor_ps(vx, _mm256_and_ps(sx, sign)), nyv = _mm256_xor_ps(vy, _mm256_and_ps(sy, sign));
+    const __m256 nd = sel(xm, nxv, sel(ym, nyv, _mm256_xor_ps(vz, sign)));
+    const __m256 ndl = _mm256_max_ps(zero, _mm256_mul_ps(nd, inv));
+    const __m256 va = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(vx, vax), _mm256_mul_ps(vy, vay)), _mm256_mul_ps(vz, vaz));
+    const __m256 ca = _mm256_xor_ps(_mm256_mul_ps(va, inv), sign);
+    const __m256 g = _mm256_max_ps(zero, _mm256_sub_ps(one, _mm256_mul_ps(_mm256_sub_ps(one, ca), vkb)));
+    _mm256_storeu_ps(a.EL + j, _mm256_div_ps(_mm256_mul_ps(_mm256_mul_ps(ndl, _mm256_mul_ps(g, g)), vP), d2));
+    _mm256_storeu_ps(a.DI + j, dist);
+  }
+#undef sel
+#undef set
+  return j;
+}
+#endif
+
+// The index stage of PoolRow's gather, 8 rays at a time: texture level, texel offsets and
+// bilinear weights, transmittance table offsets (the scalar arithmetic of the SSE gather
+// loop, same operations, so the same values). The loads stay 4-wide per ray (AVX2 gathers
+// of single channels were slower). Lanes of surface rays (face 4) are left unused.
+struct PoolIndex {
+  const std::int32_t* rec_off;   // per face · levels + level: offset of the level in tex_flat
+  const std::int32_t* rec_stride3;
+  const float *rec_inv, *rec_maxu, *rec_maxv;
+  int levels, T_last;
+  const float *FP, *U, *VV, *PZ, *DI, *T;
+  const std::int32_t* FA;
+  float *w00, *w10, *w01, *w11;
+  std::int32_t *p, *q, *iz, *id, *it;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) int PoolIndexAvx2(const PoolIndex& g, int n) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f);
+  const __m256 half = _mm256_set1_ps(0.5f), tscale = _mm256_set1_ps(1.0f / kLutStep);
+  const __m256i izero = _mm256_setzero_si256(), lmax = _mm256_set1_epi32(g.levels - 1);
+  const __m256i tlast = _mm256_set1_epi32(g.T_last), four = _mm256_set1_epi32(4);
+  const __m256i vlev = _mm256_set1_epi32(g.levels), three = _mm256_set1_epi32(3);
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    __m256i face = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.FA + j));
+    face = _mm256_andnot_si256(_mm256_cmpeq_epi32(face, four), face);  // surface lanes: face 0
+    const __m256i bits = _mm256_castps_si256(_mm256_loadu_ps(g.FP + j));
+    __m256i level = _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(0xff)),
+                                     _mm256_set1_epi32(127));
+    level = _mm256_min_epi32(_mm256_max_epi32(level, izero), lmax);
+    const __m256i rec = _mm256_add_epi32(_mm256_mullo_epi32(face, vlev), level);
+    const __m256 inv = _mm256_i32gather_ps(g.rec_inv, rec, 4);
+    const __m256 maxu = _mm256_i32gather_ps(g.rec_maxu, rec, 4);
+    const __m256 maxv = _mm256_i32gather_ps(g.rec_maxv, rec, 4);
+    const __m256i off = _mm256_i32gather_epi32(g.rec_off, rec, 4);
+    const __m256i stride3 = _mm256_i32gather_epi32(g.rec_stride3, rec, 4);
+    // std::min(std::max(x, 0), m) = MINPS(m, MAXPS(0, x)) (the same operand on ties).
+    const __m256 fu = _mm256_min_ps(maxu, _mm256_max_ps(zero, _mm256_sub_ps(_mm256_mul_ps(_mm256_loadu_ps(g.U + j), inv), half)));
+    const __m256 fv = _mm256_min_ps(maxv, _mm256_max_ps(zero, _mm256_sub_ps(_mm256_mul_ps(_mm256_loadu_ps(g.VV + j), inv), half)));
+    const __m256i iu = _mm256_cvttps_epi32(fu), iv = _mm256_cvttps_epi32(fv);
+    const __m256 a = _mm256_sub_ps(fu, _mm256_cvtepi32_ps(iu)), b = _mm256_sub_ps(fv, _mm256_cvtepi32_ps(iv));
+    // p = off + 3 (iv · stride + iu) = off + iv · stride3 + 3 iu; q = p + stride3.
+    const __m256i p = _mm256_add_epi32(_mm256_add_epi32(off, _mm256_mullo_epi32(iv, stride3)),
+                                       _mm256_mullo_epi32(iu, three));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.p + j), p);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.q + j), _mm256_add_epi32(p, stride3));
+    const __m256 oma = _mm256_sub_ps(one, a), omb = _mm256_sub_ps(one, b);
+    _mm256_storeu_ps(g.w00 + j, _mm256_mul_ps(oma, omb));
+    _mm256_storeu_ps(g.w10 + j, _mm256_mul_ps(a, omb));
+    _mm256_storeu_ps(g.w01 + j, _mm256_mul_ps(oma, b));
+    _mm256_storeu_ps(g.w11 + j, _mm256_mul_ps(a, b));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.iz + j),
+                        TransIndex8(_mm256_max_ps(_mm256_loadu_ps(g.PZ + j), zero), tscale, tlast));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.id + j), TransIndex8(_mm256_loadu_ps(g.DI + j), tscale, tlast));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.it + j), TransIndex8(_mm256_loadu_ps(g.T + j), tscale, tlast));
+  }
+  return j;
+}
+#endif
+
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -398,6 +542,11 @@ struct SceneRenderer::Impl {
   std::vector<std::int16_t> vw1;    // vertical weight of the second row ×16, per pixel row
   std::vector<int> vr0, vr1;        // rows of the reduced image per pixel row
   float fp_scale = 0.01f;           // angle between reduced samples, rad (texture level)
+  // The pool textures for PoolRow's 8-wide index stage: every face's levels concatenated, and
+  // per (face, level) the level's offset, 3 × stride, 1 / texel and clamps.
+  std::vector<float> tex_flat;
+  std::vector<std::int32_t> tex_off, tex_stride3;
+  std::vector<float> tex_inv, tex_maxu, tex_maxv;
   float beam_inv_se = 1.f;          // LED beam: f = max(0, 1 - (1 - cos a) · inv_se)²
   float shininess = 40.f;
   BoxM block, plate;
@@ -472,8 +621,16 @@ void SceneRenderer::Impl::PoolRow(const CameraFrame& f, const float* dxc, const 
   const float P = led ? static_cast<float>(f.n_leds) * f.led_power : 0.f;
   const float kb = beam_inv_se;
   const float fps = fp_scale / tex.texel0_m;
-  // Arithmetic stage: branch-free; four rays at a time with SSE, the rest scalar.
+  // Arithmetic stage: branch-free; eight rays at a time with AVX2 (when the CPU has it),
+  // four with SSE, the rest scalar.
   int j = 0;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (HasAvx2()) {
+    const PoolArith pa{dxc, dyc, dzc, T, PZ, U, VV, FP, EL, DI, FA, R, ox, oy, oz, hx, hy, D,
+                       lx, ly, lz, ax, ay, az, P, kb, fps};
+    j = PoolArithAvx2(pa, n);
+  }
+#endif
 #if defined(__SSE2__)
   {
     auto sel = [](__m128 m, __m128 x, __m128 y) { return _mm_or_ps(_mm_and_ps(m, x), _mm_andnot_ps(m, y)); };
@@ -584,7 +741,48 @@ void SceneRenderer::Impl::PoolRow(const CameraFrame& f, const float* dxc, const 
     const __m128 ledc = _mm_setr_ps(f.led_col.x, f.led_col.y, f.led_col.z, 0.f);
     const __m128 binf = _mm_setr_ps(f.binf.x, f.binf.y, f.binf.z, 0.f);
     const bool veil = f.led_veil > 0.f;
-    for (j = 0; j < n; ++j) {
+    j = 0;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (HasAvx2()) {
+      for (auto* v : {&sc->r_w00, &sc->r_w10, &sc->r_w01, &sc->r_w11}) v->resize(n);
+      for (auto* v : {&sc->r_p, &sc->r_q, &sc->r_iz, &sc->r_id, &sc->r_it}) v->resize(n);
+      const PoolIndex pi{tex_off.data(), tex_stride3.data(), tex_inv.data(), tex_maxu.data(),
+                         tex_maxv.data(), tex.levels, f.T_last, FP, U, VV, PZ, DI, T, FA,
+                         sc->r_w00.data(), sc->r_w10.data(), sc->r_w01.data(), sc->r_w11.data(),
+                         sc->r_p.data(), sc->r_q.data(), sc->r_iz.data(), sc->r_id.data(), sc->r_it.data()};
+      const int m = PoolIndexAvx2(pi, n);
+      const float* tx = tex_flat.data();
+      for (; j < m; ++j) {
+        float* out = bgr + 3 * j;
+        const int face = FA[j];
+        __m128 c;
+        if (face == 4) {
+          const V3 cs = TracePool(f, V3(dxc[j], dyc[j], dzc[j]));
+          c = _mm_setr_ps(cs.x, cs.y, cs.z, 0.f);
+        } else {
+          const float* p = tx + sc->r_p[j];
+          const float* q = tx + sc->r_q[j];
+          const __m128 albedo = _mm_add_ps(
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(sc->r_w00[j]), load3(p)),
+                                    _mm_mul_ps(_mm_set1_ps(sc->r_w10[j]), load3(p + 3))),
+                         _mm_mul_ps(_mm_set1_ps(sc->r_w01[j]), load3(q))),
+              _mm_mul_ps(_mm_set1_ps(sc->r_w11[j]), load3(q + 3)));
+          const __m128 Tz = load3(Tf + sc->r_iz[j]);
+          const __m128 Td = load3(Tf + sc->r_id[j]);
+          const __m128 Tt = load3(Tf + sc->r_it[j]);
+          const __m128 E = _mm_add_ps(_mm_mul_ps(Tz, _mm_set1_ps(f.pool_E[face])),
+                                      _mm_mul_ps(_mm_mul_ps(ledc, Td), _mm_set1_ps(EL[j])));
+          const __m128 Lr = _mm_mul_ps(_mm_mul_ps(albedo, E), v255);
+          __m128 B = binf;
+          if (veil) B = _mm_add_ps(B, _mm_mul_ps(ledc, _mm_set1_ps(VE[j])));
+          c = _mm_add_ps(B, _mm_mul_ps(_mm_sub_ps(Lr, B), Tt));
+        }
+        c = _mm_mul_ps(c, _mm_set1_ps(vig[j]));
+        _mm_storeu_ps(out, _mm_min_ps(c, v255));
+      }
+    }
+#endif
+    for (; j < n; ++j) {
       float* out = bgr + 3 * j;
       const int face = FA[j];
       __m128 c;
@@ -779,6 +977,26 @@ SceneRenderer::Impl::Impl(const geometry::StereoRig& r, const world::World& wo,
   }
 
   tex = internal::BuildPoolTextures(world.pool, o.look);
+  {
+    const int nrec = 6 * tex.levels;
+    tex_off.assign(nrec, 0);
+    tex_stride3.assign(nrec, 0);
+    tex_inv.assign(nrec, 0.f);
+    tex_maxu.assign(nrec, 0.f);
+    tex_maxv.assign(nrec, 0.f);
+    tex_flat.clear();
+    for (int fc = 0; fc < 6; ++fc)
+      for (int l = 0; l < tex.levels && l < static_cast<int>(tex.face[fc].levels.size()); ++l) {
+        const internal::TextureLevel& L = tex.face[fc].levels[l];
+        const int rc = fc * tex.levels + l;
+        tex_off[rc] = static_cast<std::int32_t>(tex_flat.size());
+        tex_stride3[rc] = 3 * L.stride;
+        tex_inv[rc] = L.inv_texel_m;
+        tex_maxu[rc] = L.max_u;
+        tex_maxv[rc] = L.max_v;
+        tex_flat.insert(tex_flat.end(), L.bgr.begin(), L.bgr.end());
+      }
+  }
   noise = internal::NoiseTexture(3 * w, h, o.sensor.noise_sigma, o.sensor.seed);
   BuildTransmittance(o.water.Attenuation(o.water.turbidity), &lut);
 
