@@ -9,7 +9,6 @@ namespace stereodock::render {
 using geometry::Vec3;
 
 double EqualDiscOverlapDistance(double fraction) {
-  // Copied from sim/closed_loop.cc (OverlapDistance), which this module may not include.
   auto overlap = [](double d) {  // d in units of r, 0..2
     return (2.0 * std::acos(d / 2.0) - 0.5 * d * std::sqrt(4.0 - d * d)) / M_PI;
   };

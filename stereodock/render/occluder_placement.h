@@ -1,7 +1,8 @@
 // Where to put an occluder so that it hides a given fraction of one marker sphere, as seen
 // by the stereo cameras, and how much of a sphere a disc-shaped object hides. Pure
 // geometry on angular discs (a sphere seen from an eye is a cone of half-angle asin(r/d));
-// used by the robustness sweep (report/sweep.h). The closed loop has its own simpler rule.
+// used by the robustness sweep (report/sweep.h) and, every frame, by the closed loop's
+// occluder disturbance (sim/closed_loop.cc).
 #pragma once
 
 #include <vector>
@@ -14,7 +15,7 @@
 namespace stereodock::render {
 
 /// Centre distance, in radii, of two equal discs that overlap by `fraction` (0..1) of their
-/// area (the same bisection as sim::ClosedLoop's occluder rule).
+/// area.
 double EqualDiscOverlapDistance(double fraction);
 
 /// Fraction (0..1) of a disc of radius `a` covered by a disc of radius `b` whose centre is
