@@ -1,4 +1,5 @@
-// BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms), and
+// BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms; with the
+// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones), and
 // the original cv::cvtColor(BGR2HSV_FULL) + table loop as the machine-independent baseline.
 #include <benchmark/benchmark.h>
 
@@ -21,6 +22,21 @@ void BM_HueMasks(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());  // stereo pairs
 }
 BENCHMARK(BM_HueMasks)->Unit(benchmark::kMicrosecond);
+
+// The RM-GA's masks (docs/colour.md): statistics of the pair, white balance and adapted
+// gates, then both code images, per stereo pair.
+void BM_HueMasksAdaptive(benchmark::State& state) {
+  const BenchScene& s = Scene();
+  vision::HueMasker masker(s.marker, vision::MaskOptions{});
+  vision::StereoCodes codes;
+  for (auto _ : state) {
+    masker.ComputeStereo(s.images.image[0], s.images.image[1], &codes);
+    benchmark::DoNotOptimize(codes.code[1].data);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());  // stereo pairs
+}
+BENCHMARK(BM_HueMasksAdaptive)->Unit(benchmark::kMicrosecond);
 
 // The implementation before docs/benchmarks.md's changes: a full HSV image, then a table.
 void BM_HueMasksReference(benchmark::State& state) {

@@ -1,7 +1,11 @@
 // Colour-code masks with a hue lookup table and saturation/value gates.
 //
 // A pixel's code is hue_table()[H] & gate, gate = (S >= s_min && V >= v_min), where H, S, V
-// are exactly OpenCV's 8-bit COLOR_BGR2HSV_FULL values. Rather than converting the whole
+// are exactly OpenCV's 8-bit COLOR_BGR2HSV_FULL values. With adapted gates (Adapt,
+// UseGates; docs/colour.md) each channel is first white-balanced, x' = min(255, (x g + 64) >> 7)
+// with g = gain × 128, H and V are those of the balanced colour and the saturation gate is
+// the line d >= floor((a V + 256 b) / 2^15) itself (a second slope for the spheres in
+// grey_bits); the SIMD path below takes the same steps. Rather than converting the whole
 // image with cv::cvtColor and then reading the table (two passes, a 3-channel temporary,
 // ~1.7 ms per 640x480 stereo pair on the benchmark machine), both steps are fused and done
 // 16 pixels at a time with SSE2, the x86-64 baseline. OpenCV's integer formula
@@ -43,9 +47,28 @@ double HueDistanceDeg(double a_deg, double b_deg) {
   return d > 180.0 ? 360.0 - d : d;
 }
 
-HueMasker::HueMasker(const marker::MarkerModel& marker) {
+bool MaskOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (stats_step_px < 1 || stats_step_px > 64) return fail("stats_step_px must be in 1..64");
+  if (!(white_balance_strength >= 0.0 && white_balance_strength <= 1.0))
+    return fail("white_balance_strength must be in 0..1");
+  if (!(max_gain >= 1.0 && max_gain <= 1.95)) return fail("max_gain must be in 1..1.95");
+  if (!(min_saturation >= 0.0 && min_saturation <= 0.99)) return fail("min_saturation must be in 0..0.99");
+  if (!(grey_factor >= 0.0 && grey_factor <= 4.0)) return fail("grey_factor must be in 0..4");
+  if (!(grey_hue_margin_deg >= 0.0 && grey_hue_margin_deg <= 180.0)) return fail("grey_hue_margin_deg must be in 0..180");
+  if (!(noise_factor >= 0.0 && noise_factor <= 20.0)) return fail("noise_factor must be in 0..20");
+  if (!(min_chroma_dn >= 0.0 && min_chroma_dn <= 128.0)) return fail("min_chroma_dn must be in 0..128");
+  if (!(value_fraction >= 0.0 && value_fraction <= 1.0)) return fail("value_fraction must be in 0..1");
+  return true;
+}
+
+HueMasker::HueMasker(const marker::MarkerModel& marker, const MaskOptions& options) : options_(options) {
   std::string why;
   STEREODOCK_CHECK_MSG(marker.IsValid(&why), why);
+  STEREODOCK_CHECK_MSG(options.IsValid(&why), why);
   for (int h = 0; h < 256; ++h) {
     const double hue = h * 360.0 / 256.0;
     std::uint8_t bits = 0;
@@ -56,15 +79,31 @@ HueMasker::HueMasker(const marker::MarkerModel& marker) {
     hue_lut_[h] = bits;
   }
   // 8-bit S and V are round(255 * s); a pixel passes when its 8-bit value reaches the gate.
-  s_min_ = static_cast<std::uint8_t>(std::lround(255.0 * marker.saturation_min));
-  v_min_ = static_cast<std::uint8_t>(std::lround(255.0 * marker.value_min));
+  for (const auto& sp : marker.spheres) sphere_hues_.emplace_back(sp.hue_deg, sp.hue_tol_deg);
+  fixed_s_min_ = static_cast<std::uint8_t>(std::lround(255.0 * marker.saturation_min));
+  fixed_v_min_ = static_cast<std::uint8_t>(std::lround(255.0 * marker.value_min));
 
   // OpenCV's tables (saturate_cast<int> of a double rounds to nearest).
   for (int i = 1; i < 256; ++i) {
     sdiv_[i] = static_cast<int>(std::lround((255 << 12) / (1.0 * i)));
     hdiv_[i] = static_cast<int>(std::lround((256 << 12) / (6.0 * i)));
   }
+  SetFixedSaturationGate();
+  BuildArcs();
+}
 
+void HueMasker::UseFixedGates() { SetFixedSaturationGate(); }
+
+void HueMasker::SetFixedSaturationGate() {
+  s_min_ = fixed_s_min_;
+  v_min_ = fixed_v_min_;
+  balanced_ = false;
+  gains_q7_ = {128, 128, 128};
+  gates_ = FrameGates{};
+  gates_.value_min = v_min_;
+  gates_.saturation_slope = s_min_ / 255.0;
+  gate_s_ = GateS::kFloat;
+  gate_a_ = gate_b_ = 0;
   // S >= s_min is d >= dmin[V] for a non-decreasing step function dmin; look for a line
   // L(V) = floor((a V + 256 b) / 2^15) that takes the same decision for every d <= V.
   if (s_min_ == 0) {
@@ -102,7 +141,127 @@ HueMasker::HueMasker(const marker::MarkerModel& marker) {
       }
     }
   }
+}
 
+namespace {
+// Smallest k with at least fraction q of the histogram's mass in bins 0..k.
+int HistogramQuantile(const std::array<int, 256>& hist, long total, double q) {
+  const long target = std::max(1L, static_cast<long>(std::ceil(q * static_cast<double>(total))));
+  long cum = 0;
+  for (int k = 0; k < 256; ++k) {
+    cum += hist[k];
+    if (cum >= target) return k;
+  }
+  return 255;
+}
+inline int Balance(int x, int gain_q7) { return std::min(255, (x * gain_q7 + 64) >> 7); }
+}  // namespace
+
+void HueMasker::Adapt(const cv::Mat* images, int count) {
+  if (!options_.adaptive) return;
+  const int step = options_.stats_step_px;
+  std::array<std::array<int, 256>, 3> hist{};
+  std::array<int, 256> diff{};  // |G(x + 1) - G(x)| at the sample points
+  long total = 0, pairs = 0;
+  for (int k = 0; k < count; ++k) {
+    const cv::Mat& im = images[k];
+    STEREODOCK_CHECK(im.type() == CV_8UC3);
+    for (int y = step / 2; y < im.rows; y += step) {
+      const std::uint8_t* p = im.ptr<std::uint8_t>(y);
+      for (int x = step / 2; x < im.cols; x += step) {
+        ++hist[0][p[3 * x]];
+        ++hist[1][p[3 * x + 1]];
+        ++hist[2][p[3 * x + 2]];
+        ++total;
+        if (x + 1 < im.cols) {
+          ++diff[std::abs(p[3 * x + 4] - p[3 * x + 1])];
+          ++pairs;
+        }
+      }
+    }
+  }
+  if (total == 0) return;
+  FrameGates g;
+  double mean = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    g.water_bgr[c] = HistogramQuantile(hist[c], total, 0.5);
+    mean += g.water_bgr[c] / 3.0;
+  }
+  int gmin = 255, gmax = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double gain = std::clamp(std::pow(mean / std::max(1.0, g.water_bgr[c]), options_.white_balance_strength),
+                                   1.0 / options_.max_gain, options_.max_gain);
+    g.gain_q7[c] = std::clamp(static_cast<int>(std::lround(128.0 * gain)), 1, 255);
+    gmin = std::min(gmin, g.gain_q7[c]);
+    gmax = std::max(gmax, g.gain_q7[c]);
+  }
+  // The difference of two pixels with independent noise σ has median 0.954 σ (normal).
+  // Integer differences: the median's bin centre, at least 0.5 DN.
+  g.noise_sigma_dn = pairs ? std::max(0.5, HistogramQuantile(diff, pairs, 0.5) + 0.5) / 0.954 : 0.0;
+  std::array<int, 256> vhist{};
+  for (int k = 0; k < count; ++k) {
+    const cv::Mat& im = images[k];
+    for (int y = step / 2; y < im.rows; y += step) {
+      const std::uint8_t* p = im.ptr<std::uint8_t>(y);
+      for (int x = step / 2; x < im.cols; x += step)
+        ++vhist[std::max({Balance(p[3 * x], g.gain_q7[0]), Balance(p[3 * x + 1], g.gain_q7[1]),
+                          Balance(p[3 * x + 2], g.gain_q7[2])})];
+    }
+  }
+  // A grey surface after the balance: saturation 1 - gmin / gmax, and a hue (the water's
+  // opposite); the windows holding that hue need the steeper line.
+  const double grey_saturation = 1.0 - static_cast<double>(gmin) / gmax;
+  const double cap = std::max(options_.min_saturation, fixed_s_min_ / 255.0);
+  g.saturation_slope = std::min({options_.min_saturation, cap, 0.99});
+  g.grey_slope = std::min({std::max(options_.min_saturation, options_.grey_factor * grey_saturation), cap, 0.99});
+  {
+    const double b = g.gain_q7[0], gg = g.gain_q7[1], r = g.gain_q7[2];
+    const double v = std::max({b, gg, r}), d = v - std::min({b, gg, r});
+    double hue = 0.0;
+    if (d > 0) {
+      if (v == r) hue = 60.0 * std::fmod((gg - b) / d + 6.0, 6.0);
+      else if (v == gg) hue = 60.0 * ((b - r) / d + 2.0);
+      else hue = 60.0 * ((r - gg) / d + 4.0);
+    }
+    g.grey_hue_deg = hue;
+    g.grey_bits = 0;
+    for (int i = 0; i < static_cast<int>(sphere_hues_.size()); ++i)
+      if (d > 0 && HueDistanceDeg(hue, sphere_hues_[i].first) <= sphere_hues_[i].second + options_.grey_hue_margin_deg)
+        g.grey_bits |= static_cast<std::uint8_t>(1u << i);
+  }
+  g.chroma_floor_dn = std::min(255.0, std::max(options_.min_chroma_dn, options_.noise_factor * g.noise_sigma_dn));
+  g.value_min = std::min<int>(fixed_v_min_, static_cast<int>(std::lround(options_.value_fraction *
+                                                                         HistogramQuantile(vhist, total, 0.5))));
+  UseGates(g);
+}
+
+void HueMasker::UseGates(const FrameGates& g) {
+  STEREODOCK_CHECK(g.saturation_slope >= 0.0 && g.saturation_slope < 1.0);
+  STEREODOCK_CHECK(g.grey_slope >= 0.0 && g.grey_slope < 1.0);
+  STEREODOCK_CHECK(g.chroma_floor_dn >= 0.0 && g.chroma_floor_dn <= 255.0);
+  STEREODOCK_CHECK(g.value_min >= 0 && g.value_min <= 255);
+  for (int c = 0; c < 3; ++c) STEREODOCK_CHECK(g.gain_q7[c] >= 1 && g.gain_q7[c] <= 255);
+  gates_ = g;
+  gates_.adapted = true;
+  gains_q7_ = g.gain_q7;
+  balanced_ = true;
+  v_min_ = static_cast<std::uint8_t>(g.value_min);
+  s_min_ = static_cast<std::uint8_t>(std::lround(255.0 * g.saturation_slope));
+  gate_s_ = GateS::kLinear;
+  gate_a_ = static_cast<std::int16_t>(std::min(32767L, std::lround(32768.0 * g.saturation_slope)));
+  gate_b_ = static_cast<std::int16_t>(std::lround(128.0 * g.chroma_floor_dn));
+  grey_a_ = static_cast<std::int16_t>(std::min(32767L, std::lround(32768.0 * g.grey_slope)));
+  grey_bits_ = g.grey_bits;
+}
+
+void HueMasker::ComputeStereo(const cv::Mat& left_bgr, const cv::Mat& right_bgr, StereoCodes* codes) {
+  const cv::Mat images[2] = {left_bgr, right_bgr};
+  Adapt(images, 2);
+  Compute(left_bgr, &codes->code[0]);
+  Compute(right_bgr, &codes->code[1]);
+}
+
+void HueMasker::BuildArcs() {
   // Runs of equal non-zero table entries, circular over the 256 bins.
   int start = 0;  // a bin where a run begins: its predecessor differs (or the table is flat)
   while (start < 256 && hue_lut_[start] == hue_lut_[(start + 255) % 256]) ++start;
@@ -130,17 +289,31 @@ HueMasker::HueMasker(const marker::MarkerModel& marker) {
 
 void HueMasker::ComputeRowScalar(const std::uint8_t* bgr, std::uint8_t* out, int n) const {
   for (int x = 0; x < n; ++x) {
-    const int b = bgr[3 * x], g = bgr[3 * x + 1], r = bgr[3 * x + 2];
+    int b = bgr[3 * x], g = bgr[3 * x + 1], r = bgr[3 * x + 2];
+    if (balanced_) {
+      b = Balance(b, gains_q7_[0]);
+      g = Balance(g, gains_q7_[1]);
+      r = Balance(r, gains_q7_[2]);
+    }
     const int v = std::max({b, g, r});
     const int d = v - std::min({b, g, r});
-    const int s = (d * sdiv_[v] + (1 << 11)) >> 12;
-    if (s < s_min_ || v < v_min_) {
+    // Adapted gates: the line is the gate; fixed: OpenCV's S (the line, where one exists,
+    // takes the same decisions).
+    std::uint8_t pass = 0xff;  // sphere bits whose gate the pixel passes
+    if (balanced_) {
+      const bool ok = d >= ((gate_a_ * v + 256 * gate_b_) >> 15);
+      const bool ok_grey = d >= ((grey_a_ * v + 256 * gate_b_) >> 15);
+      pass = static_cast<std::uint8_t>((ok ? ~grey_bits_ : 0) | (ok_grey ? grey_bits_ : 0));
+    } else if (((d * sdiv_[v] + (1 << 11)) >> 12) < s_min_) {
+      pass = 0;
+    }
+    if (!pass || v < v_min_) {
       out[x] = 0;
       continue;
     }
     const int h_raw = v == r ? g - b : v == g ? b - r + 2 * d : r - g + 4 * d;
     const int h = ((h_raw * hdiv_[d] + (1 << 11)) >> 12) & 255;  // & 255: +256 if negative
-    out[x] = hue_lut_[h];
+    out[x] = hue_lut_[h] & pass;
   }
 }
 
@@ -199,13 +372,24 @@ struct ArcConstants {
 };
 
 struct GateConstants {
+  __m128i gain_b, gain_g, gain_r;  // kBalance: white-balance gains × 128, 16-bit lanes
   __m128i v_min;       // V >= v_min
   __m128 s_threshold;  // kGateFloat: 2^12 s_min - 2^11
   __m128i line;        // kGateLinear: (a, b) pairs for pmaddwd on (V, 256)
+  __m128i line_grey;   // kBalance: the line of the spheres in grey_bits
+  __m128i grey_bits;   // kBalance: sphere bits whose window holds the balanced grey's hue
 };
 
+// min(255, (x · gain + 64) >> 7) for 16 bytes (x · gain + 64 < 2^16 for gain <= 255).
+inline __m128i Balance16(__m128i x, __m128i gain) {
+  const __m128i zero = _mm_setzero_si128(), half = _mm_set1_epi16(64);
+  const __m128i lo = _mm_srli_epi16(_mm_add_epi16(_mm_mullo_epi16(_mm_unpacklo_epi8(x, zero), gain), half), 7);
+  const __m128i hi = _mm_srli_epi16(_mm_add_epi16(_mm_mullo_epi16(_mm_unpackhi_epi8(x, zero), gain), half), 7);
+  return _mm_packus_epi16(lo, hi);
+}
+
 // Codes of 16 pixels (48 bytes at `src`) into `dst`.
-template <int kGate>
+template <int kGate, bool kBalance>
 inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstants* arcs,
                    int num_arcs, const GateConstants& k) {
   const __m128i zero = _mm_setzero_si128();
@@ -218,13 +402,18 @@ inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstant
   Shuffle3(b, g, r);
   Shuffle3(b, g, r);
   Shuffle3(b, g, r);
+  if constexpr (kBalance) {
+    b = Balance16(b, k.gain_b);
+    g = Balance16(g, k.gain_g);
+    r = Balance16(r, k.gain_r);
+  }
   const __m128i v = _mm_max_epu8(_mm_max_epu8(b, g), r);
   const __m128i d = _mm_sub_epi8(v, _mm_min_epu8(_mm_min_epu8(b, g), r));
   // Divisors clamped to 1 in 8 bits (d = 0 gives h' = 0; V = 0 gives d = 0, so S = 0).
   const __m128i d1 = _mm_max_epu8(d, one);
   __m128i gate = _mm_cmpeq_epi8(_mm_max_epu8(v, k.v_min), v);  // V >= v_min
   const __m128i max_is_r = _mm_cmpeq_epi8(v, r), max_is_g = _mm_cmpeq_epi8(v, g);
-  __m128i hue16[2], s_ok16[2], s_fail16[2];
+  __m128i hue16[2], s_ok16[2], s_fail16[2], s_fail_grey16[2];
   for (int half = 0; half < 2; ++half) {
     // 8 pixels in 16-bit lanes: h' + 1024 (keeps it positive), then 4 at a time in floats.
     auto widen = [&](__m128i x) {
@@ -249,6 +438,12 @@ inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstant
           _mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(v16, c256), k.line), 15),
           _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(v16, c256), k.line), 15));
       s_fail16[half] = _mm_cmpgt_epi16(line, d16);  // S < s_min
+      if constexpr (kBalance) {
+        const __m128i line_grey = _mm_packs_epi32(
+            _mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(v16, c256), k.line_grey), 15),
+            _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(v16, c256), k.line_grey), 15));
+        s_fail_grey16[half] = _mm_cmpgt_epi16(line_grey, d16);
+      }
     }
     const __m128i v1_16 = kGate == kGateFloat ? widen(_mm_max_epu8(v, one)) : zero;
     __m128i hue32[2], s_ok32[2] = {zero, zero};
@@ -266,8 +461,14 @@ inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstant
   const __m128i hue = _mm_packus_epi16(hue16[0], hue16[1]);
   if constexpr (kGate == kGateFloat)
     gate = _mm_and_si128(gate, _mm_packs_epi16(s_ok16[0], s_ok16[1]));
-  if constexpr (kGate == kGateLinear)
+  if constexpr (kBalance) {
+    // Bits of grey_bits pass the grey line, the others the main line.
+    const __m128i pass = _mm_andnot_si128(_mm_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+    const __m128i pass_grey = _mm_andnot_si128(_mm_packs_epi16(s_fail_grey16[0], s_fail_grey16[1]), gate);
+    gate = _mm_or_si128(_mm_andnot_si128(k.grey_bits, pass), _mm_and_si128(k.grey_bits, pass_grey));
+  } else if constexpr (kGate == kGateLinear) {
     gate = _mm_andnot_si128(_mm_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+  }
   // Table lookup as arc tests: (H - lo) mod 256 <= len - 1, unsigned.
   __m128i code = zero;
   for (int a = 0; a < num_arcs; ++a) {
@@ -294,26 +495,38 @@ void HueMasker::Compute(const cv::Mat& bgr, CodeImage* codes) {
       arcs[k].bits = _mm_set1_epi8(static_cast<char>(arcs_[k].bits));
     }
     GateConstants k;
+    k.gain_b = _mm_set1_epi16(static_cast<short>(gains_q7_[0]));
+    k.gain_g = _mm_set1_epi16(static_cast<short>(gains_q7_[1]));
+    k.gain_r = _mm_set1_epi16(static_cast<short>(gains_q7_[2]));
     k.v_min = _mm_set1_epi8(static_cast<char>(v_min_));
     k.s_threshold = _mm_set1_ps(4096.0f * s_min_ - 2048.0f);
     k.line = _mm_set1_epi32(static_cast<std::uint16_t>(gate_a_) |
                             (static_cast<std::uint32_t>(static_cast<std::uint16_t>(gate_b_)) << 16));
+    k.line_grey = _mm_set1_epi32(static_cast<std::uint16_t>(grey_a_) |
+                                 (static_cast<std::uint32_t>(static_cast<std::uint16_t>(gate_b_)) << 16));
+    k.grey_bits = _mm_set1_epi8(static_cast<char>(grey_bits_));
     const int simd_width = width / 16 * 16;
     for (int y = 0; y < bgr.rows; ++y) {
       const std::uint8_t* src = bgr.ptr<std::uint8_t>(y);
       std::uint8_t* dst = codes->ptr<std::uint8_t>(y);
+      if (balanced_) {
+        for (int x = 0; x < simd_width; x += 16)
+          Code16<kGateLinear, true>(src + 3 * x, dst + x, arcs, num_arcs_, k);
+        ComputeRowScalar(src + 3 * simd_width, dst + simd_width, width - simd_width);
+        continue;
+      }
       switch (gate_s_) {
         case GateS::kNone:
           for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateNone>(src + 3 * x, dst + x, arcs, num_arcs_, k);
+            Code16<kGateNone, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
           break;
         case GateS::kLinear:
           for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateLinear>(src + 3 * x, dst + x, arcs, num_arcs_, k);
+            Code16<kGateLinear, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
           break;
         case GateS::kFloat:
           for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateFloat>(src + 3 * x, dst + x, arcs, num_arcs_, k);
+            Code16<kGateFloat, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
           break;
       }
       ComputeRowScalar(src + 3 * simd_width, dst + simd_width, width - simd_width);

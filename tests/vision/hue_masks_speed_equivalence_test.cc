@@ -3,6 +3,8 @@
 // from cv::cvtColor(COLOR_BGR2HSV_FULL), is checked here on every one of the 2^24 BGR
 // colours, through the 16-pixel SIMD path and through the scalar path of row tails, for
 // markers whose hue windows, wrap-around and gates differ.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -94,6 +96,77 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
     EXPECT_EQ(mismatches, 0) << "s_min " << int(masker.saturation_min_u8()) << " v_min "
                              << int(masker.value_min_u8()) << " spheres " << m.size();
   }
+}
+
+// Adapted gates (docs/colour.md): each channel white-balanced, min(255, (x · gain + 64) >> 7),
+// then OpenCV's hue of the balanced colour, and d >= floor((a V + 256 b) / 2^15) on the
+// balanced d = max - min, V = max, with the grey line for the spheres in grey_bits.
+cv::Mat ExpectedAdaptedCodes(const HueMasker& masker, const cv::Mat& bgr) {
+  const FrameGates& g = masker.gates();
+  cv::Mat balanced(bgr.size(), CV_8UC3);
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols * 3; ++x)
+      balanced.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(
+          std::min(255, (bgr.ptr<std::uint8_t>(y)[x] * g.gain_q7[x % 3] + 64) >> 7));
+  cv::Mat hsv;
+  cv::cvtColor(balanced, hsv, cv::COLOR_BGR2HSV_FULL);
+  const int a = static_cast<int>(std::min(32767L, std::lround(32768.0 * g.saturation_slope)));
+  const int a_grey = static_cast<int>(std::min(32767L, std::lround(32768.0 * g.grey_slope)));
+  const int b = static_cast<int>(std::lround(128.0 * g.chroma_floor_dn));
+  cv::Mat out(bgr.size(), CV_8UC1);
+  const auto& table = masker.hue_table();
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* p = balanced.ptr<std::uint8_t>(y);
+    const std::uint8_t* h = hsv.ptr<std::uint8_t>(y);
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int v = std::max({p[3 * x], p[3 * x + 1], p[3 * x + 2]});
+      const int d = v - std::min({p[3 * x], p[3 * x + 1], p[3 * x + 2]});
+      const bool ok = d >= (a * v + 256 * b) >> 15, ok_grey = d >= (a_grey * v + 256 * b) >> 15;
+      const int pass = (ok ? ~g.grey_bits : 0) | (ok_grey ? g.grey_bits : 0);
+      o[x] = v >= g.value_min ? static_cast<std::uint8_t>(table[h[3 * x]] & pass) : 0;
+    }
+  }
+  return out;
+}
+
+TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
+  const cv::Mat bgr = AllColours(GetParam());
+  HueMasker masker(marker::MarkerModel::Default());
+  // Gains below, at and above 1 (up to the largest, 255/128), shallow and steep lines, one
+  // or two grey spheres.
+  std::vector<FrameGates> settings(3);
+  settings[0].gain_q7 = {121, 124, 147};
+  settings[0].saturation_slope = 0.06;
+  settings[0].grey_slope = 0.11;
+  settings[0].grey_bits = 0b001;
+  settings[0].chroma_floor_dn = 6.0;
+  settings[0].value_min = 31;
+  settings[1].gain_q7 = {128, 128, 128};
+  settings[1].saturation_slope = 0.35;
+  settings[1].grey_slope = 0.35;
+  settings[1].chroma_floor_dn = 0.0;
+  settings[1].value_min = 38;
+  settings[2].gain_q7 = {255, 1, 200};
+  settings[2].saturation_slope = 0.0;
+  settings[2].grey_slope = 0.9;
+  settings[2].grey_bits = 0b110;
+  settings[2].chroma_floor_dn = 255.0;
+  settings[2].value_min = 0;
+  for (const FrameGates& g : settings) {
+    masker.UseGates(g);
+    cv::Mat codes;
+    masker.Compute(bgr, &codes);
+    const cv::Mat expected = ExpectedAdaptedCodes(masker, bgr);
+    EXPECT_EQ(cv::countNonZero(codes != expected), 0)
+        << "gains " << g.gain_q7[0] << "," << g.gain_q7[1] << "," << g.gain_q7[2] << " slope " << g.saturation_slope;
+  }
+  // UseFixedGates restores the fixed contract exactly.
+  masker.UseFixedGates();
+  cv::Mat codes, hsv;
+  masker.Compute(bgr, &codes);
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);
+  EXPECT_EQ(cv::countNonZero(codes != ExpectedCodes(masker, hsv)), 0);
 }
 
 // 4096: every pixel through the 16-wide SIMD path; 15: every pixel through the scalar

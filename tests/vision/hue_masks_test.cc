@@ -113,6 +113,72 @@ TEST(HueMasksTest, SphereMaskExtractsOneBit) {
   EXPECT_EQ(m2.at<std::uint8_t>(1, 1), 255);
 }
 
+// Adapt (docs/colour.md) on a frame of milky-cyan water with a faint red, green and blue patch:
+// the water turns grey, the patches keep their hue and pass the adapted gates (the fixed
+// saturation gate rejects all three), a grey surface in the water stays out of every mask.
+TEST(HueMasksTest, AdaptWhiteBalancesTheWaterAndKeepsFaintSpheres) {
+  cv::Mat im(120, 160, CV_8UC3, cv::Scalar(126, 126, 108));  // τ = 1 water colour (B G R)
+  im(cv::Rect(10, 10, 20, 20)).setTo(cv::Scalar(111, 113, 132));  // faint red, S 0.16
+  im(cv::Rect(50, 10, 20, 20)).setTo(cv::Scalar(118, 140, 104));  // faint green
+  im(cv::Rect(90, 10, 20, 20)).setTo(cv::Scalar(142, 112, 104));   // faint blue
+  // A light grey surface (150 DN) half veiled by the water: (150 + water) / 2.
+  im(cv::Rect(10, 60, 20, 20)).setTo(cv::Scalar(138, 138, 129));
+  HueMasker masker(marker::MarkerModel::Default(), MaskOptions{});
+  cv::Mat fixed_codes;
+  masker.Compute(im, &fixed_codes);
+  EXPECT_EQ(cv::countNonZero(fixed_codes), 0);
+  StereoCodes codes;
+  masker.ComputeStereo(im, im, &codes);
+  const FrameGates& g = masker.gates();
+  EXPECT_TRUE(g.adapted);
+  EXPECT_NEAR(g.water_bgr[0], 126, 0.5);
+  EXPECT_NEAR(g.water_bgr[2], 108, 0.5);
+  // The balanced water is nearly grey: red gain above blue and green.
+  EXPECT_GT(g.gain_q7[2], g.gain_q7[0]);
+  EXPECT_GT(g.gain_q7[2], g.gain_q7[1]);
+  // A grey surface turns reddish under that balance: the red window takes the steeper line.
+  EXPECT_EQ(g.grey_bits, 0b001);
+  EXPECT_GE(g.grey_slope, g.saturation_slope);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_EQ(codes.code[c].at<std::uint8_t>(20, 20), 0b001);
+    EXPECT_EQ(codes.code[c].at<std::uint8_t>(20, 60), 0b010);
+    EXPECT_EQ(codes.code[c].at<std::uint8_t>(20, 100), 0b100);
+    EXPECT_EQ(codes.code[c].at<std::uint8_t>(70, 20), 0);   // grey
+    EXPECT_EQ(codes.code[c].at<std::uint8_t>(100, 100), 0); // water
+  }
+  masker.UseFixedGates();
+  EXPECT_FALSE(masker.gates().adapted);
+  cv::Mat again;
+  masker.Compute(im, &again);
+  EXPECT_EQ(cv::countNonZero(again), 0);
+}
+
+TEST(HueMasksTest, AdaptIsANoOpWithFixedMasks) {
+  MaskOptions o;
+  o.adaptive = false;
+  HueMasker masker(marker::MarkerModel::Default(), o);
+  cv::Mat im(40, 40, CV_8UC3, cv::Scalar(126, 126, 108));
+  im(cv::Rect(5, 5, 10, 10)).setTo(cv::Scalar(111, 113, 132));
+  StereoCodes codes;
+  masker.ComputeStereo(im, im, &codes);
+  EXPECT_FALSE(masker.gates().adapted);
+  EXPECT_EQ(cv::countNonZero(codes.code[0]), 0);
+}
+
+TEST(HueMasksTest, MaskOptionsValidation) {
+  std::string why;
+  EXPECT_TRUE(MaskOptions{}.IsValid(&why)) << why;
+  MaskOptions o;
+  o.max_gain = 2.5;  // gains must stay below 2 (16-bit products)
+  EXPECT_FALSE(o.IsValid(&why));
+  o = MaskOptions{};
+  o.stats_step_px = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = MaskOptions{};
+  o.white_balance_strength = -0.1;
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
 TEST(HueMasksTest, HueDistanceWraps) {
   EXPECT_DOUBLE_EQ(HueDistanceDeg(350, 10), 20);
   EXPECT_DOUBLE_EQ(HueDistanceDeg(0, 180), 180);
