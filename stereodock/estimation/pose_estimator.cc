@@ -16,6 +16,10 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   if (!ga.IsValid(why)) return false;
   if (!fitness.IsValid(why)) return false;
   if (!refine.IsValid(why)) return false;
+  if (!mask.IsValid(why)) {
+    if (why) *why = "mask: " + *why;
+    return false;
+  }
   if (!(detection_threshold > -1.0 && detection_threshold <= 1.0)) {
     if (why) *why = "detection_threshold must be in (-1, 1]";
     return false;
@@ -65,7 +69,7 @@ PoseEstimator::PoseEstimator(const geometry::StereoRig& rig, const marker::Marke
       options_(Validated(options)),
       fitness_(rig, marker, options.fitness),
       ga_(options.space.Box(), options.ga, seed),
-      masker_(marker) {}
+      masker_(marker, options.mask) {}
 
 void PoseEstimator::Reset() { ga_.Randomize(); }
 
@@ -109,7 +113,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
       return out;
     }
   }
-  for (int c = 0; c < 2; ++c) masker_.Compute(*images[c], &codes_.code[c]);
+  masker_.ComputeStereo(left_bgr, right_bgr, &codes_);  // adapts the gates to the frame
   const auto t_mask = Clock::now();
   out.mask_s = std::chrono::duration<double>(t_mask - t0).count();
 

@@ -22,6 +22,9 @@ struct EstimatorOptions {
   optim::RmgaOptions ga;
   FitnessOptions fitness;
   RefineOptions refine;
+  /// Colour masks: adapted to the water once per frame by default (docs/colour.md);
+  /// mask.adaptive = false keeps the marker's fixed gates (SPEC §3).
+  vision::MaskOptions mask;
   bool refine_enabled = true;
   double detection_threshold = 0.5;  ///< F >= this means "detected" (paper §6.2)
   /// A best pose within this fraction of the search range from the box's edge in x, y or z

@@ -85,7 +85,8 @@ class ScenarioParser {
 
   void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
     const YAML::Node n = r_.Map(root, "estimator", "estimator",
-                                {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads"});
+                                {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads",
+                                 "colour_masks"});
     if (!n.IsDefined()) return;
     r_.Maybe(n, "kind", "estimator.", &e->kind, [&](const YAML::Node& x, const std::string& f) {
       return r_.Choice(x, f, {"rmga", "blob"}) == 0 ? estimation::EstimatorKind::kRmga
@@ -116,6 +117,9 @@ class ScenarioParser {
       if (t < 1 || t > 64) r_.Fail(f, "must be in 1..64");
       return static_cast<int>(t);
     });
+    // docs/colour.md: masks adapted to the water per frame (default) or the marker's fixed gates.
+    r_.Maybe(n, "colour_masks", "estimator.", &e->options.mask.adaptive,
+             [&](const YAML::Node& x, const std::string& f) { return r_.Choice(x, f, {"adaptive", "fixed"}) == 0; });
   }
 
   void Controller(const YAML::Node& root, control::ControllerOptions* c) {
@@ -433,6 +437,7 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "dof" << YAML::Value << s.estimator.options.space.dim();
   e << YAML::Key << "refine" << YAML::Value << s.estimator.options.refine_enabled;
   e << YAML::Key << "threads" << YAML::Value << s.estimator.options.threads;
+  e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
   e << YAML::EndMap;
   const auto& c = s.controller;
   e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap
