@@ -24,6 +24,18 @@ bool EstimatorOptions::IsValid(std::string* why) const {
     if (why) *why = "unconfirmed_detection_threshold must be in [0, 1]";
     return false;
   }
+  if (!(refine_min_fitness > -1.0 && refine_min_fitness <= 1.0)) {
+    if (why) *why = "refine_min_fitness must be in (-1, 1]";
+    return false;
+  }
+  if (!(partial_missing_min_fitness >= -1.0 && partial_missing_min_fitness <= 1.0)) {
+    if (why) *why = "partial_missing_min_fitness must be in [-1, 1]";
+    return false;
+  }
+  if (!(partial_missing_max_other >= -1.0 && partial_missing_max_other <= 1.0)) {
+    if (why) *why = "partial_missing_max_other must be in [-1, 1]";
+    return false;
+  }
   if (!(boundary_margin_fraction >= 0.0 && boundary_margin_fraction < 0.5)) {
     if (why) *why = "boundary_margin_fraction must be in [0, 0.5)";
     return false;
@@ -135,18 +147,37 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   out.H_T_M = out.ga_H_T_M;
   out.fitness = out.ga_fitness;
 
-  // Refine only a detected marker: polishing noise would be meaningless.
-  if (options_.refine_enabled && ga.best_fitness >= options_.detection_threshold) {
+  // Refine only a (nearly) detected marker: polishing noise would be meaningless.
+  if (options_.refine_enabled &&
+      ga.best_fitness >= std::min(options_.refine_min_fitness, options_.detection_threshold)) {
     const bool yaw_only = options_.space.dof == SearchDof::kFour;
     const RefineResult r =
         RefinePose(fitness_, codes_, out.ga_H_T_M, options_.refine, yaw_only);
     if (r.ok && options_.space.Contains(r.H_T_M)) {
       const double f = fitness_.Evaluate(codes_, r.H_T_M);
-      // Accept unless the refined pose explains the images clearly worse than the GA's.
-      if (f >= ga.best_fitness - 0.1 && f >= options_.detection_threshold) {
+      // Accept unless the refined pose explains the images clearly worse than the GA's;
+      // a partial pose also needs the left-out sphere's place not to contradict it.
+      double f_missing = 0.0, f_other = -1.0;
+      if (r.partial()) {
+        const geometry::Vec3 c = r.H_T_M * marker_.spheres[r.missing].center_M;
+        f_missing = fitness_.SphereFitness(codes_, r.missing, c);
+        for (int j = 0; j < marker_.size(); ++j)
+          if (j != r.missing) f_other = std::max(f_other, fitness_.SphereFitness(codes_, j, c));
+      }
+      if (r.partial() && f_missing < options_.partial_missing_min_fitness) {
+        out.message = "partial pose rejected: " + marker_.spheres[r.missing].name +
+                      " seen around its predicted place";
+      } else if (r.partial() && f_other > options_.partial_missing_max_other) {
+        out.message = "partial pose rejected: another colour where " +
+                      marker_.spheres[r.missing].name + " should be";
+      } else if (f >= ga.best_fitness - 0.1 && f >= options_.detection_threshold) {
         out.H_T_M = r.H_T_M;
         out.fitness = f;
         out.refined = true;
+        out.spheres_used = r.spheres_used;
+        out.spheres_used_count = SpheresUsedCount(r.spheres_used);
+        if (r.partial())
+          out.message = "partial pose: " + marker_.spheres[r.missing].name + " not used";
         // Carry the refined pose into the next frame's population.
         const auto x = options_.space.FromPose(r.H_T_M);
         ga_.Inject(x, f);

@@ -24,6 +24,11 @@ struct EstimatorOptions {
   RefineOptions refine;
   bool refine_enabled = true;
   double detection_threshold = 0.5;  ///< F >= this means "detected" (paper §6.2)
+  /// The refinement runs when the GA's best has F >= this (or >= detection_threshold if
+  /// that is lower); the refined pose must still reach detection_threshold to be detected. Below 0.5 so that
+  /// a GA pose matching two of three spheres roughly (one sphere hidden: F <= ~0.65, on a
+  /// cold start often 0.4-0.5) gets its partial pose (docs/occlusion.md).
+  double refine_min_fitness = 0.4;
   /// A best pose within this fraction of the search range from the box's edge in x, y or z
   /// is not "detected": the true optimum is then most likely outside the box (e.g. the
   /// marker still beyond x_max while approaching) and the pose is clamped, not measured.
@@ -35,6 +40,16 @@ struct EstimatorOptions {
   /// edge), with F >= 0.9 by 1.5 mm (median). Refinement off (the paper's GA alone): only
   /// detection_threshold applies.
   double unconfirmed_detection_threshold = 0.85;
+  /// A refined pose resting on all spheres but one (RefineResult::partial(), one sphere
+  /// occluded) is accepted only when the left-out sphere's own fitness term at that pose
+  /// (mean over both cameras) is at least this: its place may show nothing of its colour
+  /// (hidden) or part of it (partly hidden), but not its colour around an empty place (the
+  /// sphere is elsewhere, the pose is wrong). Valid [-1, 1]. docs/occlusion.md.
+  double partial_missing_min_fitness = -0.2;
+  /// ... and when no other sphere's colour fills that place: the fitness term of every
+  /// other sphere there must be at most this (something of another marker colour where the
+  /// sphere should be is not an occluder of this marker but another scene). Valid [-1, 1].
+  double partial_missing_max_other = 0.5;
   int threads = 1;                   ///< threads evaluating one generation (OpenMP)
 
   bool IsValid(std::string* why) const;
@@ -69,6 +84,10 @@ struct FrameEstimate {
   geometry::Isometry3 ga_H_T_M = geometry::Isometry3::Identity();  ///< the GA's own best
   double ga_fitness = 0.0;
   bool refined = false;         ///< H_T_M comes from the refinement
+  /// Spheres whose centres the refined pose rests on (bit i: sphere i; 0 when not refined).
+  /// All bits: a full pose; one missing: a partial pose (that sphere hidden or rejected).
+  std::uint32_t spheres_used = 0;
+  int spheres_used_count = 0;   ///< bits set in spheres_used
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s
 };

@@ -38,7 +38,29 @@ bool RefineOptions::IsValid(std::string* why) const {
   if (acquire_grid < 3) return fail("acquire_grid must be at least 3");
   if (acquire_levels < 1) return fail("acquire_levels must be at least 1");
   if (!(max_fit_rms_m > 0.0)) return fail("max_fit_rms_m must be positive");
+  if (!(partial_min_coverage >= 0.0 && partial_min_coverage <= 1.0))
+    return fail("partial_min_coverage must be in [0, 1]");
+  if (!(partial_max_rms_px > 0.0)) return fail("partial_max_rms_px must be positive");
+  if (!(partial_pair_tol_m > 0.0)) return fail("partial_pair_tol_m must be positive");
+  if (!(partial_max_tilt_deg > 0.0 && partial_max_tilt_deg <= 180.0))
+    return fail("partial_max_tilt_deg must be in (0, 180]");
+  if (partial_roll != PartialRoll::kLevel && partial_roll != PartialRoll::kInitial)
+    return fail("partial_roll must be level or initial");
   return true;
+}
+
+const char* PartialRollName(PartialRoll r) {
+  switch (r) {
+    case PartialRoll::kLevel: return "level";
+    case PartialRoll::kInitial: return "initial";
+  }
+  return "unknown";
+}
+
+int SpheresUsedCount(std::uint32_t mask) {
+  int n = 0;
+  for (; mask; mask &= mask - 1) ++n;
+  return n;
 }
 
 namespace {
@@ -181,6 +203,57 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
   return edges;
 }
 
+namespace {
+
+// Least-squares rigid transform taking the columns of `src` onto those of `dst`; with
+// `yaw_only` the rotation is a turn about z only (closed form on the centred x-y
+// coordinates).
+Isometry3 FitPoints(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool yaw_only) {
+  if (!yaw_only) {
+    Isometry3 T = Isometry3::Identity();
+    T.matrix() = Eigen::umeyama(src, dst, false);
+    return T;
+  }
+  const Vec3 ms = src.rowwise().mean(), md = dst.rowwise().mean();
+  double sxx = 0.0, sxy = 0.0;
+  for (Eigen::Index i = 0; i < src.cols(); ++i) {
+    const Vec3 a = src.col(i) - ms, b = dst.col(i) - md;
+    sxx += a.x() * b.x() + a.y() * b.y();
+    sxy += a.x() * b.y() - a.y() * b.x();
+  }
+  const double yaw = std::atan2(sxy, sxx);
+  const geometry::Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  return geometry::MakeIsometry(R, md - R * ms);
+}
+
+// Two centres: the rotation taking the model axis a->b onto the measured one, turned about
+// it by the prior; the translation puts the midpoints together.
+Isometry3 FitTwoPoints(const Vec3& ma, const Vec3& mb, const Vec3& ca, const Vec3& cb,
+                       PartialRoll roll, const geometry::Mat3& initial_R) {
+  const Vec3 u = (mb - ma).normalized(), h = (cb - ca).normalized();
+  const geometry::Mat3 R0 = Eigen::Quaterniond::FromTwoVectors(u, h).toRotationMatrix();
+  // R(phi) = Rot(h, phi) R0; Rot(h, phi) = cos I + sin [h]x + (1 - cos) h h^T.
+  double A = 0.0, B = 0.0;
+  if (roll == PartialRoll::kLevel) {
+    // maximise z_H . R(phi) z_M
+    const Vec3 w = R0 * Vec3::UnitZ();
+    A = w.z() - h.z() * h.dot(w);
+    B = h.cross(w).z();
+  } else {
+    // maximise trace(initial_R^T R(phi)) = trace(Rot(h, phi) Q), Q = R0 initial_R^T
+    const geometry::Mat3 Q = R0 * initial_R.transpose();
+    geometry::Mat3 S;
+    S << 0, -h.z(), h.y(), h.z(), 0, -h.x(), -h.y(), h.x(), 0;
+    A = Q.trace() - h.dot(Q * h);
+    B = (S * Q).trace();
+  }
+  const double phi = std::hypot(A, B) > 1e-12 ? std::atan2(B, A) : 0.0;
+  const geometry::Mat3 R = Eigen::AngleAxisd(phi, h).toRotationMatrix() * R0;
+  return geometry::MakeIsometry(R, 0.5 * (ca + cb) - R * (0.5 * (ma + mb)));
+}
+
+}  // namespace
+
 Isometry3 FitMarkerPose(const marker::MarkerModel& marker, const std::vector<Vec3>& centers_H,
                         bool yaw_only) {
   const int n = marker.size();
@@ -189,22 +262,26 @@ Isometry3 FitMarkerPose(const marker::MarkerModel& marker, const std::vector<Vec
     src.col(i) = marker.spheres[i].center_M;
     dst.col(i) = centers_H[i];
   }
-  if (!yaw_only) {
-    Isometry3 T = Isometry3::Identity();
-    T.matrix() = Eigen::umeyama(src, dst, false);
-    return T;
+  return FitPoints(src, dst, yaw_only);
+}
+
+Isometry3 FitMarkerPoseSubset(const marker::MarkerModel& marker,
+                              const std::vector<Vec3>& centers_H, std::uint32_t used,
+                              bool yaw_only, PartialRoll roll, const geometry::Mat3& initial_R) {
+  std::vector<int> idx;
+  for (int i = 0; i < marker.size(); ++i)
+    if (used & (1u << i)) idx.push_back(i);
+  const int k = static_cast<int>(idx.size());
+  if (k < 2) return Isometry3::Identity();
+  if (k == 2 && !yaw_only)
+    return FitTwoPoints(marker.spheres[idx[0]].center_M, marker.spheres[idx[1]].center_M,
+                        centers_H[idx[0]], centers_H[idx[1]], roll, initial_R);
+  Eigen::Matrix3Xd src(3, k), dst(3, k);
+  for (int j = 0; j < k; ++j) {
+    src.col(j) = marker.spheres[idx[j]].center_M;
+    dst.col(j) = centers_H[idx[j]];
   }
-  // Rotation about z only: closed form on the centred x-y coordinates.
-  const Vec3 ms = src.rowwise().mean(), md = dst.rowwise().mean();
-  double sxx = 0.0, sxy = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 a = src.col(i) - ms, b = dst.col(i) - md;
-    sxx += a.x() * b.x() + a.y() * b.y();
-    sxy += a.x() * b.y() - a.y() * b.x();
-  }
-  const double yaw = std::atan2(sxy, sxx);
-  const geometry::Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-  return geometry::MakeIsometry(R, md - R * ms);
+  return FitPoints(src, dst, yaw_only);
 }
 
 namespace {
@@ -237,6 +314,7 @@ struct SphereEdgeFit {
   Vec3 center_H;
   double rms_px = 0.0;
   int edge_points = 0;
+  double coverage = 0.0;  // edge points / profile directions, the smaller camera, last round
 };
 
 // True when the step from `from` to `to` (both in H) is within the allowed correction:
@@ -260,9 +338,11 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
   std::vector<EdgeRay> rays;
   std::vector<double> weights;
   double window_scale = options.window_fraction;
+  double coverage = 0.0;
   for (int it = 0; it < options.iterations; ++it) {
     const Vec3 before = p.head<3>();
     rays.clear();
+    coverage = 1.0;
     const double r_now = options.fit_radius ? radius_m * std::exp(p[3]) : radius_m;
     for (int c = 0; c < 2; ++c) {
       const Side s = geometry::kSides[c];
@@ -273,6 +353,7 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
       const double window = std::max(options.window_min_px, window_scale * r_px);
       const auto edges = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options);
       if (static_cast<int>(edges.size()) < options.min_edges_per_camera) return std::nullopt;
+      coverage = std::min(coverage, static_cast<double>(edges.size()) / options.profile_directions);
       for (const Vec2& q : edges) rays.push_back({c, cam.PixelRay(q)});
     }
     window_scale *= 0.5;
@@ -307,6 +388,7 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
   out.center_H = p.head<3>();
   out.edge_points = static_cast<int>(rays.size());
   out.rms_px = std::sqrt(f.head(rays.size()).squaredNorm() / rays.size());
+  out.coverage = coverage;
   return out;
 }
 
@@ -331,6 +413,7 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
       return out;
     }
   }
+  out.coverage.assign(n, 0.0);
   int good = 0;
   for (int i = 0; i < n; ++i) {
     const double r = marker.spheres[i].radius_m;
@@ -348,23 +431,96 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     if (!fit) continue;
     out.rms_px[i] = fit->rms_px;
     out.edge_points[i] = fit->edge_points;
+    out.coverage[i] = fit->coverage;
     out.centers_H[i] = fit->center_H;
     out.sphere_ok[i] = true;
     ++good;
   }
-  if (good < n || n < 3) {
-    out.why_failed = good < n ? "a sphere could not be localised" : "fewer than 3 spheres";
+  if (n < 3) {
+    out.why_failed = "fewer than 3 spheres";
     return out;
   }
-  out.H_T_M = FitMarkerPose(marker, out.centers_H, yaw_only);
-  double sq = 0.0;
-  for (int i = 0; i < n; ++i)
-    sq += (out.H_T_M * marker.spheres[i].center_M - out.centers_H[i]).squaredNorm();
-  out.fit_rms_m = std::sqrt(sq / n);
-  if (out.fit_rms_m > options.max_fit_rms_m) {
+  const std::uint32_t all = (1u << n) - 1u;
+  // RMS distance of the used centres from the fitted marker's (m).
+  auto fit_rms = [&](const Isometry3& T, std::uint32_t used) {
+    double sq = 0.0;
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!(used & (1u << i))) continue;
+      sq += (T * marker.spheres[i].center_M - out.centers_H[i]).squaredNorm();
+      ++k;
+    }
+    return k ? std::sqrt(sq / k) : 0.0;
+  };
+  if (good == n) {
+    out.H_T_M = FitMarkerPose(marker, out.centers_H, yaw_only);
+    out.fit_rms_m = fit_rms(out.H_T_M, all);
+    if (out.fit_rms_m <= options.max_fit_rms_m) {
+      out.spheres_used = all;
+      out.ok = true;
+      return out;
+    }
     out.why_failed = "refined centres do not fit the marker geometry";
+  } else {
+    out.why_failed = "a sphere could not be localised";
+  }
+  if (!options.partial_pose || good < n - 1) return out;
+
+  // All spheres but one: the one not localised, or, when all were, each in turn (the
+  // one whose centre does not fit the others). A used sphere must be clearly seen.
+  auto strong = [&](int i) {
+    return out.sphere_ok[i] && out.coverage[i] >= options.partial_min_coverage &&
+           out.rms_px[i] <= options.partial_max_rms_px;
+  };
+  int best_missing = -1;
+  double best_err = 0.0;
+  Isometry3 best_T = Isometry3::Identity();
+  for (int m = 0; m < n; ++m) {
+    if (good < n && out.sphere_ok[m]) continue;  // the one not localised is left out
+    const std::uint32_t used = all & ~(1u << m);
+    bool usable = true;
+    for (int i = 0; i < n; ++i) usable &= i == m || strong(i);
+    if (!usable) continue;
+    double err = 0.0;
+    Isometry3 T = Isometry3::Identity();
+    if (n - 1 == 2) {
+      const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
+      const double model = (marker.spheres[a].center_M - marker.spheres[b].center_M).norm();
+      err = std::abs((out.centers_H[a] - out.centers_H[b]).norm() - model);
+      if (err > options.partial_pair_tol_m) continue;
+      // A level marker (roll = pitch = 0) keeps each axis's elevation; two spheres whose
+      // axis is tilted away from the model's are not the marker's pair (e.g. two
+      // distractors) or the level prior would be wrong for them.
+      const Vec3 u = (marker.spheres[b].center_M - marker.spheres[a].center_M).normalized();
+      const Vec3 h = (out.centers_H[b] - out.centers_H[a]).normalized();
+      const double tilt = std::abs(std::asin(std::clamp(h.z(), -1.0, 1.0)) -
+                                   std::asin(std::clamp(u.z(), -1.0, 1.0)));
+      if (tilt > options.partial_max_tilt_deg * M_PI / 180.0) continue;
+    }
+    T = FitMarkerPoseSubset(marker, out.centers_H, used, yaw_only, options.partial_roll,
+                            initial_H_T_M.linear());
+    const double rms = fit_rms(T, used);
+    if (n - 1 > 2) {
+      err = rms;
+      if (err > options.max_fit_rms_m) continue;
+    } else if (yaw_only && rms > options.max_fit_rms_m) {
+      continue;  // the pair's axis is not level enough for a yaw-only marker
+    }
+    if (best_missing < 0 || err < best_err) {
+      best_missing = m;
+      best_err = err;
+      best_T = T;
+    }
+  }
+  if (best_missing < 0) {
+    out.why_failed += "; no partial pose from the others";
     return out;
   }
+  out.H_T_M = best_T;
+  out.missing = best_missing;
+  out.spheres_used = all & ~(1u << best_missing);
+  out.fit_rms_m = fit_rms(best_T, out.spheres_used);
+  out.why_failed.clear();
   out.ok = true;
   return out;
 }

@@ -6,15 +6,27 @@
 //     both cameras (sub-pixel edge points) and a robust fit of its 3D centre so that the
 //     edge rays are tangent to the sphere;
 // then the marker pose is fitted to the refined centres (Umeyama, or yaw-only in 4-DoF).
+// When one sphere cannot be localised (occluded) or its centre does not fit the others,
+// the pose rests on the remaining spheres: with two left, their centres fix five degrees
+// of freedom and the turn about their axis comes from a prior (docs/occlusion.md).
 // The GA stays the global search and the tracker.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "stereodock/estimation/fitness.h"
 
 namespace stereodock::estimation {
+
+/// Where a pose resting on two sphere centres takes its turn about their axis from.
+enum class PartialRoll {
+  kLevel,    ///< the turn that brings the marker's z_M closest to z_H (roll = pitch = 0 of
+             ///< docking; exact in 4-DoF, where only yaw is free anyway)
+  kInitial,  ///< the turn closest to the initial (GA's) rotation
+};
+const char* PartialRollName(PartialRoll r);
 
 struct RefineOptions {
   int profile_directions = 72;     ///< normals sampled around each silhouette
@@ -36,6 +48,18 @@ struct RefineOptions {
   int acquire_levels = 3;          ///< grid levels (each spans 2 cells of the previous)
   double max_fit_rms_m = 0.004;    ///< rigid-fit RMS above this (centres inconsistent with
                                    ///< the marker's geometry): reject
+  // Pose from all spheres but one (docs/occlusion.md).
+  bool partial_pose = true;        ///< allow a pose from all spheres but one
+  double partial_min_coverage = 0.6;  ///< each sphere of a partial pose: edge points on at
+                                   ///< least this fraction of the profile directions in each
+                                   ///< camera (a wholly visible sphere has ~1)
+  double partial_max_rms_px = 0.5; ///< each sphere of a partial pose: tangent RMS at most this
+  double partial_pair_tol_m = 0.003; ///< two-sphere pose: the centres' distance within this
+                                   ///< of the model's
+  double partial_max_tilt_deg = 5.0; ///< two-sphere pose: the measured axis's elevation
+                                   ///< within this of the model axis's on a level marker
+                                   ///< (roll = pitch = 0), deg
+  PartialRoll partial_roll = PartialRoll::kLevel;  ///< turn about the two centres' axis
 
   bool IsValid(std::string* why) const;
 };
@@ -50,8 +74,16 @@ struct RefineResult {
   std::vector<int> edge_points;            ///< per sphere, both cameras together
   std::vector<double> rms_px;              ///< per sphere, RMS tangent residual, px
   std::vector<bool> acquired;              ///< per sphere: the local search ran
+  std::vector<double> coverage;            ///< per sphere: edge points / profile directions,
+                                           ///< the smaller of the two cameras
   double fit_rms_m = 0.0;                  ///< RMS of the rigid fit of the centres, m
+  std::uint32_t spheres_used = 0;          ///< bit i: sphere i's centre entered the pose
+  int missing = -1;                        ///< partial pose: the sphere left out, else -1
+  bool partial() const { return missing >= 0; }
 };
+
+/// Number of bits set in a sphere mask.
+int SpheresUsedCount(std::uint32_t mask);
 
 /// Refines `initial_H_T_M` on one frame's colour codes. Never throws on bad images;
 /// returns ok = false with a reason instead.
@@ -64,6 +96,16 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
 geometry::Isometry3 FitMarkerPose(const marker::MarkerModel& marker,
                                   const std::vector<geometry::Vec3>& centers_H,
                                   bool yaw_only);
+
+/// Pose from the centres of the spheres in `used` (bit i: sphere i; `centers_H` indexed
+/// by sphere). Three or more: as FitMarkerPose on that subset. Two: the rotation takes the
+/// model's axis between them onto the measured one, turned about it as `roll` says
+/// (`initial_R` for kInitial); the translation puts the pair's midpoint on the measured
+/// one; `yaw_only` fits a yaw-only rotation instead. Fewer than two: identity.
+geometry::Isometry3 FitMarkerPoseSubset(const marker::MarkerModel& marker,
+                                        const std::vector<geometry::Vec3>& centers_H,
+                                        std::uint32_t used, bool yaw_only, PartialRoll roll,
+                                        const geometry::Mat3& initial_R);
 
 /// Sub-pixel silhouette edge points of sphere `index` in one code image, searched along
 /// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`.
