@@ -236,7 +236,7 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
   const io::YamlReader r(source);
   const YAML::Node root = r.LoadMap(text);
   r.CheckKeys(root, "", {"seed", "poses", "frames", "generations", "marker_distance_m", "yaw_abs_deg",
-                         "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "estimators",
+                         "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "rmga_partial_pose", "estimators",
                          "disturbances"});
   SweepConfig c;
   auto integer = [&](const YAML::Node& n, const std::string& f, long long lo, long long hi) {
@@ -267,6 +267,8 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
   r.Maybe(root, "false_lock_mm", "", &c.false_lock_mm, [&](const YAML::Node& n, const std::string& f) { return r.Number(n, f); });
   r.Maybe(root, "rmga_unconfirmed_threshold", "", &c.rmga_unconfirmed_threshold,
           [&](const YAML::Node& n, const std::string& f) { return r.InRange(n, f, 0.0, 1.0); });
+  r.Maybe(root, "rmga_partial_pose", "", &c.rmga_partial_pose,
+          [&](const YAML::Node& n, const std::string& f) { return r.Bool(n, f); });
   if (const YAML::Node n = io::YamlReader::Optional(root, "estimators"); n.IsDefined()) {
     if (!n.IsSequence()) r.Fail("estimators", "must be a list of rmga, blob" + io::YamlReader::LineOf(n));
     c.estimators.clear();
@@ -452,6 +454,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
   estimation::EstimatorOptions rmga_options;  // defaults: 6-DoF, refinement on, 1 thread
   if (config_.rmga_unconfirmed_threshold >= 0.0)
     rmga_options.unconfirmed_detection_threshold = config_.rmga_unconfirmed_threshold;
+  rmga_options.refine.partial_pose = config_.rmga_partial_pose;
   const estimation::BlobEstimatorOptions blob_options;
   const std::vector<Vec3> eyes_H = EyesH(rig_);
   render::StereoImages im;

@@ -59,6 +59,9 @@ struct SweepConfig {
   /// estimator's default). For experiments: with 0.5 a GA pose the refinement could not
   /// confirm (e.g. one sphere fully hidden) counts as detected at the paper's F >= 0.5.
   double rmga_unconfirmed_threshold = -1.0;
+  /// Overrides RefineOptions::partial_pose of the RM-GA (a pose from all spheres but one,
+  /// docs/occlusion.md); false reproduces the estimator before it.
+  bool rmga_partial_pose = true;
   std::vector<estimation::EstimatorKind> estimators{estimation::EstimatorKind::kRmga,
                                                     estimation::EstimatorKind::kBlob};
   std::vector<DisturbanceSpec> disturbances;

@@ -53,6 +53,11 @@ TEST(SweepConfigTest, RepositorySweepFilesParse) {
   EXPECT_GE(d.disturbances.size(), 10u);
   const SweepConfig s = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/smoke.yaml");
   EXPECT_LE(s.poses, 3);
+  const SweepConfig o = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/occlusion.yaml");
+  EXPECT_EQ(o.poses, 100);
+  EXPECT_TRUE(o.rmga_partial_pose);
+  const SweepConfig off = ParseSweepConfig("rmga_partial_pose: false\ndisturbances:\n  - kind: clean\n", "off.yaml");
+  EXPECT_FALSE(off.rmga_partial_pose);
 }
 
 TEST(SweepConfigTest, BadFilesNameFileAndField) {
@@ -75,6 +80,7 @@ TEST(SweepConfigTest, BadFilesNameFileAndField) {
   ExpectError("disturbances:\n  - kind: clean\n  - kind: clean\n", "disturbances[1].name", "duplicate");
   ExpectError("marker_distance_m: [0.9, 0.4]\ndisturbances:\n  - kind: clean\n", "marker_distance_m", "min < max");
   ExpectError("rmga_unconfirmed_threshold: 2\ndisturbances:\n  - kind: clean\n", "rmga_unconfirmed_threshold", "");
+  ExpectError("rmga_partial_pose: maybe\ndisturbances:\n  - kind: clean\n", "rmga_partial_pose", "");
   ExpectError("seed: 1\n", "disturbances", "at least one");
   ExpectError("disturbances: [\n", "", "malformed YAML");
 }
