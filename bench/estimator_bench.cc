@@ -101,6 +101,33 @@ void BM_Refine(benchmark::State& state) {
 }
 BENCHMARK(BM_Refine)->Unit(benchmark::kMicrosecond);
 
+// The refinement with one sphere wholly hidden (its bit cleared in both code images): the
+// hidden sphere's local search and failed edge fit, then the partial pose from the other
+// two (docs/occlusion.md). Argument: the hidden sphere.
+void BM_RefineOneSphereHidden(benchmark::State& state) {
+  const BenchScene& s = Scene();
+  const estimation::FitnessFunction fitness(s.rig, s.marker, estimation::FitnessOptions{});
+  const int hidden = static_cast<int>(state.range(0));
+  vision::StereoCodes codes;
+  for (int c = 0; c < 2; ++c) {
+    codes.code[c] = s.codes.code[c].clone();
+    codes.code[c] &= cv::Scalar(static_cast<double>(0xFFu & ~(1u << hidden)));
+  }
+  geometry::Isometry3 start = s.H_T_M_true;
+  start.translation() += geometry::Vec3(0.006, -0.003, 0.002);
+  const estimation::RefineOptions options;
+  bool ok = true;
+  for (auto _ : state) {
+    const estimation::RefineResult r =
+        estimation::RefinePose(fitness, codes, start, options, /*yaw_only=*/false);
+    ok &= r.ok && r.missing == hidden;
+    benchmark::DoNotOptimize(r.H_T_M);
+  }
+  if (!ok) state.SkipWithError("no partial pose");
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RefineOneSphereHidden)->ArgName("hidden")->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 // Fitness landscape over y and z (±50 mm at 2 mm, 51 x 51 poses) with x and ε at truth, on
 // 1 or 2 threads: one batch of 2601 candidates amortises the OpenMP fork/join that
 // dominates a 60-candidate generation, so this shows how the fitness itself scales.

@@ -60,7 +60,8 @@ struct SweepConfig {
   /// confirm (e.g. one sphere fully hidden) counts as detected at the paper's F >= 0.5.
   double rmga_unconfirmed_threshold = -1.0;
   /// Overrides RefineOptions::partial_pose of the RM-GA (a pose from all spheres but one,
-  /// docs/occlusion.md); false reproduces the estimator before it.
+  /// docs/occlusion.md). For experiments: false drops the partial pose only (the refinement
+  /// still runs from GA F >= refine_min_fitness, 0.4).
   bool rmga_partial_pose = true;
   std::vector<estimation::EstimatorKind> estimators{estimation::EstimatorKind::kRmga,
                                                     estimation::EstimatorKind::kBlob};

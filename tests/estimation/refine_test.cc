@@ -2,6 +2,7 @@
 // the pose from perturbed starts (including a start on a side peak) on rendered images.
 #include "stereodock/estimation/refine.h"
 
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,22 @@ namespace {
 using geometry::Isometry3;
 using geometry::Vec2;
 using geometry::Vec3;
+
+// The codes with sphere `hidden`'s bit cleared everywhere: that sphere wholly occluded
+// (by something of no marker colour).
+vision::StereoCodes Without(const vision::StereoCodes& in, int hidden) {
+  vision::StereoCodes codes;
+  for (int c = 0; c < 2; ++c) {
+    codes.code[c] = in.code[c].clone();  // cv::Mat copies share their pixels
+    cv::Mat& code = codes.code[c];
+    const std::uint8_t keep = static_cast<std::uint8_t>(~(1u << hidden));
+    for (int y = 0; y < code.rows; ++y) {
+      std::uint8_t* row = code.ptr<std::uint8_t>(y);
+      for (int x = 0; x < code.cols; ++x) row[x] &= keep;
+    }
+  }
+  return codes;
+}
 
 class RefineTest : public ::testing::Test {
  protected:
@@ -135,6 +152,139 @@ TEST_F(RefineTest, YawOnlyKeepsRollAndPitchZero) {
   EXPECT_NEAR(rpy.y(), 0.0, 1e-12);
   EXPECT_NEAR(rpy.z(), -0.12, 0.01);
   EXPECT_LT(testing::PositionError(r.H_T_M, T), 0.001);
+}
+
+TEST_F(RefineTest, SubsetFitOfTwoCentresIsExactForLevelPosesAndForTheInitialRotation) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 t(0.6 + 0.2 * u(rng), 0.2 * u(rng), 0.1 * u(rng));
+    const Isometry3 level = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, 0.3 * u(rng)), t);
+    const Isometry3 tilted = geometry::MakeIsometry(
+        geometry::RotationFromRollPitchYaw(0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)), t);
+    for (int missing = 0; missing < 3; ++missing) {
+      const std::uint32_t used = 7u & ~(1u << missing);
+      std::vector<Vec3> c, ct;
+      for (const auto& s : marker_.spheres) {
+        c.push_back(level * s.center_M);
+        ct.push_back(tilted * s.center_M);
+      }
+      c[missing] = ct[missing] = Vec3(9, 9, 9);  // never read
+      const Isometry3 a = FitMarkerPoseSubset(marker_, c, used, false, PartialRoll::kLevel,
+                                              geometry::Mat3::Identity());
+      EXPECT_LT((a.matrix() - level.matrix()).norm(), 1e-9) << "level, missing " << missing;
+      const Isometry3 y = FitMarkerPoseSubset(marker_, c, used, true, PartialRoll::kLevel,
+                                              geometry::Mat3::Identity());
+      EXPECT_LT((y.matrix() - level.matrix()).norm(), 1e-9) << "yaw only, missing " << missing;
+      // The initial rotation 5° off about an arbitrary axis: the two centres still fix
+      // the pose up to the turn about their axis, taken closest to the initial.
+      const geometry::Mat3 near = Eigen::AngleAxisd(0.087, Vec3(u(rng), u(rng), u(rng)).normalized())
+                                      .toRotationMatrix() * tilted.linear();
+      const Isometry3 b = FitMarkerPoseSubset(marker_, ct, used, false, PartialRoll::kInitial, near);
+      for (int i = 0; i < 3; ++i) {
+        if (i == missing) continue;
+        EXPECT_LT((b * marker_.spheres[i].center_M - ct[i]).norm(), 1e-9);
+      }
+      EXPECT_LT(testing::RotationError(b, tilted), 0.087 + 1e-9);
+      const Isometry3 exact = FitMarkerPoseSubset(marker_, ct, used, false, PartialRoll::kInitial,
+                                                  tilted.linear());
+      EXPECT_LT((exact.matrix() - tilted.matrix()).norm(), 1e-9);
+    }
+    // All three: the same as the full fit.
+    std::vector<Vec3> c;
+    for (const auto& s : marker_.spheres) c.push_back(tilted * s.center_M);
+    EXPECT_LT((FitMarkerPoseSubset(marker_, c, 7u, false, PartialRoll::kLevel, geometry::Mat3::Identity())
+                   .matrix() - tilted.matrix()).norm(), 1e-9);
+  }
+}
+
+TEST_F(RefineTest, OneSphereWhollyHiddenGivesAPartialPoseFromTheOtherTwo) {
+  // Property over random poses: each sphere in turn wholly hidden; the pose rests on the
+  // other two, with the turn about their axis from the level prior. With roll = pitch = 0
+  // that prior is right and the error is the refinement's; with tilts up to 2° the level
+  // prior costs at most the marker-centre offset (37.5 mm from the pair's axis) × the tilt.
+  std::mt19937_64 rng(34);
+  testing::PoseRanges level;
+  level.roll_abs_deg = level.pitch_abs_deg = 0.0;
+  testing::PoseRanges tilted;
+  tilted.roll_abs_deg = tilted.pitch_abs_deg = 2.0;
+  level.margin_px = tilted.margin_px = 8.0;  // whole profiles around every sphere
+  std::vector<double> level_mm, tilted_mm;
+  int tried = 0, ok = 0;
+  for (int k = 0; k < testing::Scaled(20, 5); ++k) {
+    const bool is_level = k % 2 == 0;
+    const Isometry3 T = testing::RandomVisiblePose(rig_, marker_, is_level ? level : tilted, rng);
+    const auto codes = Codes(T);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Isometry3 start = T;
+    start.translation() += Vec3(0.005 * u(rng), 0.003 * u(rng), 0.003 * u(rng));
+    for (int hidden = 0; hidden < 3; ++hidden) {
+      const RefineResult r = RefinePose(fitness_, Without(codes, hidden), start, RefineOptions{}, false);
+      ++tried;
+      if (!r.ok) {
+        std::printf("pose %d hidden %d: %s\n", k, hidden, r.why_failed.c_str());
+        continue;
+      }
+      ++ok;
+      EXPECT_TRUE(r.partial());
+      EXPECT_EQ(r.missing, hidden);
+      EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden));
+      EXPECT_EQ(SpheresUsedCount(r.spheres_used), 2);
+      EXPECT_FALSE(r.sphere_ok[hidden]);
+      (is_level ? level_mm : tilted_mm).push_back(1e3 * testing::PositionError(r.H_T_M, T));
+    }
+  }
+  // A sphere next to the hidden one can still fail its own fit now and then (a start
+  // 5 mm off, a rim profile leaving the image): then there is no pose at all.
+  EXPECT_GE(ok, (9 * tried) / 10);
+  ASSERT_FALSE(level_mm.empty());
+  ASSERT_FALSE(tilted_mm.empty());
+  EXPECT_LT(testing::Quantile(level_mm, 1.0), 2.0);
+  EXPECT_LT(testing::Quantile(tilted_mm, 1.0), 0.0375 * std::sqrt(2.0) * 2.0 * M_PI / 180 * 1e3 + 2.0);
+  // Switched off: the old behaviour (no pose).
+  RefineOptions off;
+  off.partial_pose = false;
+  const Isometry3 T = geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(0.6, 0.0, 0.0));
+  const RefineResult r = RefinePose(fitness_, Without(Codes(T), 1), T, off, false);
+  EXPECT_FALSE(r.ok);
+}
+
+TEST_F(RefineTest, ASphereThatDoesNotFitTheOthersIsLeftOut) {
+  // Render a marker whose blue sphere sits 20 mm off its model place (as an edge fit
+  // misled by an occluder would put it): the three centres do not form the marker, the
+  // pose comes from red and green.
+  marker::MarkerModel bent = marker_;
+  bent.spheres[2].center_M += Vec3(0.0, 0.0, 0.02);
+  const Isometry3 T = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, 0.05),
+                                             Vec3(0.6, 0.02, -0.01));
+  const auto im = renderer_.Render(bent, T);
+  vision::HueMasker masker(marker_);
+  vision::StereoCodes codes;
+  for (int c = 0; c < 2; ++c) masker.Compute(im.image[c], &codes.code[c]);
+  const RefineResult r = RefinePose(fitness_, codes, T, RefineOptions{}, false);
+  ASSERT_TRUE(r.ok) << r.why_failed;
+  EXPECT_TRUE(r.sphere_ok[2]);
+  EXPECT_EQ(r.missing, 2);
+  EXPECT_LT(testing::PositionError(r.H_T_M, T), 0.002);
+  RefineOptions off;
+  off.partial_pose = false;
+  EXPECT_FALSE(RefinePose(fitness_, codes, T, off, false).ok);
+}
+
+TEST_F(RefineTest, OptionsRejectBadPartialSettings) {
+  RefineOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why));
+  o.partial_min_coverage = 1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = RefineOptions{};
+  o.partial_pair_tol_m = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = RefineOptions{};
+  o.partial_max_rms_px = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_STREQ(PartialRollName(PartialRoll::kLevel), "level");
+  EXPECT_STREQ(PartialRollName(PartialRoll::kInitial), "initial");
 }
 
 }  // namespace

@@ -1,0 +1,234 @@
+// The estimator end to end through the pool renderer when one sphere is occluded (the
+// partial pose of docs/occlusion.md) and when only distractors are in view (it must never
+// fire). Properties over seeded random poses, the sweep's poses and occluder placement
+// (report::SweepPoses, render::OccluderForFraction), 10 still frames x 30 generations from a
+// cold start as in the sweep.
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "stereodock/estimation/pose_estimator.h"
+#include "stereodock/render/marker_renderer.h"
+#include "stereodock/render/occluder_placement.h"
+#include "stereodock/render/scene_renderer.h"
+#include "stereodock/report/sweep.h"
+#include "tests/test_util.h"
+
+namespace stereodock::estimation {
+namespace {
+
+using geometry::Isometry3;
+using geometry::Vec3;
+
+constexpr int kFrames = 10;
+constexpr int kGenerations = 30;
+
+struct Pool {
+  geometry::StereoRig rig = geometry::StereoRig::Default();
+  world::World world = world::DefaultWorld();
+  render::SceneRenderer renderer{rig, world, render::SceneRenderOptions{}};
+
+  std::vector<Vec3> EyesW(const Isometry3& W_T_H) const {
+    return {W_T_H * rig.H_T_C(geometry::Side::kLeft).translation(),
+            W_T_H * rig.H_T_C(geometry::Side::kRight).translation()};
+  }
+  // The last of kFrames estimates of a still scene, cold start.
+  FrameEstimate Run(const render::StereoImages& im, std::uint64_t seed,
+                    const EstimatorOptions& o = EstimatorOptions{}) const {
+    PoseEstimator est(rig, world.marker, o, seed);
+    FrameEstimate r;
+    for (int f = 0; f < kFrames; ++f)
+      r = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(kGenerations));
+    return r;
+  }
+};
+
+std::vector<Isometry3> Poses(const Pool& pool, int n, std::uint64_t seed) {
+  report::SweepConfig c;
+  c.poses = n;
+  c.seed = seed;
+  return report::SweepPoses(c, pool.rig, pool.world);
+}
+
+// The occluder hiding `fraction` of sphere `i` from both cameras (as the sweep places it).
+render::Occluder OccluderFor(const Pool& pool, const Isometry3& W_T_H, int i, double fraction) {
+  const auto& sp = pool.world.marker.spheres[static_cast<std::size_t>(i)];
+  const Isometry3& W_T_M = pool.world.station.W_T_M;
+  return render::OccluderForFraction(W_T_M * sp.center_M, sp.radius_m, pool.EyesW(W_T_H), fraction,
+                                     W_T_M.linear() * sp.center_M);
+}
+
+TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
+  const Pool pool;
+  const int n = testing::Scaled(24, 6);
+  const auto poses = Poses(pool, n, 11);
+  std::vector<double> err_mm;
+  int detected = 0, partial = 0;
+  for (int k = 0; k < n; ++k) {
+    const int hidden = k % 3;
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
+    render::FrameEffects fx;
+    fx.noise_seed = 500 + k;
+    fx.occluders = {OccluderFor(pool, W_T_H, hidden, 1.0)};
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 900 + k);
+    if (!r.detected) continue;
+    ++detected;
+    const double e = 1e3 * testing::PositionError(r.H_T_M, poses[k]);
+    err_mm.push_back(e);
+    EXPECT_TRUE(r.refined) << "pose " << k;
+    EXPECT_LT(e, 20.0) << "pose " << k << ": a false lock";
+    if (r.spheres_used_count == 2) {
+      ++partial;
+      EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden)) << "pose " << k;
+    }
+  }
+  std::printf("one sphere wholly hidden: %d/%d detected (%d partial), median %.2f mm, max %.2f mm\n",
+              detected, n, partial, err_mm.empty() ? 0.0 : testing::Quantile(err_mm, 0.5),
+              err_mm.empty() ? 0.0 : testing::Quantile(err_mm, 1.0));
+  EXPECT_GE(detected, (3 * n) / 4);
+  EXPECT_EQ(partial, detected);
+  if (!err_mm.empty()) {
+    EXPECT_LE(testing::Quantile(err_mm, 0.5), 10.0);
+  }
+}
+
+TEST(OcclusionTest, OneSphereMostlyHiddenKeepsMillimetres) {
+  // 70 % and 90 % of one sphere hidden: whatever pose is detected (full, or partial with
+  // the mangled sphere left out) stays within the p95 <= 8 mm.
+  const Pool pool;
+  const int n = testing::Scaled(18, 6);
+  const auto poses = Poses(pool, n, 16);
+  std::vector<double> err_mm;
+  int detected = 0;
+  for (int k = 0; k < n; ++k) {
+    const int hidden = k % 3;
+    const double fraction = k % 2 == 0 ? 0.7 : 0.9;
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
+    render::FrameEffects fx;
+    fx.noise_seed = 550 + k;
+    fx.occluders = {OccluderFor(pool, W_T_H, hidden, fraction)};
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 920 + k);
+    if (!r.detected) continue;
+    ++detected;
+    err_mm.push_back(1e3 * testing::PositionError(r.H_T_M, poses[k]));
+    EXPECT_LT(err_mm.back(), 20.0) << "pose " << k << ": a false lock";
+  }
+  std::printf("one sphere 70/90 %% hidden: %d/%d detected, p95 %.2f mm\n", detected, n,
+              err_mm.empty() ? 0.0 : testing::Quantile(err_mm, 0.95));
+  EXPECT_GE(detected, n / 2);
+  if (!err_mm.empty()) {
+    EXPECT_LE(testing::Quantile(err_mm, 0.95), 8.0);
+  }
+}
+
+TEST(OcclusionTest, OptionsAreValidated) {
+  EstimatorOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.partial_missing_min_fitness = -1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = EstimatorOptions{};
+  o.refine_min_fitness = 1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = EstimatorOptions{};
+  o.refine.partial_pair_tol_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
+TEST(OcclusionTest, PartialPoseSwitchedOffDetectsNoWhollyHiddenSphere) {
+  // The old behaviour, kept behind RefineOptions::partial_pose: the refinement cannot
+  // confirm the GA's pose and an unconfirmed pose needs F >= 0.85, which two spheres of
+  // three never reach.
+  const Pool pool;
+  const auto poses = Poses(pool, 3, 12);
+  EstimatorOptions o;
+  o.refine.partial_pose = false;
+  for (int k = 0; k < 3; ++k) {
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
+    render::FrameEffects fx;
+    fx.noise_seed = 600 + k;
+    fx.occluders = {OccluderFor(pool, W_T_H, k, 1.0)};
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 950 + k, o);
+    EXPECT_FALSE(r.detected) << "pose " << k;
+    EXPECT_EQ(r.spheres_used_count, 0);
+  }
+}
+
+TEST(OcclusionTest, DistractorsWithoutTheMarkerAreNeverDetected) {
+  // The vehicle turned 60-120° away from the station (no marker in view) with 3-6 spheres
+  // of the marker's colours and size scattered in view: not one detection, whole or
+  // partial.
+  const Pool pool;
+  const auto poses = Poses(pool, testing::Scaled(30, 6), 13);
+  const auto& marker = pool.world.marker;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int fired = 0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const double yaw = (60.0 + 60.0 * u(rng)) * M_PI / 180 * (u(rng) < 0.5 ? -1.0 : 1.0);
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]) *
+                            geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, yaw), Vec3::Zero());
+    render::FrameEffects fx;
+    fx.noise_seed = 700 + k;
+    const int count = 3 + static_cast<int>(k % 4);
+    std::vector<Vec3> taken;
+    for (int d = 0; d < count; ++d) {
+      for (int attempt = 0; attempt < 1000; ++attempt) {
+        const double x = 0.3 + 0.5 * u(rng);
+        const Vec3 p(x, x * 0.6 * (2 * u(rng) - 1), x * 0.4 * (2 * u(rng) - 1));
+        bool ok = true;
+        for (const Vec3& q : taken) ok &= (p - q).norm() > 0.06;
+        if (!ok) continue;
+        taken.push_back(p);
+        const auto& sp = marker.spheres[static_cast<std::size_t>(d) % marker.spheres.size()];
+        render::Occluder o;
+        o.center_W = W_T_H * p;
+        o.radius_m = sp.radius_m;
+        o.bgr = render::HsvToBgr(sp.hue_deg, pool.renderer.options().look.sphere_saturation,
+                                 pool.renderer.options().look.sphere_value) / 255.0;
+        fx.occluders.push_back(o);
+        break;
+      }
+    }
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 1000 + k);
+    if (r.detected) {
+      ++fired;
+      ADD_FAILURE() << "frame " << k << " (" << count << " distractors): detected with F = " << r.fitness
+                    << ", spheres used " << r.spheres_used_count;
+    }
+  }
+  EXPECT_EQ(fired, 0);
+}
+
+TEST(OcclusionTest, TwoDistractorsTooFarApartForTheMarkerGiveNoPartialPose) {
+  // A red and a green sphere 40 mm farther apart than the marker's (a pair the GA can
+  // match two spheres of its model to, 2/3 of F, but whose centres do not form the
+  // marker's pair): never detected.
+  const Pool pool;
+  const auto& marker = pool.world.marker;
+  const double gap = (marker.spheres[0].center_M - marker.spheres[1].center_M).norm() + 0.04;
+  const auto poses = Poses(pool, testing::Scaled(8, 3), 15);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]) *
+                            geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, 1.2), Vec3::Zero());
+    render::FrameEffects fx;
+    fx.noise_seed = 800 + k;
+    const Vec3 a(0.55, -0.03 + 0.01 * static_cast<double>(k), -0.06);
+    const Vec3 pts[2] = {a, a + Vec3(0.0, -gap * std::sin(0.5), gap * std::cos(0.5))};
+    for (int i = 0; i < 2; ++i) {
+      render::Occluder o;
+      o.center_W = W_T_H * pts[i];
+      o.radius_m = marker.spheres[static_cast<std::size_t>(i)].radius_m;
+      o.bgr = render::HsvToBgr(marker.spheres[static_cast<std::size_t>(i)].hue_deg,
+                               pool.renderer.options().look.sphere_saturation,
+                               pool.renderer.options().look.sphere_value) / 255.0;
+      fx.occluders.push_back(o);
+    }
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 1100 + k);
+    EXPECT_FALSE(r.detected) << "frame " << k << ": F = " << r.fitness;
+  }
+}
+
+}  // namespace
+}  // namespace stereodock::estimation
