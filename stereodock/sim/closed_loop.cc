@@ -269,6 +269,7 @@ const TelemetryRow& ClosedLoop::Step() {
       row.estimated = estimate_.status == estimation::FrameStatus::kOk;
       row.detected = estimate_.detected;
       row.refined = estimate_.refined;
+      row.spheres_used = estimate_.refined ? estimate_.spheres_used : 0u;
       row.fitness = estimate_.fitness;
       row.generations = estimate_.generations;
       row.estimator_ms = 1e3 * estimate_.total_s;

@@ -3,6 +3,8 @@
 // plots convert to mm and degrees.
 #pragma once
 
+#include <cstdint>
+
 #include <array>
 #include <string>
 
@@ -20,6 +22,9 @@ struct TelemetryRow {
   bool estimated = false;                ///< the estimator ran on this frame
   bool detected = false;
   bool refined = false;
+  /// Bit i set when marker sphere i carried the refined pose (all bits: a full pose; one
+  /// missing: the partial pose of docs/occlusion.md); 0 when the pose is not refined.
+  std::uint32_t spheres_used = 0;
   bool pose_used = false;                ///< thrust was computed from this frame's pose
   double fitness = 0.0;
   int generations = 0;

@@ -225,6 +225,16 @@ TEST(ClosedLoopTest, OccluderHidesItsSphereFromBothCamerasWhereverTheVehicleIs) 
     ClosedLoop loop(s, geometry::StereoRig::Default());
     vision::HueMasker masker(marker);
     for (int p = 0; p < 3; ++p) loop.Step();
+    if (k == 0) {
+      // The estimate rests on the two visible spheres (telemetry `spheres_used`), never on red.
+      int partial = 0;
+      for (int p = 0; p < 60; ++p) {
+        const TelemetryRow& row = loop.Step();
+        EXPECT_EQ(row.spheres_used & (1u << red), 0u) << "period " << p;
+        partial += row.refined && row.spheres_used == (7u & ~(1u << red));
+      }
+      EXPECT_GT(partial, 15);  // 27 of 60 at this commit (cold start, then tracking)
+    }
     for (int c = 0; c < 2; ++c) {
       vision::CodeImage code;
       masker.Compute(loop.last_images().image[c], &code);
