@@ -167,17 +167,20 @@ TEST(ClosedLoopTest, TheBlobBaselineEstimatorAlsoDocksFromTheFront) {
   for (const auto& row : r.rows) EXPECT_EQ(row.generations, 0);  // no GA ran
 }
 
-TEST(ClosedLoopTest, SameSeedSameRun) {
-  Scenario s = Load("regulate");
-  s.duration_s = 3.0;
-  const RunResult a = RunScenario(s), b = RunScenario(s);
+// Two runs wrote the same telemetry, row for row, except the estimator's wall time.
+void ExpectSameTelemetry(const RunResult& a, const RunResult& b) {
   ASSERT_EQ(a.rows.size(), b.rows.size());
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    // everything but the estimator's wall time
     TelemetryRow x = a.rows[i], y = b.rows[i];
     x.estimator_ms = y.estimator_ms = 0.0;
     ASSERT_EQ(FormatCsvRow(x), FormatCsvRow(y)) << "period " << i;
   }
+}
+
+TEST(ClosedLoopTest, SameSeedSameRun) {
+  Scenario s = Load("regulate");
+  s.duration_s = 3.0;
+  ExpectSameTelemetry(RunScenario(s), RunScenario(s));
 }
 
 // The same with a dense curtain of bubbles, some of them straddling the image edges: the
@@ -189,13 +192,7 @@ TEST(ClosedLoopTest, SameSeedSameRunThroughBubbles) {
   s.image_disturbances.bubbles[0].when = {0.0, 2.5};
   s.image_disturbances.bubbles[0].rate_per_s = 120.0;
   s.duration_s = 2.5;
-  const RunResult a = RunScenario(s), b = RunScenario(s);
-  ASSERT_EQ(a.rows.size(), b.rows.size());
-  for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    TelemetryRow x = a.rows[i], y = b.rows[i];
-    x.estimator_ms = y.estimator_ms = 0.0;
-    ASSERT_EQ(FormatCsvRow(x), FormatCsvRow(y)) << "period " << i;
-  }
+  ExpectSameTelemetry(RunScenario(s), RunScenario(s));
 }
 
 // An occluder hides its sphere as seen from where the cameras are now, frame after frame:
