@@ -179,7 +179,6 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
         out.fitness = f;
         out.refined = true;
         out.spheres_used = r.spheres_used;
-        out.spheres_used_count = SpheresUsedCount(r.spheres_used);
         if (r.partial())
           out.message = "partial pose: " + marker_.spheres[r.missing].name + " not used";
         // Carry the refined pose into the next frame's population.

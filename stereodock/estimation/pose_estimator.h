@@ -90,7 +90,6 @@ struct FrameEstimate {
   /// Spheres whose centres the refined pose rests on (bit i: sphere i; 0 when not refined).
   /// All bits: a full pose; one missing: a partial pose (that sphere hidden or rejected).
   std::uint32_t spheres_used = 0;
-  int spheres_used_count = 0;   ///< bits set in spheres_used
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s
 };

@@ -78,7 +78,7 @@ TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
     err_mm.push_back(e);
     EXPECT_TRUE(r.refined) << "pose " << k;
     EXPECT_LT(e, 20.0) << "pose " << k << ": a false lock";
-    if (r.spheres_used_count == 2) {
+    if (SpheresUsedCount(r.spheres_used) == 2) {
       ++partial;
       EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden)) << "pose " << k;
     }
@@ -151,7 +151,7 @@ TEST(OcclusionTest, PartialPoseSwitchedOffDetectsNoWhollyHiddenSphere) {
     fx.occluders = {OccluderFor(pool, W_T_H, k, 1.0)};
     const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 950 + k, o);
     EXPECT_FALSE(r.detected) << "pose " << k;
-    EXPECT_EQ(r.spheres_used_count, 0);
+    EXPECT_EQ(SpheresUsedCount(r.spheres_used), 0);
   }
 }
 
@@ -195,7 +195,7 @@ TEST(OcclusionTest, DistractorsWithoutTheMarkerAreNeverDetected) {
     if (r.detected) {
       ++fired;
       ADD_FAILURE() << "frame " << k << " (" << count << " distractors): detected with F = " << r.fitness
-                    << ", spheres used " << r.spheres_used_count;
+                    << ", spheres used " << SpheresUsedCount(r.spheres_used);
     }
   }
   EXPECT_EQ(fired, 0);
