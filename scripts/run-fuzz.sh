@@ -7,6 +7,9 @@
 # Exits non-zero when a target finds a crash, sanitizer report, leak, timeout (> 10 s per input)
 # or out-of-memory (> 2048 MB); the input is kept in build/fuzz/artifacts/<target>/ and its
 # path printed. Reproduce with: build/fuzz/fuzz/<target> <file>. docs/fuzzing.md has more.
+# STEREODOCK_FUZZ_SEED=N fixes libFuzzer's random seed (-seed=N) so that a run's mutations
+# repeat (CI sets it; the time limit still bounds the run, so a slower machine explores a
+# prefix of the same sequence). Unset, every run explores anew.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
@@ -41,8 +44,10 @@ for t in "${targets[@]}"; do
   dict=()
   case "$t" in *yaml|fuzz_calibration) dict=(-dict=fuzz/yaml.dict) ;; esac
   echo "::: $t: ${seconds} s on a copy of fuzz/corpus/$t (log: $work/fuzz.log)"
+  seed=()
+  [ -n "${STEREODOCK_FUZZ_SEED:-}" ] && seed=(-seed="$STEREODOCK_FUZZ_SEED")
   rc=0
-  "$build/fuzz/$t" "${dict[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+  "$build/fuzz/$t" "${dict[@]}" "${seed[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1 || rc=$?
   last=$(grep -E '^#[0-9]+' "$work/fuzz.log" | tail -n 1 || true)
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/fuzz.log" | tail -n 1)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -184,12 +185,123 @@ void CheckTopLevelIndent(const std::string& text, const std::string& source) {
   }
 }
 
+/// A scalar that cv::FileStorage may see: a number as OpenCV writes it (digits, sign, point,
+/// exponent; .Nan, .Inf), or a name ([A-Za-z_][A-Za-z0-9_]*, e.g. the matrix type `d`).
+bool IsPlainToken(const std::string& s) {
+  static const std::regex number(R"([-+]?(\.[Nn][Aa][Nn]|\.[Ii][Nn][Ff]|[0-9]*\.?[0-9]*([eE][-+]?[0-9]+)?))");
+  static const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
+  if (s.empty() || s.size() > 64) return false;
+  if (std::regex_match(s, name)) return true;
+  return s.find_first_of("0123456789Nn") != std::string::npos && std::regex_match(s, number);
+}
+
+/// Checks the document with yaml-cpp and writes it again in the exact layout that
+/// cv::FileStorage itself writes, which is what OpenCV then parses.
+///
+/// Why: OpenCV 4.6's YAML parser is not robust to malformed text. The fuzzer found it
+/// throwing std::length_error and, three times, never returning (an indented top level,
+/// base64 data, and a mutated file with the dictionary word noise_sigma, which hung in CI
+/// after 17 k runs). Each was refused by a check of its own; this closes the class instead:
+/// OpenCV only ever sees text of the form
+///   %YAML:1.0 / --- / name: token / name: [ token, ... ] /
+///   name: !!opencv-matrix + 3-space-indented `name: token` and `name: [ token, ... ]` lines,
+/// with every token a number or a name (IsPlainToken). Anything else is an InputError that
+/// names the line (yaml-cpp's marks) or the node. The OpenCV reader then gives the
+/// field-level checks and messages of `Reader`.
+std::string CanonicalYaml(const std::string& text, const std::string& source) {
+  // yaml-cpp knows `%YAML 1.2`, not OpenCV's `%YAML:1.0`: blank the directive, keeping the
+  // line numbering.
+  std::string doc = text;
+  doc.replace(0, doc.find('\n') == std::string::npos ? doc.size() : doc.find('\n'), "#");
+  YAML::Node root;
+  try {
+    root = YAML::Load(doc);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, "",
+                     "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                         std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap())
+    throw InputError(source, "", "top level must be a map of nodes (image_width, K1, ...)");
+  auto line_of = [](const YAML::Node& n) {
+    return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : std::string();
+  };
+  auto key_of = [&](const YAML::Node& k, const std::string& field) {
+    static const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
+    if (!k.IsScalar() || k.Scalar().size() > 64 || !std::regex_match(k.Scalar(), name))
+      throw InputError(source, field, "node names must be plain names (letters, digits, _)" + line_of(k));
+    return k.Scalar();
+  };
+  // A scalar: a plain token, or a quoted one (kept quoted, so "640" stays a string).
+  auto scalar = [&](const YAML::Node& v, const std::string& field) -> std::string {
+    const std::string& tag = v.Tag();
+    if (tag != "?" && tag != "!")
+      throw InputError(source, field,
+                       (tag.find("binary") != std::string::npos ? std::string("base64 data (!!binary)")
+                                                                : "the tag " + tag) +
+                           line_of(v) + " is not supported; write matrices as text (dt: d, data: [...])");
+    if (!IsPlainToken(v.Scalar()))
+      throw InputError(source, field, "'" + v.Scalar().substr(0, 40) + "'" + line_of(v) +
+                                          " is neither a number nor a name");
+    return tag == "!" ? "\"" + v.Scalar() + "\"" : v.Scalar();
+  };
+  auto sequence = [&](const YAML::Node& v, const std::string& field) {
+    if (v.Tag() != "?" && v.Tag() != "!")
+      throw InputError(source, field, "the tag " + v.Tag() + line_of(v) + " is not supported");
+    std::string out = "[";
+    int i = 0;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      const YAML::Node e = *it;
+      if (!e.IsScalar())
+        throw InputError(source, field, "sequences hold numbers only" + line_of(e));
+      out += (i++ > 0 ? ", " : " ") + scalar(e, field);
+    }
+    return out + " ]";
+  };
+  // value: a scalar or a sequence (nested lines of a matrix, or a top-level node).
+  auto value = [&](const YAML::Node& v, const std::string& field) -> std::string {
+    if (v.IsScalar()) return " " + scalar(v, field);
+    if (v.IsSequence()) return " " + sequence(v, field);
+    throw InputError(source, field, "nested too deep: an opencv-matrix holds rows, cols, dt and data" +
+                                        line_of(v));
+  };
+  std::string out = "%YAML:1.0\n---\n";
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = key_of(it->first, "");
+    const YAML::Node v = it->second;
+    if (v.IsNull()) continue;  // `key:` with no value reads as a missing node
+    if (!v.IsMap()) {
+      out += key + ":" + value(v, key) + "\n";
+      continue;
+    }
+    if (v.Tag() == "tag:yaml.org,2002:opencv-matrix") {
+      out += key + ": !!opencv-matrix\n";
+    } else if (v.Tag() == "?") {
+      out += key + ":\n";
+    } else {
+      throw InputError(source, key, "the tag " + v.Tag() + line_of(v) +
+                                        " is not supported (matrices are !!opencv-matrix)");
+    }
+    for (auto m = v.begin(); m != v.end(); ++m) {
+      const std::string sub = key_of(m->first, key);
+      if (m->second.IsNull()) continue;
+      out += "   " + sub + ":" + value(m->second, key) + "\n";
+    }
+  }
+  return out;
+}
+
 cv::FileStorage OpenStorage(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(source, "", "file is empty");
+  if (text.rfind("%YAML", 0) != 0)
+    throw InputError(source, "",
+                     "not an OpenCV FileStorage file in YAML form (the first line must be "
+                     "%YAML:1.0; XML and JSON calibrations are not read, docs/fuzzing.md)");
   CheckTopLevelIndent(text, source);
+  const std::string canonical = CanonicalYaml(text, source);
   try {
-    return cv::FileStorage(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    return cv::FileStorage(canonical, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     // The YAML parser reports "(line): message" in e.func; "Unsupported file storage
     // format" means the content sniffing found neither %YAML, XML nor JSON.

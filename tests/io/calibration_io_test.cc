@@ -1,6 +1,7 @@
 // Tests of io/calibration_io: round trips, the shipped default, distortion against
 // cv::projectPoints, and one test per bad calibration fixture in tests/data/.
 #include "stereodock/io/calibration_io.h"
+#include "stereodock/io/file_util.h"
 
 #include <gtest/gtest.h>
 
@@ -270,6 +271,112 @@ TEST(CalibrationIoBadInput, UnwritablePathThrowsInputError) {
   const InputError e = CatchInputError(
       [] { SaveStereoCalibration("/nonexistent_dir_stereodock/x.yaml", StereoRig::Default()); });
   EXPECT_EQ(e.file(), "/nonexistent_dir_stereodock/x.yaml");
+}
+
+// The layouts yaml-cpp accepts and OpenCV writes differently still load, to the same rig:
+// block sequences, two-space matrix indentation, comments between the lines, quoted keys.
+TEST(CalibrationIoCanonical, EquivalentLayoutsGiveTheSameRig) {
+  const StereoRig want = LoadStereoCalibration(testing::ConfigPath("stereo_calib.yaml"));
+  const std::string text = FormatStereoCalibration(want);
+  std::string reindented = text;
+  for (std::size_t p = 0; (p = reindented.find("\n   ", p)) != std::string::npos; p += 3)
+    reindented.replace(p, 4, "\n  ");
+  std::string block = text;
+  const std::size_t at = block.find("\nT:");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t d = block.find("data: [", at);
+  const std::size_t e = block.find(']', d);
+  std::string list = block.substr(d + 7, e - d - 7);
+  std::string seq = "data:\n";
+  for (std::size_t p = 0, q; p < list.size(); p = q + 1) {
+    q = std::min(list.find(',', p), list.size());
+    std::string item = list.substr(p, q - p);
+    item.erase(0, item.find_first_not_of(" \n"));
+    item.erase(item.find_last_not_of(" \n") + 1);
+    seq += "     - " + item + "\n";
+  }
+  block.replace(d, e - d + 1, seq.substr(0, seq.size() - 1));
+  std::string commented = text;
+  commented.replace(commented.find("\nK2:"), 1, "\n# the right camera\n");
+  std::string quoted = text;
+  quoted.replace(quoted.find("image_width:"), 12, "\"image_width\":");
+  for (const std::string& variant : {reindented, block, commented, quoted}) {
+    const StereoRig got = ParseStereoCalibration(variant, "variant.yaml");
+    EXPECT_EQ(got.width(), want.width());
+    EXPECT_TRUE(got.t_R_L().isApprox(want.t_R_L())) << variant;
+    EXPECT_TRUE(got.R_R_L().isApprox(want.R_R_L())) << variant;
+    EXPECT_DOUBLE_EQ(got.camera(Side::kRight).intrinsics().fx, want.camera(Side::kRight).intrinsics().fx);
+  }
+}
+
+// What the canonical form refuses, each with the node or line named.
+TEST(CalibrationIoCanonical, RefusesWhatOpenCvShouldNotParse) {
+  const std::string good = FormatStereoCalibration(StereoRig::Default());
+  struct Case {
+    std::string text, field, reason;
+  };
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    EXPECT_NE(s.find(from), std::string::npos) << from;
+    if (s.find(from) != std::string::npos) s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  const std::vector<Case> cases = {
+      {"<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n",
+       "", "YAML form"},
+      {"{ \"image_width\": 640 }", "", "YAML form"},
+      {with("image_width: 640", "image_width: 6 40"), "image_width", "neither a number nor a name"},
+      {with("image_width: 640", "image width: 640"), "", "plain names"},
+      {with("dt: d", "dt: !!str d"), "K1", "tag"},
+      {with("K1: !!opencv-matrix", "K1: !!opencv-nd-matrix"), "K1", "not supported"},
+      {with("rows: 3", "rows: { a: 1 }"), "K1", "nested too deep"},
+      {with("data: [ 4", "data: [ [ 4 ], 4"), "K1", "numbers only"},
+      {with("image_height: 480", "image_height: [ 480"), "", "malformed YAML at line"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = CatchInputError([&] { ParseStereoCalibration(c.text, "bad.yaml"); });
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.field(), c.field) << c.text;
+    EXPECT_TRUE(Contains(e.reason(), c.reason)) << e.reason() << "\n" << c.text;
+  }
+}
+
+// Property: byte-level mutations of real calibration files (flips, deletions, insertions of
+// YAML syntax and of the format's words, as the fuzzer makes them) always end in a rig or an
+// InputError, never in another exception or a hang (ctest's timeout). 3000 seeded cases.
+TEST(CalibrationIoCanonical, MutatedFilesAreARigOrAnInputError) {
+  const std::vector<std::string> seeds = {
+      ReadFileBytes(testing::ConfigPath("stereo_calib.yaml")),
+      ReadFileBytes(DataPath("calib_d4_column.yaml")),
+      ReadFileBytes(DataPath("calib_distorted.yaml"))};
+  const std::vector<std::string> words = {"%YAML", "%YAML:1.0\n", "---\n", "!!opencv-matrix",
+                                          "!!binary ", ": ", "\n  ", "\n   ", "[", "]", "{", "}",
+                                          ",", "- ", "&a ", "*a", "? ", "|\n", "\"", "'", "#",
+                                          "\t", "\xb3\x00\xff", ".Nan", "1e999", "dt: u"};
+  std::mt19937 rng(20261215);
+  int parsed = 0, rejected = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string s = seeds[static_cast<std::size_t>(i) % seeds.size()];
+    const int edits = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < edits && !s.empty(); ++k) {
+      const std::size_t p = rng() % s.size();
+      switch (rng() % 4) {
+        case 0: s[p] = static_cast<char>(rng() % 256); break;
+        case 1: s.erase(p, 1 + rng() % 8); break;
+        case 2: s.insert(p, words[rng() % words.size()]); break;
+        default: s.insert(p, s.substr(rng() % s.size(), 1 + rng() % 16)); break;
+      }
+    }
+    try {
+      (void)ParseStereoCalibration(s, "mutated.yaml");
+      ++parsed;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "mutated.yaml");
+      ++rejected;
+    }
+  }
+  EXPECT_GT(parsed, 0);    // some mutations are harmless (inside comments)
+  EXPECT_GT(rejected, 0);  // and most are not
 }
 
 }  // namespace

@@ -26,8 +26,10 @@ TEST(FuzzRegressions, CalibrationEmptyNestedKeyIsAnInputError) {
   const std::string text = "%YAML:1.0\na:\n  b: 1\n  :x\n";
   const InputError e = CatchInputError([&] { ParseStereoCalibration(text, "fuzz.yaml"); });
   EXPECT_EQ(e.file(), "fuzz.yaml");
-  EXPECT_EQ(e.field(), "");
-  EXPECT_TRUE(Contains(e.reason(), "malformed YAML")) << e.what();
+  // Since the yaml-cpp check (CanonicalYaml), the empty key is named before OpenCV parses.
+  EXPECT_EQ(e.field(), "a");
+  EXPECT_TRUE(Contains(e.reason(), "node names must be plain names")) << e.what();
+  EXPECT_TRUE(Contains(e.reason(), "line 4")) << e.what();
 }
 
 // The fuzzer's own input: config/stereo_calib.yaml with T's `cols: 1` mutated to `:lo sc1`.
@@ -69,6 +71,18 @@ TEST(FuzzRegressions, CalibrationBase64DataDoesNotHang) {
   const InputError f =
       CatchInputError([&] { LoadStereoCalibration(DataPath("fuzz/calib_hang_binary.yaml")); });
   EXPECT_TRUE(Contains(f.reason(), "!!binary")) << f.what();
+}
+
+// fuzz_calibration, CI run of stop 7 and again locally: OpenCV 4.6's YAML parser never
+// returned on a mutated tests/data/calib_d4_column.yaml (a second `%YAML` line and bytes
+// >= 0x80 inside the data list; stored as found, 316 bytes). The reader now lets yaml-cpp
+// check the document and hands OpenCV only its canonical re-write (calibration_io.cc,
+// CanonicalYaml), which closes the class rather than this one input.
+TEST(FuzzRegressions, CalibrationSecondDirectiveDoesNotHang) {
+  const std::string path = DataPath("fuzz/calib_hang_second_directive.yaml");
+  const InputError e = CatchInputError([&] { LoadStereoCalibration(path); });
+  EXPECT_EQ(e.file(), path);
+  EXPECT_FALSE(e.reason().empty());
 }
 
 // Files as cv::FileStorage writes them (top level in column 1, comments and --- allowed)
