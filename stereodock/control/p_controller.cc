@@ -48,6 +48,11 @@ bool ControllerOptions::IsValid(std::string* why) const {
   if (!(sway_on_offset_v > 0.0 && sway_on_offset_v <= 2.5))
     return fail("sway_on_offset_v must be in (0, 2.5]");
   if (!(dead_band_v >= 0.0 && dead_band_v < 2.5)) return fail("dead_band_v must be in [0, 2.5)");
+  if (sway_law != SwayLaw::kOnOff && sway_law != SwayLaw::kPd) return fail("unknown sway_law");
+  for (double g : {kp_sway_v_per_m, kd_sway_v_s_per_m})
+    if (!std::isfinite(g) || g < 0.0) return fail("sway gains must be finite and >= 0");
+  if (!(sway_max_offset_v > 0.0 && sway_max_offset_v <= 2.5))
+    return fail("sway_max_offset_v must be in (0, 2.5]");
   return true;
 }
 
@@ -75,7 +80,7 @@ ThrusterVoltages PController::ToThrusters(const AxisVoltages& v) const {
   return t;
 }
 
-AxisVoltages PController::Compute(const PoseError& e) const {
+AxisVoltages PController::Compute(const PoseError& e, const PoseErrorRate& rate) const {
   AxisVoltages v;
   // paper eq. (1), (3), (4): v = kp * e + 2.5, clamped to the 0..5 V interface. NaN -> 2.5.
   auto law = [](double kp, double err) {
@@ -85,6 +90,15 @@ AxisVoltages PController::Compute(const PoseError& e) const {
   v.surge_v = law(options_.kp_surge_v_per_m, e.x_m);
   v.yaw_v = law(options_.kp_yaw_v_per_rad, e.yaw_rad);
   v.heave_v = law(options_.kp_heave_v_per_m, e.z_m);
+  if (options_.sway_law == SwayLaw::kPd) {
+    // e_y < 0 (marker to starboard) needs v2 > 2.5 (push to starboard): the minus sign.
+    const double de = rate.valid && std::isfinite(rate.y_mps) ? rate.y_mps : 0.0;
+    const bool at_rest = std::abs(e.y_m) <= options_.sway_band_m && std::abs(de) <= options_.sway_band_m;
+    const double u = -(options_.kp_sway_v_per_m * e.y_m + options_.kd_sway_v_s_per_m * de);
+    if (!at_rest && std::isfinite(u))
+      v.sway_v = kNeutralVolts + std::clamp(u, -options_.sway_max_offset_v, options_.sway_max_offset_v);
+    return v;
+  }
   // paper eq. (2): on/off with a ±5 mm band.
   if (e.y_m < -options_.sway_band_m) {
     v.sway_v = kNeutralVolts + options_.sway_on_offset_v;

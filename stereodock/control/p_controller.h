@@ -61,6 +61,17 @@ struct PoseError {
 };
 PoseError ComputeError(const Setpoint& desired, const geometry::Isometry3& H_T_M);
 
+/// Rates of the errors the control laws may use (only sway's, for its damping term).
+struct PoseErrorRate {
+  double y_mps = 0.0;   ///< d e_y / dt, m/s
+  bool valid = false;   ///< false: no rate known (first frames after a start or a gap)
+};
+
+/// The sway law. kOnOff is the paper's eq. (2). kPd (beyond the paper, docs/control.md
+/// "Sway with damping") is proportional-derivative on e_y, limited to ±sway_max_offset_v:
+/// the on/off law limit-cycles at about ±20 mm against the docking tolerance of ±20 mm.
+enum class SwayLaw { kOnOff, kPd };
+
 /// Defaults are tuned for the simulated vehicle (docs/control.md); the paper gives no gains.
 struct ControllerOptions {
   double kp_surge_v_per_m = 4.0;    ///< kp1
@@ -75,18 +86,29 @@ struct ControllerOptions {
   /// Dead band of the thrusters around 2.5 V as the controller knows it (half-width, V);
   /// each physical thruster's command is moved past it (paper Fig. 15). 0 disables it.
   double dead_band_v = 0.3;
+  SwayLaw sway_law = SwayLaw::kOnOff;
+  /// kPd only: sway command 2.5 + clamp(-(kp e_y + kd d e_y/dt), ±sway_max_offset_v), V
+  /// (the sway voltage's polarity is the opposite of the other axes', header comment).
+  /// Inside ±sway_band_m with |d e_y/dt| below sway_band_m per second, the command is 2.5 V
+  /// (no dithering through the compensated dead band at rest).
+  double kp_sway_v_per_m = 30.0;
+  double kd_sway_v_s_per_m = 25.0;
+  double sway_max_offset_v = 1.2;
 
   bool IsValid(std::string* why) const;
 };
 
-/// The P controller. Stateless: the same error always gives the same voltages.
+/// The P controller. Stateless: the same error (and rate) always gives the same voltages.
 class PController {
  public:
   explicit PController(const ControllerOptions& options);
 
   /// The paper's voltages v1..v4 (eqs. 1-4), clamped to 0..5 V: the linear laws, before
   /// the dead-band compensation.
-  AxisVoltages Compute(const PoseError& e) const;
+  AxisVoltages Compute(const PoseError& e) const { return Compute(e, PoseErrorRate{}); }
+  /// The same with the errors' rates; the kPd sway law uses `rate.y_mps` when
+  /// `rate.valid` (else its P term alone).
+  AxisVoltages Compute(const PoseError& e, const PoseErrorRate& rate) const;
 
   /// The four thruster voltages for `v`: surge and yaw mixed onto the horizontal pair in the
   /// linear domain, then each thruster's command moved past its dead band. Compensating

@@ -80,6 +80,10 @@ DockingStateMachine::DockingStateMachine(const DockingOptions& options,
 void DockingStateMachine::Enter(DockingState s, double t, std::string cause) {
   transitions_.push_back({t, state_, s, std::move(cause)});
   const DockingState from = state_;
+  auto uses_pose = [](DockingState d) {
+    return d == DockingState::kServoing || d == DockingState::kDocking || d == DockingState::kDocked;
+  };
+  if (!uses_pose(from) || !uses_pose(s)) sway_rate_.Reset();  // y_d is the same in all three
   state_ = s;
   state_entered_s_ = t;
   stable_count_ = 0;
@@ -97,8 +101,8 @@ void DockingStateMachine::Enter(DockingState s, double t, std::string cause) {
 }
 
 double DockingStateMachine::ExpectedBearing() const {
-  const double rate = std::clamp(bearing_rate_rps_, -1.0, 1.0);
-  return last_bearing_rad_ + rate * options_.search_lookahead_s;
+  const double rate = std::clamp(bearing_.rate(), -1.0, 1.0);
+  return bearing_.last_value() + rate * options_.search_lookahead_s;
 }
 
 bool DockingStateMachine::FreshDetection(const Measurement& m) const {
@@ -111,16 +115,7 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   const bool fresh = FreshDetection(m);
   if (fresh) {
     last_seen_s_ = t;
-    const double b = std::atan2(m.H_T_M.translation().y(), m.H_T_M.translation().x());
-    const double gap = t - last_bearing_s_;
-    if (gap > 1e-6 && gap <= 0.2) {  // consecutive-ish detections: update the rate (tau ~0.1 s)
-      const double a = std::min(1.0, gap / 0.1);
-      bearing_rate_rps_ += a * ((b - last_bearing_rad_) / gap - bearing_rate_rps_);
-    } else {
-      bearing_rate_rps_ = 0.0;
-    }
-    last_bearing_rad_ = b;
-    last_bearing_s_ = t;
+    bearing_.Update(t, std::atan2(m.H_T_M.translation().y(), m.H_T_M.translation().x()));
     if (first_detection_s_ < 0.0) first_detection_s_ = t;
   }
   DockingCommand cmd;
@@ -157,8 +152,8 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       } else if (t - state_entered_s_ >= options_.safe_hold_s) {
         if (options_.search_s > 0.0 && std::abs(ExpectedBearing()) >= options_.search_bearing_rad) {
           std::ostringstream os;
-          os << "safe hold elapsed; marker last seen at bearing " << last_bearing_rad_ * 180.0 / M_PI
-             << " deg moving " << bearing_rate_rps_ * 180.0 / M_PI << " deg/s: searching towards "
+          os << "safe hold elapsed; marker last seen at bearing " << bearing_.last_value() * 180.0 / M_PI
+             << " deg moving " << bearing_.rate() * 180.0 / M_PI << " deg/s: searching towards "
              << ExpectedBearing() * 180.0 / M_PI << " deg";
           Enter(DockingState::kSearch, t, os.str());
         } else {
@@ -241,7 +236,8 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       sp.x_m = x_d_m_;
       cmd.setpoint = sp;
       cmd.error = control::ComputeError(sp, m.H_T_M);
-      cmd.voltages = controller_.Compute(cmd.error);
+      sway_rate_.Update(t, cmd.error.y_m);
+      cmd.voltages = controller_.Compute(cmd.error, {sway_rate_.rate(), sway_rate_.has_rate()});
       cmd.pose_used = true;
     } else {
       // No fresh pose this period: coast with zero thrust rather than act on a stale one.

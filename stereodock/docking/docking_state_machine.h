@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "stereodock/control/p_controller.h"
+#include "stereodock/control/rate_filter.h"
 
 namespace stereodock::docking {
 
@@ -131,9 +132,11 @@ class DockingStateMachine {
   int docked_count_ = 0;
   int detect_count_ = 0;
   double last_seen_s_ = -1e9;
-  double last_bearing_rad_ = 0.0;   ///< atan2(y, x) of the marker in H at its last detection
-  double bearing_rate_rps_ = 0.0;   ///< its rate over the last detections (low-passed), rad/s
-  double last_bearing_s_ = -1e9;
+  /// atan2(y, x) of the marker in H at its detections, and its rate (low-passed), rad/s.
+  control::RateFilter bearing_{0.1, 0.2};
+  /// d e_y / dt over the fresh poses of the pose-using states (the kPd sway law's damping);
+  /// restarted when a pose-using state is entered from another state or left.
+  control::RateFilter sway_rate_{0.1, 0.2};
   double progress_s_ = 0.0;         ///< time of the last progress (watchdog)
   double best_error_m_ = 1e9;       ///< lowest alignment error since entering servoing
   int docking_attempts_ = 0;

@@ -139,7 +139,8 @@ class ScenarioParser {
   void Controller(const YAML::Node& root, control::ControllerOptions* c) {
     const YAML::Node n = r_.Map(root, "controller", "controller",
                                 {"kp_surge_v_per_m", "kp_yaw_v_per_rad", "kp_heave_v_per_m",
-                                 "sway_band_m", "sway_on_offset_v", "dead_band_v"});
+                                 "sway_band_m", "sway_on_offset_v", "dead_band_v", "sway_law",
+                                 "kp_sway_v_per_m", "kd_sway_v_s_per_m", "sway_max_offset_v"});
     auto nn = [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); };
     r_.Maybe(n, "kp_surge_v_per_m", "controller.", &c->kp_surge_v_per_m, nn);
     r_.Maybe(n, "kp_yaw_v_per_rad", "controller.", &c->kp_yaw_v_per_rad, nn);
@@ -149,6 +150,16 @@ class ScenarioParser {
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
     r_.Maybe(n, "dead_band_v", "controller.", &c->dead_band_v,
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.4); });
+    r_.Maybe(n, "sway_law", "controller.", &c->sway_law, [&](const YAML::Node& x, const std::string& f) {
+      return r_.Choice(x, f, {"on_off", "pd"}) == 0 ? control::SwayLaw::kOnOff : control::SwayLaw::kPd;
+    });
+    r_.Maybe(n, "kp_sway_v_per_m", "controller.", &c->kp_sway_v_per_m, nn);
+    r_.Maybe(n, "kd_sway_v_s_per_m", "controller.", &c->kd_sway_v_s_per_m, nn);
+    r_.Maybe(n, "sway_max_offset_v", "controller.", &c->sway_max_offset_v, [&](const YAML::Node& x, const std::string& f) {
+      const double v = r_.InRange(x, f, 0.0, 2.5);
+      if (!(v > 0.0)) r_.Fail(f, "must be > 0" + YamlReader::LineOf(x));
+      return v;
+    });
   }
 
   void Docking(const YAML::Node& root, docking::DockingOptions* d) {
@@ -454,7 +465,11 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "kp_heave_v_per_m" << YAML::Value << c.kp_heave_v_per_m
     << YAML::Key << "sway_band_m" << YAML::Value << c.sway_band_m
     << YAML::Key << "sway_on_offset_v" << YAML::Value << c.sway_on_offset_v
-    << YAML::Key << "dead_band_v" << YAML::Value << c.dead_band_v << YAML::EndMap;
+    << YAML::Key << "dead_band_v" << YAML::Value << c.dead_band_v
+    << YAML::Key << "sway_law" << YAML::Value << (c.sway_law == control::SwayLaw::kPd ? "pd" : "on_off")
+    << YAML::Key << "kp_sway_v_per_m" << YAML::Value << c.kp_sway_v_per_m
+    << YAML::Key << "kd_sway_v_s_per_m" << YAML::Value << c.kd_sway_v_s_per_m
+    << YAML::Key << "sway_max_offset_v" << YAML::Value << c.sway_max_offset_v << YAML::EndMap;
   const auto& d = s.docking;
   e << YAML::Key << "docking" << YAML::Value << YAML::BeginMap
     << YAML::Key << "servo_x_m" << YAML::Value << d.servo_x_m

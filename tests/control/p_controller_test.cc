@@ -2,7 +2,9 @@
 // saturation, and the mixing onto the physical thrusters.
 #include "stereodock/control/p_controller.h"
 
+#include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -49,6 +51,72 @@ TEST(PControllerTest, SwayIsOnOffWithFiveMillimetreBand) {
   EXPECT_DOUBLE_EQ(c.Compute(e).sway_v, 2.5);
   e.y_m = -0.005;
   EXPECT_DOUBLE_EQ(c.Compute(e).sway_v, 2.5);
+}
+
+ControllerOptions SwayPd() {
+  ControllerOptions o;
+  o.sway_law = SwayLaw::kPd;
+  return o;
+}
+
+TEST(PControllerTest, SwayPdIsProportionalDerivativeWithTheSwayPolarity) {
+  const ControllerOptions o = SwayPd();
+  const PController c(o);
+  PoseError e;
+  e.y_m = -0.01;  // marker 10 mm to starboard: push to starboard, v2 > 2.5
+  EXPECT_NEAR(c.Compute(e).sway_v, 2.5 + o.kp_sway_v_per_m * 0.01, 1e-12);
+  const PoseErrorRate closing{0.02, true};  // e_y rising towards 0 at 20 mm/s: brake
+  EXPECT_NEAR(c.Compute(e, closing).sway_v,
+              2.5 - (o.kp_sway_v_per_m * -0.01 + o.kd_sway_v_s_per_m * 0.02), 1e-12);
+  EXPECT_LT(c.Compute(e, closing).sway_v, c.Compute(e).sway_v);
+  const PoseErrorRate unknown{0.02, false};  // no rate yet: the P term alone
+  EXPECT_DOUBLE_EQ(c.Compute(e, unknown).sway_v, c.Compute(e).sway_v);
+  const PoseErrorRate nan{std::nan(""), true};
+  EXPECT_DOUBLE_EQ(c.Compute(e, nan).sway_v, c.Compute(e).sway_v);
+}
+
+TEST(PControllerTest, SwayPdIsLimitedAndRestsInsideItsBand) {
+  const ControllerOptions o = SwayPd();
+  const PController c(o);
+  PoseError e;
+  e.y_m = -0.5;
+  EXPECT_DOUBLE_EQ(c.Compute(e).sway_v, 2.5 + o.sway_max_offset_v);
+  e.y_m = 0.5;
+  EXPECT_DOUBLE_EQ(c.Compute(e).sway_v, 2.5 - o.sway_max_offset_v);
+  e.y_m = 0.004;  // inside the band and at rest: neutral, no dithering through the dead band
+  EXPECT_DOUBLE_EQ(c.Compute(e, {0.001, true}).sway_v, 2.5);
+  EXPECT_NE(c.Compute(e, {0.02, true}).sway_v, 2.5);  // inside the band but moving: damp
+  e.y_m = std::nan("");
+  EXPECT_DOUBLE_EQ(c.Compute(e).sway_v, 2.5);
+}
+
+// Property: for any error and rate, the PD sway command pushes against kp e + kd de/dt (the
+// sway polarity: above 2.5 V pushes along +y_H, which lowers e_y = y_d - y).
+TEST(PControllerTest, SwayPdOpposesTheDampedErrorForRandomStates) {
+  const ControllerOptions o = SwayPd();
+  const PController c(o);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ey(-0.1, 0.1), rate(-0.2, 0.2);
+  for (int i = 0; i < 1000; ++i) {
+    PoseError e;
+    e.y_m = ey(rng);
+    const PoseErrorRate r{rate(rng), true};
+    const double s = o.kp_sway_v_per_m * e.y_m + o.kd_sway_v_s_per_m * r.y_mps;
+    const double u = c.Compute(e, r).sway_v - 2.5;
+    if (std::abs(e.y_m) > o.sway_band_m || std::abs(r.y_mps) > o.sway_band_m) {
+      EXPECT_LE(u * s, 0.0) << e.y_m << " " << r.y_mps;
+      EXPECT_LE(std::abs(u), o.sway_max_offset_v + 1e-12);
+    }
+  }
+}
+
+TEST(PControllerTest, InvalidSwayOptionsAreRejected) {
+  ControllerOptions o = SwayPd();
+  o.kd_sway_v_s_per_m = -1.0;
+  EXPECT_THROW(PController{o}, std::invalid_argument);
+  o = SwayPd();
+  o.sway_max_offset_v = 0.0;
+  EXPECT_THROW(PController{o}, std::invalid_argument);
 }
 
 TEST(PControllerTest, DeadBandCompensationSkipsTheBandAndKeepsSaturation) {

@@ -49,6 +49,21 @@ TEST(ClosedLoopTest, RegulationHoldsTheServoingPoseWithinTwentyMillimetres) {
   for (const auto& row : r.rows) EXPECT_NE(row.state, docking::DockingState::kDocking);
 }
 
+// Beyond the paper: the damped sway law (controller.sway_law: pd, docs/control.md) holds
+// y within half the docking tolerance, where the paper's on/off law cycles at about ±20 mm
+// (19.4 mm max after 10 s with the same seed when this test was written).
+TEST(ClosedLoopTest, SwayPdHoldsRegulationWithinTenMillimetres) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a 30 s regulation: Release only";
+  Scenario s = Load("regulate");
+  s.duration_s = 30.0;
+  s.controller.sway_law = control::SwayLaw::kPd;
+  const RunResult r = RunScenario(s);
+  EXPECT_EQ(r.outcome, Outcome::kCompleted);
+  EXPECT_LE(MaxError(r, 1, 10.0, 30.0), 0.010);
+  EXPECT_LE(MaxError(r, 2, 10.0, 30.0), 0.020);
+  EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
+}
+
 class PushTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PushTest, EachPushIsRecovered) {
