@@ -143,7 +143,7 @@ BlobEstimator::BlobEstimator(const geometry::StereoRig& rig, const marker::Marke
       marker_(marker),
       options_(Validated(options, marker)),
       fitness_(rig, marker, options.fitness),
-      masker_(marker) {}
+      masker_(marker, options.mask) {}
 
 FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                                           BlobDetail* detail_out) {
@@ -155,7 +155,7 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   const cv::Mat* images[2] = {&left_bgr, &right_bgr};
   out.message = FrameProblem(images, rig_.width(), rig_.height());
   if (!out.message.empty()) return out;
-  for (int c = 0; c < 2; ++c) masker_.Compute(*images[c], &codes_.code[c]);
+  masker_.ComputeStereo(left_bgr, right_bgr, &codes_);  // adapts the gates when mask.adaptive
   out.mask_s = std::chrono::duration<double>(Clock::now() - t0).count();
   out.status = FrameStatus::kOk;
 

@@ -61,6 +61,10 @@ struct BlobEstimatorOptions {
   double max_fit_rms_m = 0.006;
   double detection_threshold = 0.5;  ///< F >= this (and the checks above) means "detected"
   FitnessOptions fitness;            ///< the SPEC §4 fitness reported at the blob pose
+  /// The colour masks, as the RM-GA's (EstimatorOptions::mask): adaptive by default, so
+  /// that a comparison of the two estimators compares methods, not colour models.
+  /// AnyEstimator::Make gives both estimators the RM-GA options' masks.
+  vision::MaskOptions mask;
 
   bool IsValid(std::string* why) const;
 };

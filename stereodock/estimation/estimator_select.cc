@@ -43,7 +43,11 @@ AnyEstimator AnyEstimator::Make(EstimatorKind kind, const geometry::StereoRig& r
                                 const marker::MarkerModel& marker,
                                 const EstimatorOptions& rmga_options,
                                 const BlobEstimatorOptions& blob_options, std::uint64_t seed) {
-  if (kind == EstimatorKind::kBlob) return AnyEstimator(rig, marker, blob_options);
+  if (kind == EstimatorKind::kBlob) {
+    BlobEstimatorOptions b = blob_options;
+    b.mask = rmga_options.mask;  // one colour model for both (estimator.colour_masks)
+    return AnyEstimator(rig, marker, b);
+  }
   return AnyEstimator(rig, marker, rmga_options, seed);
 }
 

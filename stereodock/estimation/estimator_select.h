@@ -37,7 +37,8 @@ class AnyEstimator {
   /// A blob estimator (BlobEstimator(rig, marker, options)).
   AnyEstimator(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                const BlobEstimatorOptions& options);
-  /// The estimator of `kind`, built from the options of that kind (the other's ignored).
+  /// The estimator of `kind`, built from the options of that kind (the other's ignored),
+  /// except the colour masks: both estimators use `rmga_options.mask`.
   /// Throws std::invalid_argument on invalid options, as the constructors do.
   static AnyEstimator Make(EstimatorKind kind, const geometry::StereoRig& rig,
                            const marker::MarkerModel& marker, const EstimatorOptions& rmga_options,
