@@ -200,8 +200,8 @@ bool IsPlainToken(const std::string& s) {
 ///
 /// Why: OpenCV 4.6's YAML parser is not robust to malformed text. The fuzzer found it
 /// throwing std::length_error and, three times, never returning (an indented top level,
-/// base64 data, and a mutated file with the dictionary word noise_sigma, which hung in CI
-/// after 17 k runs). Each was refused by a check of its own; this closes the class instead:
+/// base64 data, and a mutated file with a second %YAML line; the last hung a CI run after
+/// 17 k inputs). Each was refused by a check of its own; this closes the class instead:
 /// OpenCV only ever sees text of the form
 ///   %YAML:1.0 / --- / name: token / name: [ token, ... ] /
 ///   name: !!opencv-matrix + 3-space-indented `name: token` and `name: [ token, ... ]` lines,
