@@ -219,7 +219,7 @@ class ScenarioParser {
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 10.0); });
     r_.Maybe(n, "leds", "image.", &im->leds, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
     r_.Maybe(n, "noise_sigma", "image.", &im->noise_sigma,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 100.0); });
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 40.0); });
   }
 
   void Thruster(const YAML::Node& root, sim::ThrusterParams* t) {

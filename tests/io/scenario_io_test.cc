@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "stereodock/common/errors.h"
+#include "stereodock/io/file_util.h"
 
 namespace stereodock::io {
 namespace {
@@ -86,6 +87,26 @@ TEST(ScenarioIoTest, MissingFileIsNamed) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), kData + "nope.yaml");
   }
+}
+
+// The reader's ranges are the renderer's: a noise σ the renderer cannot make is named by
+// the reader (it was an "internal error" from the renderer's options before).
+TEST(ScenarioIoTest, NoiseBeyondTheRenderersRangeIsNamed) {
+  const std::string path = STEREODOCK_SOURCE_DIR "/scenarios/stress/noise-32.yaml";
+  std::string text = ReadFileBytes(path);
+  const std::size_t at = text.find("noise_sigma: 32");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 15, "noise_sigma: 48");
+  try {
+    ParseScenario(text, "noise-48.yaml");
+    FAIL() << "noise_sigma 48 loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "noise-48.yaml");
+    EXPECT_EQ(e.field(), "image.noise_sigma");
+    EXPECT_NE(e.reason().find("0..40"), std::string::npos) << e.what();
+  }
+  text.replace(at, 15, "noise_sigma: 40");
+  EXPECT_EQ(ParseScenario(text, "noise-40.yaml").image.noise_sigma, 40.0);
 }
 
 TEST(ScenarioIoTest, DefaultsAreThePapers) {
