@@ -1,5 +1,7 @@
 # Stress suite (issue 4, docs/stress.md, `stereodock report --suite stress`): dock-front with
-# a lateral water current of 0.03 m/s ± 0.01 m/s (40 s period); 0.04 m/s did not dock: the on/off sway level (0.8 V) cannot hold against it.
+# a lateral water current of 0.03 m/s ± 0.01 m/s (40 s period); 0.04 m/s did not dock (code 796db7d, seed 1),
+# with either sway law: during the approach (no sway thrust, SPEC §7) the current carries the vehicle ~0.2 m
+# sideways, the marker leaves the view right after the first detection, and search and re-approach repeat.
 name: current-0.03
 description: "lateral current 0.03 m/s ± 0.01 m/s"
 mode: dock

@@ -1,5 +1,6 @@
 # Stress suite (issue 4, docs/stress.md, `stereodock report --suite stress`): dock-front with
-# sensor noise sigma 32 DN (default 2) for the whole run; the most tried, it still docked.
+# sensor noise sigma 32 DN (default 2) for the whole run; 36 and 40 DN did not dock (code 796db7d, 36: 2 of 2
+# seeds timed out; 40 is the renderer's limit).
 name: noise-32
 description: "Gaussian sensor noise, sigma 32 DN"
 mode: dock
