@@ -8,7 +8,8 @@
 // grey_bits); the SIMD path below takes the same steps. Rather than converting the whole
 // image with cv::cvtColor and then reading the table (two passes, a 3-channel temporary,
 // ~1.7 ms per 640x480 stereo pair on the benchmark machine), both steps are fused and done
-// 16 pixels at a time with SSE2, the x86-64 baseline. OpenCV's integer formula
+// 16 pixels at a time with SSE2, the x86-64 baseline, or 32 at a time with AVX2 where the
+// CPU has it (chosen at run time, as in the renderer; see "AVX2" below). OpenCV's integer formula
 // (imgproc RGB2HSV_b, hsv_shift = 12, hue range 256) is
 //   V = max(b, g, r),  d = V - min(b, g, r),  S = (d * sdiv[V] + 2^11) >> 12,
 //   h' = g - b        if V == r,
@@ -25,10 +26,19 @@
 //  - small integers enter and leave float through the bit pattern 0x4B000000 | k (the float
 //    2^23 + k), which avoids conversion instructions, the bottleneck of a first version.
 // The table lookup becomes comparisons: the table is split into runs of equal entries
-// ("arcs"; one per sphere for tables built from hue windows). An exhaustive test over all
-// 2^24 colours compares the result with cv::cvtColor
-// (tests/vision/hue_masks_speed_equivalence_test.cc). Row tails and non-SSE2 builds use the
-// same integer formula in scalar code.
+// ("arcs"; one per sphere for tables built from hue windows).
+// AVX2: the same steps on 32 pixels, bit-identical to SSE2. Pixels 0..15 sit in the low
+// 128-bit lane of each register, 16..31 in the high one; AVX2's unpacks, packs and pmaddwd
+// act within lanes, so each lane sees Code16's integer operations unchanged, and every
+// 8-wide float operation is the 4-wide one on more lanes (IEEE single, round to nearest;
+// target("avx2") does not enable FMA, so no multiply-add is contracted; it would be exact
+// here too, every product being an integer below 2^24, but the operations stay SSE2's).
+// Only the deinterleave differs (pshufb instead of the unpack shuffle; the same bytes).
+// Rows take AVX2 for 32-pixel blocks, then at most one SSE2 16-pixel block, then scalar.
+// An exhaustive test over all 2^24 colours compares the result with cv::cvtColor, through
+// the AVX2 path and with the SSE2 path forced (HueMasker::ForceSse2), fixed and adapted
+// gates (tests/vision/hue_masks_speed_equivalence_test.cc). Row tails and non-SSE2 builds
+// use the same integer formula in scalar code.
 #include "stereodock/vision/hue_masks.h"
 
 #include <algorithm>
@@ -36,6 +46,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
 #endif
 
 #include "stereodock/common/check.h"
@@ -479,8 +492,238 @@ inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstant
   _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), _mm_and_si128(code, gate));
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// The AVX2 path: Code16's operations on 32 pixels, pixels 0..15 in the low 128-bit lane of
+// every register and 16..31 in the high one. AVX2's unpack, pack and pmaddwd work within
+// lanes, so each lane goes through exactly Code16's operations (same order, same constants;
+// no FMA, as target("avx2") does not enable it), and the codes are the same bit for bit. The
+// one lane-crossing step is the load, and the deinterleave uses pshufb instead of Shuffle3
+// (fewer instructions; the same planes). Chosen at run time (HasAvx2), as in the renderer.
+#define STEREODOCK_AVX2 __attribute__((target("avx2")))
+
+bool HasAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+struct ArcConstants256 {
+  __m256i lo, len_minus_1, bits;
+};
+
+struct GateConstants256 {  // GateConstants, in both lanes
+  __m256i gain_b, gain_g, gain_r, v_min, line, line_grey, grey_bits;
+  __m256 s_threshold;
+};
+
+STEREODOCK_AVX2 void BroadcastConstants(const ArcConstants* arcs, int num_arcs, const GateConstants& k,
+                                        ArcConstants256* arcs256, GateConstants256* k256) {
+  for (int a = 0; a < num_arcs; ++a) {
+    arcs256[a].lo = _mm256_broadcastsi128_si256(arcs[a].lo);
+    arcs256[a].len_minus_1 = _mm256_broadcastsi128_si256(arcs[a].len_minus_1);
+    arcs256[a].bits = _mm256_broadcastsi128_si256(arcs[a].bits);
+  }
+  k256->gain_b = _mm256_broadcastsi128_si256(k.gain_b);
+  k256->gain_g = _mm256_broadcastsi128_si256(k.gain_g);
+  k256->gain_r = _mm256_broadcastsi128_si256(k.gain_r);
+  k256->v_min = _mm256_broadcastsi128_si256(k.v_min);
+  k256->line = _mm256_broadcastsi128_si256(k.line);
+  k256->line_grey = _mm256_broadcastsi128_si256(k.line_grey);
+  k256->grey_bits = _mm256_broadcastsi128_si256(k.grey_bits);
+  k256->s_threshold = _mm256_castsi256_ps(_mm256_broadcastsi128_si256(_mm_castps_si128(k.s_threshold)));
+}
+
+// pshufb masks of the deinterleave: byte i of plane p (0 b, 1 g, 2 r) of a 16-pixel lane is
+// byte 3 i + p of its 48 bytes, i.e. byte 3 i + p - 16 s of their 16-byte part s (-128: none).
+struct DeinterleaveMasks {
+  alignas(32) std::int8_t m[3][3][32];
+};
+constexpr DeinterleaveMasks MakeDeinterleaveMasks() {
+  DeinterleaveMasks t{};
+  for (int p = 0; p < 3; ++p)
+    for (int s = 0; s < 3; ++s)
+      for (int i = 0; i < 32; ++i) {
+        const int j = 3 * (i % 16) + p - 16 * s;
+        t.m[p][s][i] = static_cast<std::int8_t>(j >= 0 && j < 16 ? j : -128);
+      }
+  return t;
+}
+constexpr DeinterleaveMasks kDeinterleave = MakeDeinterleaveMasks();
+
+STEREODOCK_AVX2 inline __m256i Plane32(__m256i a, __m256i b, __m256i c, int p) {
+  const __m256i* m = reinterpret_cast<const __m256i*>(kDeinterleave.m[p]);
+  return _mm256_or_si256(
+      _mm256_or_si256(_mm256_shuffle_epi8(a, _mm256_load_si256(m)), _mm256_shuffle_epi8(b, _mm256_load_si256(m + 1))),
+      _mm256_shuffle_epi8(c, _mm256_load_si256(m + 2)));
+}
+
+STEREODOCK_AVX2 inline __m256i Load2x16(const std::uint8_t* lo, const std::uint8_t* hi) {
+  return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lo))),
+                                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(hi)), 1);
+}
+
+STEREODOCK_AVX2 inline __m256 FromBits8(__m256i bits, float offset) {
+  return _mm256_sub_ps(_mm256_castsi256_ps(bits), _mm256_set1_ps(8388608.0f + offset));
+}
+
+STEREODOCK_AVX2 inline __m256 RoundToInteger8(__m256 x) {
+  const __m256 m = _mm256_set1_ps(8388608.0f);
+  return _mm256_sub_ps(_mm256_add_ps(x, m), m);
+}
+
+// HueQuarter on 8 pixels.
+template <int kGate>
+STEREODOCK_AVX2 inline void HueEighth(__m256i h_bits, __m256i d1_bits, __m256i d_bits, __m256i v1_bits,
+                                      __m256 s_threshold, __m256i* hue, __m256i* s_ok) {
+  const __m256 hdiv =
+      RoundToInteger8(_mm256_div_ps(_mm256_set1_ps(1048576.0f / 6.0f), FromBits8(d1_bits, 0.0f)));
+  const __m256 q = _mm256_add_ps(_mm256_mul_ps(FromBits8(h_bits, 1024.0f), hdiv),
+                                 _mm256_set1_ps(2048.0f + 1048576.0f + 8388608.0f));
+  *hue = _mm256_and_si256(_mm256_srli_epi32(_mm256_castps_si256(q), 12), _mm256_set1_epi32(255));
+  if constexpr (kGate == kGateFloat) {
+    const __m256 sdiv =
+        RoundToInteger8(_mm256_div_ps(_mm256_set1_ps(1044480.0f), FromBits8(v1_bits, 0.0f)));
+    *s_ok = _mm256_castps_si256(
+        _mm256_cmp_ps(_mm256_mul_ps(FromBits8(d_bits, 0.0f), sdiv), s_threshold, _CMP_GE_OQ));
+  }
+}
+
+STEREODOCK_AVX2 inline __m256i Balance32(__m256i x, __m256i gain) {
+  const __m256i zero = _mm256_setzero_si256(), half = _mm256_set1_epi16(64);
+  const __m256i lo =
+      _mm256_srli_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_unpacklo_epi8(x, zero), gain), half), 7);
+  const __m256i hi =
+      _mm256_srli_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_unpackhi_epi8(x, zero), gain), half), 7);
+  return _mm256_packus_epi16(lo, hi);
+}
+
+// Bytes of half `half` (0: low 8 of each lane) widened to 16 bits; masks stay all-ones/zero.
+STEREODOCK_AVX2 inline __m256i Widen16(__m256i x, int half) {
+  return half ? _mm256_unpackhi_epi8(x, _mm256_setzero_si256()) : _mm256_unpacklo_epi8(x, _mm256_setzero_si256());
+}
+STEREODOCK_AVX2 inline __m256i WidenMask16(__m256i m, int half) {
+  return half ? _mm256_unpackhi_epi8(m, m) : _mm256_unpacklo_epi8(m, m);
+}
+// 16-bit lanes of quarter `q` as the float bit patterns 0x4B000000 | k.
+STEREODOCK_AVX2 inline __m256i Bits32(__m256i x, int q) {
+  const __m256i magic = _mm256_set1_epi16(0x4B00);
+  return q ? _mm256_unpackhi_epi16(x, magic) : _mm256_unpacklo_epi16(x, magic);
+}
+// floor((a V + 256 b) / 2^15) for (a, b) in `line`, 16-bit V.
+STEREODOCK_AVX2 inline __m256i Line16(__m256i v16, __m256i line) {
+  const __m256i c256 = _mm256_set1_epi16(256);
+  return _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(v16, c256), line), 15),
+                            _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(v16, c256), line), 15));
+}
+
+// Code16 on 32 pixels (96 bytes at `src`) into `dst`. (Always inlined: as a call per 32
+// pixels, GCC reloaded every constant each time.)
+template <int kGate, bool kBalance>
+__attribute__((target("avx2"), always_inline)) inline void Code32(const std::uint8_t* src, std::uint8_t* dst, const ArcConstants256* arcs,
+                                   int num_arcs, const GateConstants256& k) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i one = _mm256_set1_epi8(1);
+  const __m256i p0 = Load2x16(src, src + 48), p1 = Load2x16(src + 16, src + 64),
+                p2 = Load2x16(src + 32, src + 80);
+  __m256i b = Plane32(p0, p1, p2, 0), g = Plane32(p0, p1, p2, 1), r = Plane32(p0, p1, p2, 2);
+  if constexpr (kBalance) {
+    b = Balance32(b, k.gain_b);
+    g = Balance32(g, k.gain_g);
+    r = Balance32(r, k.gain_r);
+  }
+  const __m256i v = _mm256_max_epu8(_mm256_max_epu8(b, g), r);
+  const __m256i d = _mm256_sub_epi8(v, _mm256_min_epu8(_mm256_min_epu8(b, g), r));
+  const __m256i d1 = _mm256_max_epu8(d, one);
+  __m256i gate = _mm256_cmpeq_epi8(_mm256_max_epu8(v, k.v_min), v);
+  const __m256i max_is_r = _mm256_cmpeq_epi8(v, r), max_is_g = _mm256_cmpeq_epi8(v, g);
+  __m256i hue16[2], s_ok16[2], s_fail16[2], s_fail_grey16[2];
+  for (int half = 0; half < 2; ++half) {
+    const __m256i b16 = Widen16(b, half), g16 = Widen16(g, half), r16 = Widen16(r, half),
+                  d16 = Widen16(d, half);
+    const __m256i is_r = WidenMask16(max_is_r, half), is_g = WidenMask16(max_is_g, half);
+    const __m256i h_r = _mm256_sub_epi16(g16, b16);
+    const __m256i h_g = _mm256_add_epi16(_mm256_sub_epi16(b16, r16), _mm256_slli_epi16(d16, 1));
+    const __m256i h_b = _mm256_add_epi16(_mm256_sub_epi16(r16, g16), _mm256_slli_epi16(d16, 2));
+    const __m256i h_gb = _mm256_or_si256(_mm256_and_si256(is_g, h_g), _mm256_andnot_si256(is_g, h_b));
+    const __m256i h_raw = _mm256_add_epi16(
+        _mm256_or_si256(_mm256_and_si256(is_r, h_r), _mm256_andnot_si256(is_r, h_gb)), _mm256_set1_epi16(1024));
+    const __m256i d1_16 = Widen16(d1, half);
+    if constexpr (kGate == kGateLinear) {
+      const __m256i v16 = Widen16(v, half);
+      s_fail16[half] = _mm256_cmpgt_epi16(Line16(v16, k.line), d16);
+      if constexpr (kBalance) s_fail_grey16[half] = _mm256_cmpgt_epi16(Line16(v16, k.line_grey), d16);
+    }
+    const __m256i v1_16 = kGate == kGateFloat ? Widen16(_mm256_max_epu8(v, one), half) : zero;
+    __m256i hue32[2], s_ok32[2] = {zero, zero};
+    for (int q = 0; q < 2; ++q) {
+      HueEighth<kGate>(Bits32(h_raw, q), Bits32(d1_16, q), kGate == kGateFloat ? Bits32(d16, q) : zero,
+                       kGate == kGateFloat ? Bits32(v1_16, q) : zero, k.s_threshold, &hue32[q], &s_ok32[q]);
+    }
+    hue16[half] = _mm256_packs_epi32(hue32[0], hue32[1]);
+    if constexpr (kGate == kGateFloat) s_ok16[half] = _mm256_packs_epi32(s_ok32[0], s_ok32[1]);
+  }
+  const __m256i hue = _mm256_packus_epi16(hue16[0], hue16[1]);
+  if constexpr (kGate == kGateFloat) gate = _mm256_and_si256(gate, _mm256_packs_epi16(s_ok16[0], s_ok16[1]));
+  if constexpr (kBalance) {
+    const __m256i pass = _mm256_andnot_si256(_mm256_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+    const __m256i pass_grey = _mm256_andnot_si256(_mm256_packs_epi16(s_fail_grey16[0], s_fail_grey16[1]), gate);
+    gate = _mm256_or_si256(_mm256_andnot_si256(k.grey_bits, pass), _mm256_and_si256(k.grey_bits, pass_grey));
+  } else if constexpr (kGate == kGateLinear) {
+    gate = _mm256_andnot_si256(_mm256_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+  }
+  __m256i code = zero;
+  for (int a = 0; a < num_arcs; ++a) {
+    const __m256i rel = _mm256_sub_epi8(hue, arcs[a].lo);
+    const __m256i in = _mm256_cmpeq_epi8(_mm256_min_epu8(rel, arcs[a].len_minus_1), rel);
+    code = _mm256_or_si256(code, _mm256_and_si256(in, arcs[a].bits));
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), _mm256_and_si256(code, gate));
+}
+
+// Codes of the first n / 32 * 32 pixels of a row; returns how many.
+template <int kGate, bool kBalance>
+STEREODOCK_AVX2 int CodeRowAvx2(const std::uint8_t* src, std::uint8_t* dst, int n, const ArcConstants256* arcs,
+                                int num_arcs, const GateConstants256& k) {
+  int x = 0;
+  for (; x + 32 <= n; x += 32) Code32<kGate, kBalance>(src + 3 * x, dst + x, arcs, num_arcs, k);
+  return x;
+}
+#undef STEREODOCK_AVX2
+#endif  // __x86_64__ && __GNUC__
+
+// Everything Compute's SIMD rows need.
+struct SimdConstants {
+  const ArcConstants* arcs;
+  int num_arcs;
+  GateConstants k;
+#if defined(__x86_64__) && defined(__GNUC__)
+  bool avx2;
+  const ArcConstants256* arcs256;
+  const GateConstants256* k256;
+#endif
+};
+
+// Codes of the first n / 16 * 16 pixels of a row: 32 at a time with AVX2 when chosen, then
+// 16 at a time with SSE2. Returns how many; the caller does the rest in scalar code.
+template <int kGate, bool kBalance>
+int CodeRowSimd(const std::uint8_t* src, std::uint8_t* dst, int n, const SimdConstants& c) {
+  int x = 0;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (c.avx2) x = CodeRowAvx2<kGate, kBalance>(src, dst, n, c.arcs256, c.num_arcs, *c.k256);
+#endif
+  for (; x + 16 <= n; x += 16) Code16<kGate, kBalance>(src + 3 * x, dst + x, c.arcs, c.num_arcs, c.k);
+  return x;
+}
+
 }  // namespace
 #endif  // __SSE2__
+
+bool HueMasker::UsesAvx2() const {
+#if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
+  return !force_sse2_ && HasAvx2();
+#else
+  return false;
+#endif
+}
 
 void HueMasker::Compute(const cv::Mat& bgr, CodeImage* codes) {
   STEREODOCK_CHECK(bgr.type() == CV_8UC3);
@@ -494,7 +737,10 @@ void HueMasker::Compute(const cv::Mat& bgr, CodeImage* codes) {
       arcs[k].len_minus_1 = _mm_set1_epi8(static_cast<char>(arcs_[k].len_minus_1));
       arcs[k].bits = _mm_set1_epi8(static_cast<char>(arcs_[k].bits));
     }
-    GateConstants k;
+    SimdConstants c;
+    c.arcs = arcs;
+    c.num_arcs = num_arcs_;
+    GateConstants& k = c.k;
     k.gain_b = _mm_set1_epi16(static_cast<short>(gains_q7_[0]));
     k.gain_g = _mm_set1_epi16(static_cast<short>(gains_q7_[1]));
     k.gain_r = _mm_set1_epi16(static_cast<short>(gains_q7_[2]));
@@ -505,31 +751,34 @@ void HueMasker::Compute(const cv::Mat& bgr, CodeImage* codes) {
     k.line_grey = _mm_set1_epi32(static_cast<std::uint16_t>(grey_a_) |
                                  (static_cast<std::uint32_t>(static_cast<std::uint16_t>(gate_b_)) << 16));
     k.grey_bits = _mm_set1_epi8(static_cast<char>(grey_bits_));
-    const int simd_width = width / 16 * 16;
+#if defined(__x86_64__) && defined(__GNUC__)
+    ArcConstants256 arcs256[kMaxArcs];
+    GateConstants256 k256;
+    c.avx2 = UsesAvx2();
+    if (c.avx2) BroadcastConstants(arcs, num_arcs_, k, arcs256, &k256);
+    c.arcs256 = arcs256;
+    c.k256 = &k256;
+#endif
     for (int y = 0; y < bgr.rows; ++y) {
       const std::uint8_t* src = bgr.ptr<std::uint8_t>(y);
       std::uint8_t* dst = codes->ptr<std::uint8_t>(y);
+      int x = 0;
       if (balanced_) {
-        for (int x = 0; x < simd_width; x += 16)
-          Code16<kGateLinear, true>(src + 3 * x, dst + x, arcs, num_arcs_, k);
-        ComputeRowScalar(src + 3 * simd_width, dst + simd_width, width - simd_width);
-        continue;
+        x = CodeRowSimd<kGateLinear, true>(src, dst, width, c);
+      } else {
+        switch (gate_s_) {
+          case GateS::kNone:
+            x = CodeRowSimd<kGateNone, false>(src, dst, width, c);
+            break;
+          case GateS::kLinear:
+            x = CodeRowSimd<kGateLinear, false>(src, dst, width, c);
+            break;
+          case GateS::kFloat:
+            x = CodeRowSimd<kGateFloat, false>(src, dst, width, c);
+            break;
+        }
       }
-      switch (gate_s_) {
-        case GateS::kNone:
-          for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateNone, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
-          break;
-        case GateS::kLinear:
-          for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateLinear, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
-          break;
-        case GateS::kFloat:
-          for (int x = 0; x < simd_width; x += 16)
-            Code16<kGateFloat, false>(src + 3 * x, dst + x, arcs, num_arcs_, k);
-          break;
-      }
-      ComputeRowScalar(src + 3 * simd_width, dst + simd_width, width - simd_width);
+      ComputeRowScalar(src + 3 * x, dst + x, width - x);
     }
     return;
   }

@@ -91,6 +91,12 @@ class HueMasker {
   /// what Adapt does with the gates it estimated.
   void UseGates(const FrameGates& gates);
 
+  /// With `on`, Compute takes the SSE2 path even on a CPU with AVX2, as on one without
+  /// (for the tests and benchmarks that compare the two; the codes are the same).
+  void ForceSse2(bool on) { force_sse2_ = on; }
+  /// Whether Compute takes the AVX2 path: the CPU has AVX2 and ForceSse2 is off.
+  bool UsesAvx2() const;
+
   const MaskOptions& options() const { return options_; }
   const FrameGates& gates() const { return gates_; }
 
@@ -134,6 +140,7 @@ class HueMasker {
   enum class GateS { kNone, kLinear, kFloat };
   GateS gate_s_ = GateS::kFloat;
   std::int16_t gate_a_ = 0, gate_b_ = 0;
+  bool force_sse2_ = false;
 };
 
 /// Binary 0/255 mask of sphere `index` from a code image (for display and tests).
