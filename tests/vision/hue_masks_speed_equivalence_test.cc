@@ -1,11 +1,15 @@
-// HueMasker::Compute computes OpenCV's 8-bit HSV_FULL itself (SSE2, fused with the table
-// lookup). Its contract, code = hue_table()[H] & (S >= s_min && V >= v_min) with H, S, V
-// from cv::cvtColor(COLOR_BGR2HSV_FULL), is checked here on every one of the 2^24 BGR
-// colours, through the 16-pixel SIMD path and through the scalar path of row tails, for
-// markers whose hue windows, wrap-around and gates differ.
+// HueMasker::Compute computes OpenCV's 8-bit HSV_FULL itself (AVX2 when the CPU has it,
+// else SSE2, fused with the table lookup). Its contract, code = hue_table()[H] & (S >= s_min
+// && V >= v_min) with H, S, V from cv::cvtColor(COLOR_BGR2HSV_FULL), is checked here on
+// every one of the 2^24 BGR colours, through the 32-pixel AVX2 path, the 16-pixel SSE2 path
+// (also forced, as on a CPU without AVX2) and the scalar path of row tails, for markers
+// whose hue windows, wrap-around and gates differ.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <random>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -80,21 +84,29 @@ std::vector<marker::MarkerModel> Markers() {
   return out;
 }
 
-class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<int> {};
+// (row width, SSE2 forced): the width decides which pixels take which path, SSE2 forced
+// the path of CPUs without AVX2.
+class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<std::tuple<int, bool>> {
+ protected:
+  int Width() const { return std::get<0>(GetParam()); }
+  bool Sse2() const { return std::get<1>(GetParam()); }
+};
 
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
-  const cv::Mat bgr = AllColours(GetParam());
+  const cv::Mat bgr = AllColours(Width());
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);
   for (const marker::MarkerModel& m : Markers()) {
     HueMasker masker(m);
+    masker.ForceSse2(Sse2());
     cv::Mat codes;
     masker.Compute(bgr, &codes);
     const cv::Mat expected = ExpectedCodes(masker, hsv);
     ASSERT_EQ(codes.size(), expected.size());
     const int mismatches = cv::countNonZero(codes != expected);
     EXPECT_EQ(mismatches, 0) << "s_min " << int(masker.saturation_min_u8()) << " v_min "
-                             << int(masker.value_min_u8()) << " spheres " << m.size();
+                             << int(masker.value_min_u8()) << " spheres " << m.size() << " AVX2 "
+                             << masker.UsesAvx2();
   }
 }
 
@@ -131,8 +143,9 @@ cv::Mat ExpectedAdaptedCodes(const HueMasker& masker, const cv::Mat& bgr) {
 }
 
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
-  const cv::Mat bgr = AllColours(GetParam());
+  const cv::Mat bgr = AllColours(Width());
   HueMasker masker(marker::MarkerModel::Default());
+  masker.ForceSse2(Sse2());
   // Gains below, at and above 1 (up to the largest, 255/128), shallow and steep lines, one
   // or two grey spheres.
   std::vector<FrameGates> settings(3);
@@ -159,7 +172,8 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
     masker.Compute(bgr, &codes);
     const cv::Mat expected = ExpectedAdaptedCodes(masker, bgr);
     EXPECT_EQ(cv::countNonZero(codes != expected), 0)
-        << "gains " << g.gain_q7[0] << "," << g.gain_q7[1] << "," << g.gain_q7[2] << " slope " << g.saturation_slope;
+        << "gains " << g.gain_q7[0] << "," << g.gain_q7[1] << "," << g.gain_q7[2] << " slope " << g.saturation_slope
+        << " AVX2 " << masker.UsesAvx2();
   }
   // UseFixedGates restores the fixed contract exactly.
   masker.UseFixedGates();
@@ -169,9 +183,65 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
   EXPECT_EQ(cv::countNonZero(codes != ExpectedCodes(masker, hsv)), 0);
 }
 
-// 4096: every pixel through the 16-wide SIMD path; 15: every pixel through the scalar
-// path; 4093: both, 13 scalar pixels per row.
-INSTANTIATE_TEST_SUITE_P(Widths, HueMasksSpeedEquivalenceTest, ::testing::Values(4096, 15, 4093));
+// "4093Sse2" etc. (Appending: GCC 12 warns falsely, -Wrestrict, on "W" + std::to_string.)
+std::string ParamName(const ::testing::TestParamInfo<std::tuple<int, bool>>& param_info) {
+  std::string name = std::to_string(std::get<0>(param_info.param));
+  name += std::get<1>(param_info.param) ? "Sse2" : "Auto";
+  return name;
+}
+
+// 4096: every pixel through the 32-wide AVX2 path (or, SSE2 forced, the 16-wide one); 15:
+// every pixel through the scalar path; 4093: all three, 4064 + 16 + 13 pixels per row (SSE2
+// forced: 4080 + 13).
+INSTANTIATE_TEST_SUITE_P(Widths, HueMasksSpeedEquivalenceTest,
+                         ::testing::Values(std::make_tuple(4096, false), std::make_tuple(4096, true),
+                                           std::make_tuple(15, false), std::make_tuple(4093, false),
+                                           std::make_tuple(4093, true)),
+                         ParamName);
+
+TEST(HueMasksSpeedTest, ChoosesAvx2WhereTheCpuHasItUnlessForcedOff) {
+  HueMasker masker(marker::MarkerModel::Default());
+#if defined(__x86_64__) && defined(__GNUC__)
+  EXPECT_EQ(masker.UsesAvx2(), __builtin_cpu_supports("avx2") != 0);
+#endif
+  masker.ForceSse2(true);
+  EXPECT_FALSE(masker.UsesAvx2());
+}
+
+// The AVX2 and SSE2 paths give the same codes on random images of every width 1..100
+// (every split into 32-, 16-pixel and scalar parts), in views at odd offsets, with the
+// fixed gates of several markers and with random adapted gates.
+TEST(HueMasksSpeedTest, Avx2AndSse2PathsAgreeOnEveryWidth) {
+  std::mt19937 rng(12345);
+  cv::Mat big(9, 3 + 100 + 5, CV_8UC3);
+  cv::randu(big, 0, 256);
+  std::vector<HueMasker> maskers;
+  for (const marker::MarkerModel& m : Markers()) maskers.emplace_back(m);
+  for (int t = 0; t < 6; ++t) {
+    HueMasker adapted(marker::MarkerModel::Default());
+    FrameGates g;
+    for (int c = 0; c < 3; ++c) g.gain_q7[c] = std::uniform_int_distribution<int>(1, 255)(rng);
+    g.saturation_slope = std::uniform_real_distribution<double>(0.0, 0.9)(rng);
+    g.grey_slope = std::uniform_real_distribution<double>(0.0, 0.9)(rng);
+    g.grey_bits = static_cast<std::uint8_t>(std::uniform_int_distribution<int>(0, 7)(rng));
+    g.chroma_floor_dn = std::uniform_real_distribution<double>(0.0, 40.0)(rng);
+    g.value_min = std::uniform_int_distribution<int>(0, 80)(rng);
+    adapted.UseGates(g);
+    maskers.push_back(adapted);
+  }
+  for (HueMasker& masker : maskers) {
+    for (int width = 1; width <= 100; ++width) {
+      const cv::Mat view = big(cv::Rect(3, 1, width, 7));
+      cv::Mat auto_codes, sse2_codes;
+      masker.ForceSse2(false);
+      masker.Compute(view, &auto_codes);
+      masker.ForceSse2(true);
+      masker.Compute(view, &sse2_codes);
+      ASSERT_EQ(cv::countNonZero(auto_codes != sse2_codes), 0)
+          << "width " << width << " adapted " << masker.gates().adapted;
+    }
+  }
+}
 
 TEST(HueMasksSpeedTest, ViewsIntoLargerImagesAndOddSizes) {
   HueMasker masker(marker::MarkerModel::Default());
