@@ -1,5 +1,6 @@
 // BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms; with the
-// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones), and
+// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones; the *Sse2 variants
+// force the SSE2 path, as on a CPU without AVX2), and
 // the original cv::cvtColor(BGR2HSV_FULL) + table loop as the machine-independent baseline.
 #include <benchmark/benchmark.h>
 
@@ -10,9 +11,12 @@
 namespace stereodock::bench {
 namespace {
 
-void BM_HueMasks(benchmark::State& state) {
+// `sse2`: the SSE2 path forced (as on a CPU without AVX2), for the AVX2/SSE2 ratio in one
+// process; otherwise the path Compute chooses (AVX2 where the CPU has it).
+void HueMasks(benchmark::State& state, bool sse2) {
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker);
+  masker.ForceSse2(sse2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     for (int c = 0; c < 2; ++c) masker.Compute(s.images.image[c], &codes.code[c]);
@@ -20,14 +24,19 @@ void BM_HueMasks(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
+  state.counters["avx2"] = masker.UsesAvx2();
 }
+void BM_HueMasks(benchmark::State& state) { HueMasks(state, false); }
 BENCHMARK(BM_HueMasks)->Unit(benchmark::kMicrosecond);
+void BM_HueMasksSse2(benchmark::State& state) { HueMasks(state, true); }
+BENCHMARK(BM_HueMasksSse2)->Unit(benchmark::kMicrosecond);
 
 // The RM-GA's masks (docs/colour.md): statistics of the pair, white balance and adapted
 // gates, then both code images, per stereo pair.
-void BM_HueMasksAdaptive(benchmark::State& state) {
+void HueMasksAdaptive(benchmark::State& state, bool sse2) {
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker, vision::MaskOptions{});
+  masker.ForceSse2(sse2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     masker.ComputeStereo(s.images.image[0], s.images.image[1], &codes);
@@ -35,8 +44,12 @@ void BM_HueMasksAdaptive(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
+  state.counters["avx2"] = masker.UsesAvx2();
 }
+void BM_HueMasksAdaptive(benchmark::State& state) { HueMasksAdaptive(state, false); }
 BENCHMARK(BM_HueMasksAdaptive)->Unit(benchmark::kMicrosecond);
+void BM_HueMasksAdaptiveSse2(benchmark::State& state) { HueMasksAdaptive(state, true); }
+BENCHMARK(BM_HueMasksAdaptiveSse2)->Unit(benchmark::kMicrosecond);
 
 // The implementation before docs/benchmarks.md's changes: a full HSV image, then a table.
 void BM_HueMasksReference(benchmark::State& state) {
