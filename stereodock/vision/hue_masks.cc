@@ -9,8 +9,8 @@
 // image with cv::cvtColor and then reading the table (two passes, a 3-channel temporary,
 // ~1.7 ms per 640x480 stereo pair on the benchmark machine), both steps are fused and done
 // 16 pixels at a time with SSE2, the x86-64 baseline, or 32 at a time with AVX2 where the
-// CPU has it (chosen at run time, as in the renderer; see "AVX2" below). OpenCV's integer formula
-// (imgproc RGB2HSV_b, hsv_shift = 12, hue range 256) is
+// CPU has it (chosen at run time, as in the renderer; see "AVX2" below). OpenCV's integer
+// formula (imgproc RGB2HSV_b, hsv_shift = 12, hue range 256) is
 //   V = max(b, g, r),  d = V - min(b, g, r),  S = (d * sdiv[V] + 2^11) >> 12,
 //   h' = g - b        if V == r,
 //        b - r + 2 d  else if V == g,
@@ -551,9 +551,10 @@ constexpr DeinterleaveMasks kDeinterleave = MakeDeinterleaveMasks();
 
 STEREODOCK_AVX2 inline __m256i Plane32(__m256i a, __m256i b, __m256i c, int p) {
   const __m256i* m = reinterpret_cast<const __m256i*>(kDeinterleave.m[p]);
-  return _mm256_or_si256(
-      _mm256_or_si256(_mm256_shuffle_epi8(a, _mm256_load_si256(m)), _mm256_shuffle_epi8(b, _mm256_load_si256(m + 1))),
-      _mm256_shuffle_epi8(c, _mm256_load_si256(m + 2)));
+  const __m256i from_a = _mm256_shuffle_epi8(a, _mm256_load_si256(m));
+  const __m256i from_b = _mm256_shuffle_epi8(b, _mm256_load_si256(m + 1));
+  const __m256i from_c = _mm256_shuffle_epi8(c, _mm256_load_si256(m + 2));
+  return _mm256_or_si256(_mm256_or_si256(from_a, from_b), from_c);
 }
 
 STEREODOCK_AVX2 inline __m256i Load2x16(const std::uint8_t* lo, const std::uint8_t* hi) {
@@ -598,7 +599,8 @@ STEREODOCK_AVX2 inline __m256i Balance32(__m256i x, __m256i gain) {
 
 // Bytes of half `half` (0: low 8 of each lane) widened to 16 bits; masks stay all-ones/zero.
 STEREODOCK_AVX2 inline __m256i Widen16(__m256i x, int half) {
-  return half ? _mm256_unpackhi_epi8(x, _mm256_setzero_si256()) : _mm256_unpacklo_epi8(x, _mm256_setzero_si256());
+  const __m256i zero = _mm256_setzero_si256();
+  return half ? _mm256_unpackhi_epi8(x, zero) : _mm256_unpacklo_epi8(x, zero);
 }
 STEREODOCK_AVX2 inline __m256i WidenMask16(__m256i m, int half) {
   return half ? _mm256_unpackhi_epi8(m, m) : _mm256_unpacklo_epi8(m, m);
@@ -618,8 +620,9 @@ STEREODOCK_AVX2 inline __m256i Line16(__m256i v16, __m256i line) {
 // Code16 on 32 pixels (96 bytes at `src`) into `dst`. (Always inlined: as a call per 32
 // pixels, GCC reloaded every constant each time.)
 template <int kGate, bool kBalance>
-__attribute__((target("avx2"), always_inline)) inline void Code32(const std::uint8_t* src, std::uint8_t* dst, const ArcConstants256* arcs,
-                                   int num_arcs, const GateConstants256& k) {
+__attribute__((target("avx2"), always_inline)) inline void Code32(const std::uint8_t* src, std::uint8_t* dst,
+                                                                  const ArcConstants256* arcs, int num_arcs,
+                                                                  const GateConstants256& k) {
   const __m256i zero = _mm256_setzero_si256();
   const __m256i one = _mm256_set1_epi8(1);
   const __m256i p0 = Load2x16(src, src + 48), p1 = Load2x16(src + 16, src + 64),
