@@ -19,7 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import FormatStrFormatter  # noqa: E402
+from matplotlib.ticker import FormatStrFormatter, LogLocator  # noqa: E402
 
 COLOURS = {"rmga": "tab:blue", "blob": "tab:orange"}
 LABELS = {"rmga": "RM-GA + refinement", "blob": "blob + triangulation"}
@@ -80,8 +80,14 @@ def main(argv):
                                 label=lab + " clean p95")
         axes[0].set_yscale("log")
         axes[0].yaxis.set_major_formatter(FormatStrFormatter("%g"))
+        # labelled minor ticks at 2 and 5 of each decade only (all of them crowd near 1)
+        axes[0].yaxis.set_minor_locator(LogLocator(base=10.0, subs=(2.0, 5.0)))
         axes[0].yaxis.set_minor_formatter(FormatStrFormatter("%g"))
         axes[0].tick_params(axis="y", which="minor", labelsize=7)
+        for ax, keys in ((axes[0], ("pos_median_mm", "pos_p95_mm")), (axes[1], ("rot_median_deg", "rot_p95_deg"))):
+            if not any(math.isfinite(num(r[k])) for r in sel for k in keys):
+                ax.text(0.5, 0.5, "no detections in any cell", transform=ax.transAxes,
+                        ha="center", va="center", color="grey")
         axes[0].set_ylabel("position error (mm)")
         axes[1].set_ylabel("rotation error (deg)")
         axes[2].set_ylabel(("detection" if present else "false-detection") + " rate (%)")
@@ -89,11 +95,12 @@ def main(argv):
         for ax in axes:
             ax.set_xlabel(SEVERITY_LABEL.get(kind, "severity"))
             ax.grid(True, alpha=0.3)
-        axes[0].legend(fontsize=7)
-        axes[1].legend(fontsize=7)
-        axes[2].legend(fontsize=7)
+        # one legend for the three panels, below them, so that it covers no data
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=min(6, max(1, len(labels))), fontsize=8,
+                   frameon=False)
         fig.suptitle(f"{name}: errors over detected poses (N = {sel[0]['poses']} per cell)")
-        fig.tight_layout()
+        fig.tight_layout(rect=(0, 0.09, 1, 1))
         fig.savefig(os.path.join(out_dir, f"sweep_{name}.png"), dpi=90)
         plt.close(fig)
     return 0
