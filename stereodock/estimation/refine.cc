@@ -42,6 +42,8 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("partial_min_coverage must be in [0, 1]");
   if (!(partial_max_rms_px > 0.0)) return fail("partial_max_rms_px must be positive");
   if (!(partial_pair_tol_m > 0.0)) return fail("partial_pair_tol_m must be positive");
+  if (!(partial_max_rms_frac >= 0.0 && partial_max_rms_frac < 1.0))
+    return fail("partial_max_rms_frac must be in [0, 1)");
   if (!(partial_max_tilt_deg > 0.0 && partial_max_tilt_deg <= 180.0))
     return fail("partial_max_tilt_deg must be in (0, 180]");
   if (partial_roll != PartialRoll::kLevel && partial_roll != PartialRoll::kInitial)
@@ -468,9 +470,18 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
 
   // All spheres but one: the one not localised, or, when all were, each in turn (the
   // one whose centre does not fit the others). A used sphere must be clearly seen.
+  // The sphere's image radius, the larger of the two cameras' (px).
+  auto radius_px = [&](int i) {
+    double r_px = 0.0;
+    for (const geometry::Side s : {geometry::Side::kLeft, geometry::Side::kRight}) {
+      const double z = (rig.C_T_H(s) * out.centers_H[i]).z();
+      if (z > 0.0) r_px = std::max(r_px, rig.camera(s).intrinsics().fx * marker.spheres[i].radius_m / z);
+    }
+    return r_px;
+  };
   auto strong = [&](int i) {
     return out.sphere_ok[i] && out.coverage[i] >= options.partial_min_coverage &&
-           out.rms_px[i] <= options.partial_max_rms_px;
+           out.rms_px[i] <= std::max(options.partial_max_rms_px, options.partial_max_rms_frac * radius_px(i));
   };
   int best_missing = -1;
   double best_err = 0.0;

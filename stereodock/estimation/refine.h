@@ -53,7 +53,12 @@ struct RefineOptions {
   double partial_min_coverage = 0.6;  ///< each sphere of a partial pose: edge points on at
                                    ///< least this fraction of the profile directions in each
                                    ///< camera (a wholly visible sphere has ~1)
-  double partial_max_rms_px = 0.5; ///< each sphere of a partial pose: tangent RMS at most this
+  double partial_max_rms_px = 0.5; ///< each sphere of a partial pose: tangent RMS at most
+                                   ///< max(this, partial_max_rms_frac x its image radius)
+  /// The same limit relative to the sphere's radius in the image (px per px): a visible
+  /// sphere's RMS grows with its size (0.3 px at 0.6 m, 0.5-0.63 px for the red sphere at
+  /// 0.39-0.42 m, where a fixed 0.5 px refused every two-sphere pose close in).
+  double partial_max_rms_frac = 0.04;
   double partial_pair_tol_m = 0.003; ///< two-sphere pose: the centres' distance within this
                                    ///< of the model's
   double partial_max_tilt_deg = 5.0; ///< two-sphere pose: the measured axis's elevation

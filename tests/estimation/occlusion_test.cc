@@ -93,6 +93,44 @@ TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
   }
 }
 
+// Close in, where the docking ends (marker 0.36-0.45 m ahead): the red sphere's edge fit
+// has a tangent RMS of 0.5-0.63 px there, above the fixed 0.5 px that refused every
+// two-sphere pose with green or blue hidden (the stress runs of docs/robustness.md timed out
+// with 18 docking attempts); the limit now grows with the sphere's image radius.
+TEST(OcclusionTest, OneSphereWhollyHiddenCloseInIsDetectedFromTheOtherTwo) {
+  const Pool pool;
+  const int n = 12;  // with the fixed 0.5 px limit 4 of these 12 were detected
+  // Poses of the docking phase: the marker near the set point's line (y ≈ 0, z ≈ z_d), level,
+  // nearly straight ahead, x from 0.37 to 0.45 m.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Isometry3> poses;
+  for (int k = 0; k < n; ++k)
+    poses.push_back(geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, 0.03 * u(rng)),
+                                           Vec3(0.41 + 0.04 * u(rng), 0.01 * u(rng), -0.067 + 0.01 * u(rng))));
+  std::vector<double> err_mm;
+  int detected = 0;
+  for (int k = 0; k < n; ++k) {
+    const int hidden = 1 + k % 2;  // green, blue: the pair left includes the red sphere
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
+    render::FrameEffects fx;
+    fx.noise_seed = 700 + k;
+    fx.occluders = {OccluderFor(pool, W_T_H, hidden, 1.0)};
+    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 1300 + k);
+    if (!r.detected) continue;
+    ++detected;
+    EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden)) << "pose " << k;
+    err_mm.push_back(1e3 * testing::PositionError(r.H_T_M, poses[k]));
+    EXPECT_LT(err_mm.back(), 20.0) << "pose " << k << ": a false lock";
+  }
+  std::printf("close in, green or blue wholly hidden: %d/%d detected, median %.2f mm\n", detected, n,
+              err_mm.empty() ? 0.0 : testing::Quantile(err_mm, 0.5));
+  EXPECT_GE(detected, (3 * n) / 4);
+  if (!err_mm.empty()) {
+    EXPECT_LE(testing::Quantile(err_mm, 0.5), 5.0);
+  }
+}
+
 TEST(OcclusionTest, OneSphereMostlyHiddenKeepsMillimetres) {
   // 70 % and 90 % of one sphere hidden: whatever pose is detected (full, or partial with
   // the mangled sphere left out) stays within the p95 <= 8 mm.
