@@ -1,7 +1,7 @@
 # Stress suite (issue 4, docs/stress.md, `stereodock report --suite stress`): dock-front with
 # the red sphere wholly hidden (both cameras) from 5 s to the end: the partial two-sphere pose (docs/occlusion.md)
-# docks (code 796db7d: 2 of 2 seeds). Hiding the green or the blue sphere instead did not dock (seed 1 timed out,
-# 18 docking attempts each). Before the partial pose the limit was 70 % (90 % timed out).
+# docks (code 796db7d: 2 of 2 seeds). Hiding the green or the blue sphere instead timed out at 796db7d and docks
+# since cb94423 (20/20 each, docs/robustness.md). Before the partial pose the limit was 70 % (90 % timed out).
 name: occluded-red-100
 description: "red sphere wholly hidden from 5 s to the end"
 mode: dock
