@@ -59,6 +59,16 @@ render::Occluder OccluderFor(const Pool& pool, const Isometry3& W_T_H, int i, do
                                      W_T_M.linear() * sp.center_M);
 }
 
+// The estimate of a still scene at `H_T_M` with sphere `hidden` wholly hidden from both cameras.
+FrameEstimate RunWhollyHidden(const Pool& pool, const Isometry3& H_T_M, int hidden,
+                              std::uint64_t noise_seed, std::uint64_t estimator_seed) {
+  const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(H_T_M);
+  render::FrameEffects fx;
+  fx.noise_seed = noise_seed;
+  fx.occluders = {OccluderFor(pool, W_T_H, hidden, 1.0)};
+  return pool.Run(pool.renderer.Render(W_T_H, fx), estimator_seed);
+}
+
 TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
   const Pool pool;
   const int n = testing::Scaled(24, 6);
@@ -67,11 +77,7 @@ TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
   int detected = 0, partial = 0;
   for (int k = 0; k < n; ++k) {
     const int hidden = k % 3;
-    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
-    render::FrameEffects fx;
-    fx.noise_seed = 500 + k;
-    fx.occluders = {OccluderFor(pool, W_T_H, hidden, 1.0)};
-    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 900 + k);
+    const FrameEstimate r = RunWhollyHidden(pool, poses[k], hidden, 500 + k, 900 + k);
     if (!r.detected) continue;
     ++detected;
     const double e = 1e3 * testing::PositionError(r.H_T_M, poses[k]);
@@ -112,11 +118,7 @@ TEST(OcclusionTest, OneSphereWhollyHiddenCloseInIsDetectedFromTheOtherTwo) {
   int detected = 0;
   for (int k = 0; k < n; ++k) {
     const int hidden = 1 + k % 2;  // green, blue: the pair left includes the red sphere
-    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
-    render::FrameEffects fx;
-    fx.noise_seed = 700 + k;
-    fx.occluders = {OccluderFor(pool, W_T_H, hidden, 1.0)};
-    const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 1300 + k);
+    const FrameEstimate r = RunWhollyHidden(pool, poses[k], hidden, 700 + k, 1300 + k);
     if (!r.detected) continue;
     ++detected;
     EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden)) << "pose " << k;
