@@ -7,9 +7,11 @@
 # Exits non-zero when a target finds a crash, sanitizer report, leak, timeout (> 10 s per input)
 # or out-of-memory (> 2048 MB); the input is kept in build/fuzz/artifacts/<target>/ and its
 # path printed. Reproduce with: build/fuzz/fuzz/<target> <file>. docs/fuzzing.md has more.
-# STEREODOCK_FUZZ_SEED=N fixes libFuzzer's random seed (-seed=N) so that a run's mutations
-# repeat (CI sets it; the time limit still bounds the run, so a slower machine explores a
-# prefix of the same sequence). Unset, every run explores anew.
+# STEREODOCK_FUZZ_SEED=N fixes libFuzzer's random seed (-seed=N) so that runs explore about
+# the same inputs (CI sets it; not bit for bit: libFuzzer's corpus bookkeeping varies a little,
+# and the time limit still bounds the run). Unset, every run explores anew. STEREODOCK_FUZZ_RUNS=N also
+# stops each target after N inputs (-runs=N), so that a faster machine does not go past what
+# a seeded run elsewhere covered.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
@@ -46,6 +48,7 @@ for t in "${targets[@]}"; do
   echo "::: $t: ${seconds} s on a copy of fuzz/corpus/$t (log: $work/fuzz.log)"
   seed=()
   [ -n "${STEREODOCK_FUZZ_SEED:-}" ] && seed=(-seed="$STEREODOCK_FUZZ_SEED")
+  [ -n "${STEREODOCK_FUZZ_RUNS:-}" ] && seed+=(-runs="$STEREODOCK_FUZZ_RUNS")
   rc=0
   "$build/fuzz/$t" "${dict[@]}" "${seed[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1 || rc=$?
