@@ -77,13 +77,17 @@ DockingStateMachine::DockingStateMachine(const DockingOptions& options,
                                          const control::PController& controller)
     : options_(Validated(options)), controller_(controller), x_d_m_(options.servo_x_m) {}
 
+namespace {
+/// The states that steer on the marker's pose (and need a fresh one every period).
+bool UsesPose(DockingState s) {
+  return s == DockingState::kServoing || s == DockingState::kDocking || s == DockingState::kDocked;
+}
+}  // namespace
+
 void DockingStateMachine::Enter(DockingState s, double t, std::string cause) {
   transitions_.push_back({t, state_, s, std::move(cause)});
   const DockingState from = state_;
-  auto uses_pose = [](DockingState d) {
-    return d == DockingState::kServoing || d == DockingState::kDocking || d == DockingState::kDocked;
-  };
-  if (!uses_pose(from) || !uses_pose(s)) sway_rate_.Reset();  // y_d is the same in all three
+  if (!UsesPose(from) || !UsesPose(s)) sway_rate_.Reset();  // y_d is the same in all three
   state_ = s;
   state_entered_s_ = t;
   stable_count_ = 0;
@@ -128,9 +132,7 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   }
 
   // Marker lost while using it: the safety branch (beyond the paper).
-  const bool uses_pose = state_ == DockingState::kServoing || state_ == DockingState::kDocking ||
-                         state_ == DockingState::kDocked;
-  if (uses_pose && !fresh && t - last_seen_s_ > options_.lost_timeout_s) {
+  if (UsesPose(state_) && !fresh && t - last_seen_s_ > options_.lost_timeout_s) {
     std::ostringstream os;
     os << "marker not detected for " << options_.lost_timeout_s << " s";
     Enter(DockingState::kSafe, t, os.str());
@@ -176,8 +178,7 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   }
 
   // Setpoint and the tolerance logic of the pose-using states.
-  if (state_ == DockingState::kServoing || state_ == DockingState::kDocking ||
-      state_ == DockingState::kDocked) {
+  if (UsesPose(state_)) {
     if (fresh) {
       control::Setpoint sp{x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
       const control::PoseError e = control::ComputeError(sp, m.H_T_M);

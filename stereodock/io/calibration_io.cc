@@ -187,11 +187,15 @@ void CheckTopLevelIndent(const std::string& text, const std::string& source) {
 
 /// A scalar that cv::FileStorage may see: a number as OpenCV writes it (digits, sign, point,
 /// exponent; .Nan, .Inf), or a name ([A-Za-z_][A-Za-z0-9_]*, e.g. the matrix type `d`).
+bool IsName(const std::string& s) {
+  static const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
+  return !s.empty() && s.size() <= 64 && std::regex_match(s, name);
+}
+
 bool IsPlainToken(const std::string& s) {
   static const std::regex number(R"([-+]?(\.[Nn][Aa][Nn]|\.[Ii][Nn][Ff]|[0-9]*\.?[0-9]*([eE][-+]?[0-9]+)?))");
-  static const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
   if (s.empty() || s.size() > 64) return false;
-  if (std::regex_match(s, name)) return true;
+  if (IsName(s)) return true;
   return s.find_first_of("0123456789Nn") != std::string::npos && std::regex_match(s, number);
 }
 
@@ -227,8 +231,7 @@ std::string CanonicalYaml(const std::string& text, const std::string& source) {
     return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : std::string();
   };
   auto key_of = [&](const YAML::Node& k, const std::string& field) {
-    static const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
-    if (!k.IsScalar() || k.Scalar().size() > 64 || !std::regex_match(k.Scalar(), name))
+    if (!k.IsScalar() || !IsName(k.Scalar()))
       throw InputError(source, field, "node names must be plain names (letters, digits, _)" + line_of(k));
     return k.Scalar();
   };
