@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Dense>
@@ -69,7 +70,7 @@ namespace {
 
 // Bilinear interpolation of one bit of the code image at a pixel position; empty when
 // the 2x2 neighbourhood leaves the raster.
-std::optional<double> SampleBit(const cv::Mat& code, std::uint8_t bit, double x, double y) {
+inline std::optional<double> SampleBit(const cv::Mat& code, std::uint8_t bit, double x, double y) {
   const double fx = std::floor(x), fy = std::floor(y);
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
   if (x0 < 0 || y0 < 0 || x0 + 1 >= code.cols || y0 + 1 >= code.rows) return std::nullopt;
@@ -168,6 +169,9 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
   const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
   const Vec2 u = e->major_dir, v(-u.y(), u.x());
   const int steps = static_cast<int>(std::ceil(half_window_px / options.profile_step_px));
+  const double step = options.profile_step_px;
+  // Profile samples j = 0 .. 2·steps at q0 + (j - steps)·step·dir, computed lazily (NaN:
+  // not yet sampled).
   std::vector<double> prof(2 * steps + 1);
   for (int k = 0; k < options.profile_directions; ++k) {
     const double t = 2.0 * M_PI * (k + 0.5) / options.profile_directions;
@@ -177,28 +181,45 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     const Vec2 q0 = camera.NormalizedToPixel(p0);
     const Vec2 q1 = camera.NormalizedToPixel(p0 + 1e-4 * n);
     const Vec2 dir = (q1 - q0).normalized();
-    bool complete = true;
-    for (int j = -steps; j <= steps; ++j) {
-      const Vec2 q = q0 + (j * options.profile_step_px) * dir;
-      const auto val = SampleBit(code, bit, q.x(), q.y());
-      if (!val) {
-        complete = false;
-        break;
+    auto at = [&](int j) { return Vec2(q0 + ((j - steps) * step) * dir); };
+    // A direction counts only when its whole window lies in the raster. The sample
+    // positions are monotone in j (also as rounded), and SampleBit's domain is convex, so
+    // the two ends decide.
+    const Vec2 qa = at(0), qb = at(2 * steps);
+    if (!SampleBit(code, bit, qa.x(), qa.y()) || !SampleBit(code, bit, qb.x(), qb.y())) continue;
+    std::fill(prof.begin(), prof.end(), std::numeric_limits<double>::quiet_NaN());
+    auto sample = [&](int j) {
+      if (std::isnan(prof[j])) {
+        const Vec2 q = at(j);
+        prof[j] = *SampleBit(code, bit, q.x(), q.y());
       }
-      prof[j + steps] = *val;
-    }
-    if (!complete) continue;
-    // The inside->outside crossing of 0.5 nearest to the prediction.
+      return prof[j];
+    };
+    // The inside->outside crossing of 0.5 nearest to the prediction (ties: the lower j).
+    // Pairs (j, j+1) are visited outwards from the centre; the pair d steps out on either
+    // side lies at |s| >= d·step, so the search stops once that bound passes the best.
     double best_s = 0.0, best_abs = 1e30;
-    for (int j = 0; j + 1 < static_cast<int>(prof.size()); ++j) {
-      if (prof[j] >= 0.5 && prof[j + 1] < 0.5) {
-        const double a = (prof[j] - 0.5) / (prof[j] - prof[j + 1]);
-        const double s = (j - steps + a) * options.profile_step_px;
-        if (std::abs(s) < best_abs) {
-          best_abs = std::abs(s);
-          best_s = s;
-        }
+    int best_j = 0;
+    auto consider = [&](int j) {
+      const double a0 = sample(j);
+      if (!(a0 >= 0.5)) return;
+      const double a1 = sample(j + 1);
+      if (!(a1 < 0.5)) return;
+      const double a = (a0 - 0.5) / (a0 - a1);
+      const double s_px = (j - steps + a) * step;
+      const double abs_s = std::abs(s_px);
+      if (abs_s < best_abs || (abs_s == best_abs && j < best_j)) {
+        best_abs = abs_s;
+        best_s = s_px;
+        best_j = j;
       }
+    };
+    for (int d = 0;; ++d) {
+      if (d * step > best_abs) break;
+      const int right = steps + d, left = steps - d - 1;  // pairs (right, right+1), (left, left+1)
+      if (right + 1 > 2 * steps && left < 0) break;
+      if (left >= 0) consider(left);
+      if (right + 1 <= 2 * steps) consider(right);
     }
     if (best_abs < 1e29) edges.push_back(q0 + best_s * dir);
   }

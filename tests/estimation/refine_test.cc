@@ -2,10 +2,13 @@
 // the pose from perturbed starts (including a start on a side peak) on rendered images.
 #include "stereodock/estimation/refine.h"
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "stereodock/geometry/sphere_silhouette.h"
 #include "stereodock/render/marker_renderer.h"
@@ -93,6 +96,112 @@ TEST_F(RefineTest, EdgesLieOnTheTrueSilhouette) {
       }
     }
   }
+}
+
+// The edge search as first written: every profile sample of a direction, then the
+// crossing nearest to the prediction. FindSilhouetteEdges samples lazily from the centre
+// outwards and must return exactly the same points.
+std::optional<double> ReferenceSampleBit(const cv::Mat& code, std::uint8_t bit, double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= code.cols || y0 + 1 >= code.rows) return std::nullopt;
+  const double ax = x - fx, ay = y - fy;
+  const std::uint8_t* r0 = code.ptr<std::uint8_t>(y0);
+  const std::uint8_t* r1 = code.ptr<std::uint8_t>(y0 + 1);
+  const double v00 = (r0[x0] & bit) ? 1.0 : 0.0, v01 = (r0[x0 + 1] & bit) ? 1.0 : 0.0;
+  const double v10 = (r1[x0] & bit) ? 1.0 : 0.0, v11 = (r1[x0 + 1] & bit) ? 1.0 : 0.0;
+  return (1 - ay) * ((1 - ax) * v00 + ax * v01) + ay * ((1 - ax) * v10 + ax * v11);
+}
+
+std::vector<Vec2> ReferenceSilhouetteEdges(const geometry::PinholeCamera& camera, const cv::Mat& code,
+                                           int index, const Vec3& center_C, double radius_m,
+                                           double half_window_px, const RefineOptions& options) {
+  std::vector<Vec2> edges;
+  const auto e = geometry::SphereSilhouette(center_C, radius_m);
+  if (!e) return edges;
+  const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
+  const Vec2 u = e->major_dir, v(-u.y(), u.x());
+  const int steps = static_cast<int>(std::ceil(half_window_px / options.profile_step_px));
+  std::vector<double> prof(2 * steps + 1);
+  for (int k = 0; k < options.profile_directions; ++k) {
+    const double t = 2.0 * M_PI * (k + 0.5) / options.profile_directions;
+    const Vec2 p0 = e->center + e->semi_major * std::cos(t) * u + e->semi_minor * std::sin(t) * v;
+    const Vec2 n = (std::cos(t) / e->semi_major * u + std::sin(t) / e->semi_minor * v).normalized();
+    const Vec2 q0 = camera.NormalizedToPixel(p0);
+    const Vec2 q1 = camera.NormalizedToPixel(p0 + 1e-4 * n);
+    const Vec2 dir = (q1 - q0).normalized();
+    bool complete = true;
+    for (int j = -steps; j <= steps; ++j) {
+      const Vec2 q = q0 + (j * options.profile_step_px) * dir;
+      const auto val = ReferenceSampleBit(code, bit, q.x(), q.y());
+      if (!val) {
+        complete = false;
+        break;
+      }
+      prof[j + steps] = *val;
+    }
+    if (!complete) continue;
+    double best_s = 0.0, best_abs = 1e30;
+    for (int j = 0; j + 1 < static_cast<int>(prof.size()); ++j) {
+      if (prof[j] >= 0.5 && prof[j + 1] < 0.5) {
+        const double a = (prof[j] - 0.5) / (prof[j] - prof[j + 1]);
+        const double s = (j - steps + a) * options.profile_step_px;
+        if (std::abs(s) < best_abs) {
+          best_abs = std::abs(s);
+          best_s = s;
+        }
+      }
+    }
+    if (best_abs < 1e29) edges.push_back(q0 + best_s * dir);
+  }
+  return edges;
+}
+
+// Property: over random spheres (some near or across the image border), silhouettes
+// drawn a little off the prediction with speckle inside and outside (several crossings
+// per profile), random windows and steps, the lazy search returns the reference's points
+// bit for bit.
+TEST_F(RefineTest, LazyEdgeSearchMatchesTheExhaustiveOneExactly) {
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double steps_px[] = {0.5, 0.37, 1.0, 2.0};
+  long points = 0;
+  for (int k = 0; k < 300; ++k) {
+    const auto& cam = rig_.camera(geometry::kSides[k % 2]);
+    const double r = 0.01 + 0.03 * u(rng);
+    // Centre anywhere in (and a little beyond) the view, 0.25 .. 1.2 m ahead.
+    const double z = 0.25 + 0.95 * u(rng);
+    const Vec2 px(-40 + 720 * u(rng), -40 + 560 * u(rng));
+    const Vec3 c_C = cam.PixelRay(px) * (z / cam.PixelRay(px).z());
+    cv::Mat code(rig_.height(), rig_.width(), CV_8UC1, cv::Scalar(0));
+    const int index = k % 3;
+    const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
+    const auto e = geometry::SphereSilhouette(c_C, r);
+    if (!e) continue;
+    const Vec2 q = cam.NormalizedToPixel(e->center);
+    const double r_px = cam.intrinsics().fx * r / z * (0.85 + 0.3 * u(rng));
+    cv::circle(code, cv::Point(static_cast<int>(q.x()), static_cast<int>(q.y())), static_cast<int>(r_px),
+               cv::Scalar(bit | 0x08), cv::FILLED);
+    const double speckle = 0.3 * u(rng);
+    for (int y = 0; y < code.rows; ++y)
+      for (int x = 0; x < code.cols; ++x) {
+        if (std::abs(std::hypot(x - q.x(), y - q.y()) - r_px) > 0.6 * r_px + 4) continue;
+        if (u(rng) < speckle) code.at<std::uint8_t>(y, x) ^= bit;
+      }
+    RefineOptions o;
+    o.profile_step_px = steps_px[k % 4];
+    o.profile_directions = 8 + static_cast<int>(80 * u(rng));
+    const double window = 0.2 + 30.0 * u(rng);
+    const auto got = FindSilhouetteEdges(cam, code, index, c_C, r, window, o);
+    const auto want = ReferenceSilhouetteEdges(cam, code, index, c_C, r, window, o);
+    ASSERT_EQ(got.size(), want.size()) << "case " << k;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].x(), want[i].x()) << "case " << k << " point " << i;
+      EXPECT_EQ(got[i].y(), want[i].y()) << "case " << k << " point " << i;
+    }
+    points += static_cast<long>(got.size());
+  }
+  EXPECT_GT(points, 3000) << "the cases must exercise the search";
 }
 
 TEST_F(RefineTest, RecoversThePoseFromPerturbedStarts) {
