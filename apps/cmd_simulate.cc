@@ -12,6 +12,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -33,7 +34,7 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void OnSigint(int) { g_interrupted = true; }
 
 struct SimulateArgs {
-  std::string scenario, out, calib, estimator;
+  std::string scenario, out, calib, estimator, record;
   long long seed = -1;
   int generations = 0;
   double budget_ms = 0.0;
@@ -82,6 +83,24 @@ int RunSimulation(const SimulateArgs& a) {
   csv << sim::CsvHeader() << '\n' << std::flush;
 
   sim::ClosedLoop loop(s, rig);
+  // --record: the images the estimator was given, as lossless PNG sequences that
+  // `stereodock run` replays (a camera's missing image is a missing file).
+  fs::path record;
+  if (!a.record.empty() && s.estimator.budget.generations <= 0)
+    throw InputError(a.record, "--record", "needs a fixed generation count (--generations): a replay has one frame per period");
+  if (!a.record.empty()) {
+    record = a.record;
+    for (const char* side : {"left", "right"}) {
+      fs::create_directories(record / side, ec);
+      if (ec) throw InputError((record / side).string(), "--record", "cannot create the directory");
+    }
+    std::ofstream r(record / "README.txt");
+    r << "Images of `stereodock simulate " << a.scenario << "` (seed " << s.seed << "), one pair per "
+      << s.control_period_s << " s control period (" << 1.0 / s.control_period_s << " frames/s).\n"
+      << "Replay: stereodock run --left " << (record / "left" / "%06d.png").string() << " --right "
+      << (record / "right" / "%06d.png").string() << " --fps " << 1.0 / s.control_period_s << " --scenario "
+      << a.scenario << " --seed " << s.seed << " --out DIR\n";
+  }
   std::unique_ptr<cv::VideoWriter> video;
   if (a.video) {
     video = std::make_unique<cv::VideoWriter>((out / "video.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
@@ -104,6 +123,19 @@ int RunSimulation(const SimulateArgs& a) {
     const sim::TelemetryRow& r = loop.Step();
     rows.push_back(r);
     csv << sim::FormatCsvRow(r) << '\n' << std::flush;  // readable up to the last period
+    if (!record.empty() && r.fault != "estimator_busy") {
+      char name[32];
+      std::snprintf(name, sizeof name, "%06zu.png", rows.size() - 1);
+      const char* side[2] = {"left", "right"};
+      for (int c = 0; c < 2; ++c) {
+        const cv::Mat& im = loop.last_images().image[c];
+        const std::string path = (record / side[c] / name).string();
+        // A camera that delivered nothing: an empty file (the replay reads it as a dropped image).
+        const bool ok = im.empty() ? static_cast<bool>(std::ofstream(path))
+                                   : cv::imwrite(path, im, {cv::IMWRITE_PNG_COMPRESSION, 1});
+        if (!ok) throw InputError(path, "--record", "cannot write");
+      }
+    }
     if (video && !loop.last_images().image[0].empty() && !loop.last_images().image[1].empty()) {
       vision::OverlayOptions oo;
       oo.fitness = r.fitness;
@@ -166,6 +198,9 @@ Command AddSimulateCommand(CLI::App& app) {
   sub->add_option("--estimator", args->estimator, "override the scenario's estimator.kind")
       ->check(CLI::IsMember({"rmga", "blob"}));
   sub->add_flag("--video", args->video, "also write video.mp4 of both cameras with the estimate overlaid");
+  sub->add_option("--record", args->record,
+                  "also write the camera images as PNG sequences DIR/left/%06d.png, DIR/right/%06d.png "
+                  "(replay them with `stereodock run`)");
   sub->add_flag("--no-plots", args->no_plots, "skip the PNG plots");
   sub->add_flag("--quiet", args->quiet, "no progress bar");
   return {sub, [args] { return RunSimulation(*args); }};

@@ -20,5 +20,6 @@ Command AddLandscapeCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
+Command AddRunCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

@@ -36,6 +36,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddSimulateCommand(app),
       stereodock::apps::AddReportCommand(app),
       stereodock::apps::AddSweepCommand(app),
+      stereodock::apps::AddRunCommand(app),
   };
   try {
     app.parse(argc, argv);

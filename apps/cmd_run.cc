@@ -1,0 +1,296 @@
+// `stereodock run --left SRC --right SRC --out DIR`: the docking loop on recorded stereo
+// video or live cameras (runtime/camera_loop.h): the estimator, state machine and
+// controller of the simulator, on real images, with the thruster voltages as output.
+// Writes telemetry.csv (one row per frame, flushed), events.log, summary.json and the
+// resolved configuration into DIR; --commands streams the voltages to a file or stdout.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "apps/cli_common.h"
+#include "apps/commands.h"
+#include "stereodock/common/errors.h"
+#include "stereodock/io/calibration_io.h"
+#include "stereodock/io/marker_io.h"
+#include "stereodock/io/scenario_io.h"
+#include "stereodock/runtime/camera_loop.h"
+#include "stereodock/runtime/stereo_source.h"
+#include "stereodock/vision/overlay.h"
+
+namespace stereodock::apps {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnRunSigint(int) { g_stop = true; }
+
+struct RunArgs {
+  std::string left, right, sbs, calib, marker, scenario, out, commands, estimator;
+  double fps = 0.0;
+  long first_index = 0;
+  long max_frames = 0;
+  long long seed = -1;
+  int generations = 0;
+  double budget_ms = 0.0;
+  bool video = false;
+  bool quiet = false;
+};
+
+void Event(std::ofstream& ev, double t, const std::string& kind, const std::string& text) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%9.3f", t);
+  ev << buf << "  " << kind << ": " << text << '\n' << std::flush;
+}
+
+}  // namespace
+
+int RunCameras(const RunArgs& a) {
+  // Configuration: the scenario's estimator, controller and docking sections (the rest of
+  // a scenario describes the simulator and is not used here).
+  sim::Scenario s = a.scenario.empty() ? sim::Scenario{} : io::LoadScenario(a.scenario);
+  if (a.seed >= 0) s.seed = static_cast<std::uint64_t>(a.seed);
+  if (!a.estimator.empty()) s.estimator.kind = estimation::ParseEstimatorKind(a.estimator);
+  if (a.generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(a.generations);
+  if (a.budget_ms > 0) s.estimator.budget = estimation::FrameBudget::Seconds(1e-3 * a.budget_ms);
+  const geometry::StereoRig rig = a.calib.empty()
+                                      ? geometry::StereoRig::Default()
+                                      : WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });
+  const marker::MarkerModel marker =
+      a.marker.empty() ? s.world.marker : WithOption("--marker", [&] { return io::LoadMarker(a.marker); });
+
+  runtime::StereoSourceOptions so;
+  so.left = a.left;
+  so.right = a.right;
+  so.side_by_side = a.sbs;
+  so.fps = a.fps;
+  so.first_index = a.first_index;
+  runtime::StereoSource source(so);
+
+  runtime::CameraLoopOptions lo;
+  lo.kind = s.estimator.kind;
+  lo.rmga = s.estimator.options;
+  lo.blob = s.estimator.blob;
+  lo.budget = s.estimator.budget;
+  lo.latency_s = s.estimator.latency_s;
+  lo.seed = s.seed;
+  lo.controller = s.controller;
+  lo.docking = s.docking;
+  lo.docking.dock_enabled = s.mode == sim::RunMode::kDock;
+  lo.live = source.live();
+  if (!source.live()) lo.period_s = 1.0 / source.fps();
+  runtime::CameraLoop loop(rig, marker, lo);
+
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out)) throw InputError(a.out, "--out", "cannot create the output directory");
+  const fs::path out(a.out);
+  {
+    std::ofstream f(out / "config.yaml");
+    if (!f) throw InputError((out / "config.yaml").string(), "--out", "cannot write");
+    f << "# configuration of this run (" << (a.scenario.empty() ? std::string("built-in defaults") : a.scenario)
+      << "); only estimator, controller, docking and mode are used on camera images\n"
+      << "# source: " << source.Describe() << "\n"
+      << io::FormatScenario(s);
+  }
+  std::ofstream csv(out / "telemetry.csv");
+  if (!csv) throw InputError((out / "telemetry.csv").string(), "--out", "cannot write");
+  csv << runtime::CameraCsvHeader() << '\n' << std::flush;
+  std::ofstream ev(out / "events.log");
+  if (!ev) throw InputError((out / "events.log").string(), "--out", "cannot write");
+  Event(ev, 0.0, "start", source.Describe());
+  Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of SPEC §3 (no --calib)") : a.calib));
+
+  // The command stream a vehicle driver reads: one line per frame, flushed.
+  std::ofstream cmd_file;
+  std::ostream* cmd = nullptr;
+  if (a.commands == "-") {
+    cmd = &std::cout;
+  } else if (!a.commands.empty()) {
+    cmd_file.open(a.commands);
+    if (!cmd_file) throw InputError(a.commands, "--commands", "cannot write");
+    cmd = &cmd_file;
+  }
+  if (cmd) *cmd << "t_s,state,pose_used,v_hl_v,v_hr_v,v_vert_v,v_lat_v" << std::endl;
+
+  std::unique_ptr<cv::VideoWriter> video;
+  g_stop = false;
+  auto previous = std::signal(SIGINT, OnRunSigint);
+  const bool tty = !a.quiet && !cmd && isatty(fileno(stderr));
+  std::map<std::string, long> checks;
+  long frames = 0, estimated = 0, detected = 0, pose_used = 0, stale_thrust = 0;
+  double est_ms = 0.0, t_first = 0.0, t_last = 0.0;
+  std::map<std::string, double> state_time;
+  std::size_t transitions = 0;
+  std::string last_check = "fresh";
+  bool size_checked = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  runtime::StereoFrame f;
+  bool interrupted = false;
+  while (a.max_frames <= 0 || frames < a.max_frames) {
+    if (g_stop) {
+      interrupted = true;
+      break;
+    }
+    if (!source.Next(&f)) break;
+    // The first images must match the calibration: a wrong recording or rig is fatal.
+    if (!size_checked && (!f.left.empty() || !f.right.empty())) {
+      const std::string side[2] = {a.sbs.empty() ? a.left : a.sbs, a.sbs.empty() ? a.right : a.sbs};
+      const cv::Mat* im[2] = {&f.left, &f.right};
+      for (int c = 0; c < 2; ++c) {
+        if (im[c]->empty()) continue;
+        if (im[c]->cols != rig.width() || im[c]->rows != rig.height()) {
+          std::ostringstream os;
+          os << "image " << f.index << " is " << im[c]->cols << " x " << im[c]->rows << " px, the calibration's "
+             << rig.width() << " x " << rig.height() << (a.sbs.empty() ? "" : " (each half)");
+          throw InputError(side[c], a.sbs.empty() ? (c == 0 ? "--left" : "--right") : "--sbs", os.str());
+        }
+      }
+      size_checked = true;
+    }
+    const runtime::CameraRow& r = loop.Process(f);
+    if (frames == 0) t_first = r.t_s;
+    if (frames > 0) state_time[docking::DockingStateName(r.command.state)] += r.t_s - t_last;
+    t_last = r.t_s;
+    ++frames;
+    ++checks[estimation::FrameCheckName(r.frame)];
+    estimated += r.estimated;
+    detected += r.detected;
+    pose_used += r.command.pose_used;
+    if (r.command.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.docking.max_pose_age_s))
+      ++stale_thrust;
+    if (r.estimated) est_ms += r.estimator_ms;
+    csv << runtime::FormatCameraCsvRow(r) << '\n' << std::flush;
+    if (cmd) {
+      const auto& v = r.command.thrusters;
+      *cmd << r.t_s << ',' << docking::DockingStateName(r.command.state) << ',' << int(r.command.pose_used) << ','
+           << v.horizontal_left_v << ',' << v.horizontal_right_v << ',' << v.vertical_v << ',' << v.lateral_v
+           << std::endl;
+    }
+    // Events: state changes, and changes of the frame check (not every bad frame).
+    const std::string check = estimation::FrameCheckName(r.frame);
+    if (check != last_check || (!r.problem.empty() && !r.estimated && check == "fresh"))
+      Event(ev, r.t_s, "frame", "frame " + std::to_string(r.index) + ": " + check +
+                                    (r.problem.empty() ? std::string() : " (" + r.problem + ")"));
+    last_check = check;
+    const auto& tr = loop.state_machine().transitions();
+    for (; transitions < tr.size(); ++transitions)
+      Event(ev, tr[transitions].time_s, "transition",
+            std::string(docking::DockingStateName(tr[transitions].from)) + " -> " +
+                docking::DockingStateName(tr[transitions].to) + ": " + tr[transitions].cause);
+    if (a.video) {
+      if (!video) {
+        video = std::make_unique<cv::VideoWriter>((out / "video.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                                                  source.live() ? 30.0 : source.fps(),
+                                                  cv::Size(2 * rig.width(), rig.height()));
+        if (!video->isOpened()) std::cerr << "warning: cannot open an MP4 writer; no video\n";
+      }
+      if (video->isOpened() && !f.left.empty() && !f.right.empty() && f.left.size() == f.right.size() &&
+          f.left.cols == rig.width() && f.left.rows == rig.height()) {
+        vision::OverlayOptions oo;
+        oo.fitness = r.fitness;
+        oo.label = docking::DockingStateName(r.command.state);
+        cv::Mat frame;
+        if (r.estimated) {
+          frame = vision::DrawOverlay(rig, marker, f.left, f.right, r.est_H_T_M, oo);
+        } else {
+          cv::hconcat(f.left, f.right, frame);
+        }
+        video->write(frame);
+      }
+    }
+    if (tty && frames % 15 == 0) {
+      std::fprintf(stderr, "\rframe %6ld  t %7.2f s  %-9s F=%.2f  ", r.index, r.t_s,
+                   docking::DockingStateName(r.command.state), r.fitness);
+      std::fflush(stderr);
+    }
+  }
+  std::signal(SIGINT, previous);
+  if (tty) std::fputc('\n', stderr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (video) video->release();
+  const docking::DockingState final_state = loop.state_machine().state();
+  const std::string outcome = interrupted ? "interrupted"
+                              : final_state == docking::DockingState::kDocked ? "docked"
+                              : frames == 0 ? "no_frames"
+                                            : "ended";
+  Event(ev, t_last, "outcome", outcome + " after " + std::to_string(frames) + " frames");
+  nlohmann::ordered_json j;
+  j["outcome"] = outcome;
+  j["source"] = source.Describe();
+  j["live"] = source.live();
+  j["frames"] = frames;
+  j["duration_s"] = frames > 0 ? t_last - t_first : 0.0;
+  j["wall_s"] = wall;
+  nlohmann::ordered_json jc = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : checks) jc[k] = v;
+  j["frame_checks"] = jc;
+  j["estimated"] = estimated;
+  j["detected"] = detected;
+  j["pose_used"] = pose_used;
+  j["stale_pose_thrust"] = stale_thrust;
+  j["mean_estimator_ms"] = estimated > 0 ? est_ms / estimated : 0.0;
+  j["first_detection_s"] = loop.state_machine().first_detection_time_s();
+  j["final_state"] = docking::DockingStateName(final_state);
+  j["docking_attempts"] = loop.state_machine().docking_attempts();
+  nlohmann::ordered_json js = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : state_time) js[k] = v;
+  j["time_in_state_s"] = js;
+  {
+    std::ofstream sj(out / "summary.json");
+    sj << j.dump(2) << '\n';
+  }
+  std::cerr << "run: " << outcome << ", " << frames << " frames (" << detected << " detected, " << pose_used
+            << " with the pose used), final state " << docking::DockingStateName(final_state) << "; outputs in "
+            << a.out << "\n";
+  return 0;
+}
+
+Command AddRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "run",
+      "run the docking loop (estimator, state machine, controller) on recorded stereo video or live cameras; "
+      "writes the thruster voltages");
+  auto* l = sub->add_option("--left", args->left,
+                            "left stream: video file, image-sequence pattern (dir/left_%04d.png) or camera:N");
+  auto* r = sub->add_option("--right", args->right, "right stream, as --left");
+  auto* sbs = sub->add_option("--sbs", args->sbs, "one side-by-side stream (left half | right half) instead");
+  sbs->excludes(l)->excludes(r);
+  sub->add_option("--out", args->out, "output directory (created)")->required();
+  sub->add_option("--calib", args->calib, "stereo calibration, OpenCV FileStorage YAML (default: the SPEC rig)");
+  sub->add_option("--marker", args->marker, "marker model YAML (default: the scenario's marker)");
+  sub->add_option("--scenario", args->scenario,
+                  "scenario YAML whose estimator, controller, docking and mode are used (default: built-in)");
+  sub->add_option("--fps", args->fps, "recordings: frame rate (default: the video's; sequences 30)")
+      ->check(CLI::Range(0.1, 1000.0));
+  sub->add_option("--first-index", args->first_index, "image sequences: number of the first image")
+      ->check(CLI::Range(0L, 1000000000L));
+  sub->add_option("--max-frames", args->max_frames, "stop after this many frames")->check(CLI::PositiveNumber);
+  sub->add_option("--seed", args->seed, "RM-GA seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  auto* gen = sub->add_option("--generations", args->generations, "fixed RM-GA generations per frame")
+                  ->check(CLI::Range(1, 100000));
+  auto* bud = sub->add_option("--budget-ms", args->budget_ms, "time budget per frame, ms")->check(CLI::PositiveNumber);
+  gen->excludes(bud);
+  sub->add_option("--estimator", args->estimator, "rmga or blob (default: the scenario's)")
+      ->check(CLI::IsMember({"rmga", "blob"}));
+  sub->add_option("--commands", args->commands,
+                  "also stream t, state and the four thruster voltages per frame as CSV to FILE (- for stdout)");
+  sub->add_flag("--video", args->video, "write video.mp4 of both views with the estimate overlaid");
+  sub->add_flag("--quiet", args->quiet, "no progress line");
+  return {sub, [args] { return RunCameras(*args); }};
+}
+
+}  // namespace stereodock::apps

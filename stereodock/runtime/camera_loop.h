@@ -1,0 +1,89 @@
+// The docking loop on real images (SPEC §1): every stereo frame from a recording or live
+// cameras (runtime/stereo_source.h) goes through the frame guard, the pose estimator, the
+// docking state machine and the P controller, the same classes with the same options the
+// simulator runs (sim/closed_loop.h); out come the thruster voltages to send. No vehicle
+// model and no truth: the row holds what the vehicle would be told.
+//
+// Timing. A frame captured at t_s is decided on when the estimate is ready; the pose's
+// age is that delay, and a pose older than DockingOptions::max_pose_age_s is not used
+// (no thrust on a stale pose). Live: the age is measured on the steady clock (capture
+// times come from it too). Recordings: the age is the configured latency with a fixed
+// generation count, or the estimator's measured compute time with a time budget, as in
+// the simulator. The control period handed to the state machine is the time since the
+// previous frame: measured (live), or the frame period times the frames since the last
+// one (recordings), so that a replay of the simulator's images decides as it did.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stereodock/docking/docking_state_machine.h"
+#include "stereodock/estimation/estimator_select.h"
+#include "stereodock/estimation/frame_guard.h"
+#include "stereodock/runtime/stereo_source.h"
+
+namespace stereodock::runtime {
+
+struct CameraLoopOptions {
+  estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga;
+  estimation::EstimatorOptions rmga;
+  estimation::BlobEstimatorOptions blob;
+  estimation::FrameBudget budget = estimation::FrameBudget::Generations(9);
+  double latency_s = 1.0 / 30.0;  ///< recordings with a generation count: the pose's age, s
+  std::uint64_t seed = 1;          ///< the RM-GA's random generator
+  control::ControllerOptions controller;
+  docking::DockingOptions docking;
+  estimation::FrameGuardOptions guard;
+  bool live = false;               ///< ages and periods from the steady clock (live cameras)
+  double period_s = 1.0 / 30.0;    ///< recordings: the frame period, 1 / fps, s
+};
+
+/// One frame's decision.
+struct CameraRow {
+  long index = 0;
+  double t_s = 0.0;         ///< capture time, s
+  estimation::FrameCheck frame = estimation::FrameCheck::kDropped;
+  std::string problem;      ///< the source's or the estimator's reason for a bad frame
+  bool estimated = false;   ///< the estimator accepted the frame
+  bool detected = false;
+  bool refined = false;
+  std::uint32_t spheres_used = 0;
+  double fitness = 0.0;
+  int generations = 0;
+  double estimator_ms = 0.0;
+  double age_s = 0.0;       ///< capture to decision, s (valid frames)
+  geometry::Isometry3 est_H_T_M = geometry::Isometry3::Identity();
+  docking::DockingCommand command;  ///< state, voltages, setpoint, error, pose_used
+};
+
+class CameraLoop {
+ public:
+  /// Throws std::invalid_argument on invalid options.
+  CameraLoop(const geometry::StereoRig& rig, const marker::MarkerModel& marker, const CameraLoopOptions& options);
+
+  /// Decides on one frame. Never throws on a bad frame: a missing, black, frozen,
+  /// mis-sized or stale image gives no pose, and the state machine's lost-marker rules
+  /// take the vehicle to its safe state.
+  const CameraRow& Process(const StereoFrame& frame);
+
+  const docking::DockingStateMachine& state_machine() const { return sm_; }
+  const CameraLoopOptions& options() const { return options_; }
+  const estimation::AnyEstimator& estimator() const { return estimator_; }
+
+ private:
+  CameraLoopOptions options_;
+  estimation::AnyEstimator estimator_;
+  docking::DockingStateMachine sm_;
+  estimation::FrameGuard guard_;
+  CameraRow row_;
+  double last_t_s_ = 0.0;
+  long last_index_ = 0;
+  bool have_last_ = false;
+};
+
+/// CSV of the rows: header and one row (SI units; names as in the simulator's telemetry).
+std::string CameraCsvHeader();
+std::string FormatCameraCsvRow(const CameraRow& row);
+
+}  // namespace stereodock::runtime
