@@ -21,6 +21,7 @@
 
 #include "apps/cli_common.h"
 #include "apps/commands.h"
+#include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/marker_io.h"
@@ -45,6 +46,7 @@ struct RunArgs {
   int generations = 0;
   double budget_ms = 0.0;
   bool video = false;
+  bool no_plots = false;
   bool quiet = false;
 };
 
@@ -255,6 +257,10 @@ int RunCameras(const RunArgs& a) {
   std::cerr << "run: " << outcome << ", " << frames << " frames (" << detected << " detected, " << pose_used
             << " with the pose used), final state " << docking::DockingStateName(final_state) << "; outputs in "
             << a.out << "\n";
+  if (!a.no_plots && frames > 0) {
+    const std::string problem = RunPlotScript("plot_run.py", {out.string()});
+    if (!problem.empty()) std::cerr << "warning: plots not written: " << problem << "\n";
+  }
   return 0;
 }
 
@@ -289,6 +295,7 @@ Command AddRunCommand(CLI::App& app) {
   sub->add_option("--commands", args->commands,
                   "also stream t, state and the four thruster voltages per frame as CSV to FILE (- for stdout)");
   sub->add_flag("--video", args->video, "write video.mp4 of both views with the estimate overlaid");
+  sub->add_flag("--no-plots", args->no_plots, "skip the PNG plots (scripts/plot_run.py)");
   sub->add_flag("--quiet", args->quiet, "no progress line");
   return {sub, [args] { return RunCameras(*args); }};
 }

@@ -84,6 +84,7 @@ def main():
     t = c["t_s"]
     segs = state_segments(t, c["state_letter"])
     title = args.title or os.path.basename(os.path.normpath(args.dir))
+    has_truth = "true_x_m" in c  # simulator telemetry; camera runs have no truth
     mm = lambda key: [1000.0 * nan_if(v) for v in c[key]]  # noqa: E731
     deg = lambda key: [math.degrees(nan_if(v)) for v in c[key]]  # noqa: E731
 
@@ -111,8 +112,9 @@ def main():
     ]:
         shade(ax, segs, legend=(key == "x"))
         est = conv("e" + key + ("_rad" if key == "yaw" else "_m"))
-        tru = conv("true_e" + key + ("_rad" if key == "yaw" else "_m"))
-        ax.plot(t, tru, lw=0.8, color="tab:blue", label="true error (desired - true)")
+        if has_truth:
+            tru = conv("true_e" + key + ("_rad" if key == "yaw" else "_m"))
+            ax.plot(t, tru, lw=0.8, color="tab:blue", label="true error (desired - true)")
         ax.plot(t, est, lw=0.6, color="tab:orange", alpha=0.8, label="estimated error (desired - estimate)")
         if tol:
             ax.axhline(tol, color="r", ls=":", lw=0.8)
@@ -137,7 +139,8 @@ def main():
     ]:
         shade(ax, segs, legend=(key == "x"))
         suffix = "_rad" if key == "yaw" else "_m"
-        ax.plot(t, conv("true_" + key + suffix), lw=0.8, color="tab:blue", label="true")
+        if has_truth:
+            ax.plot(t, conv("true_" + key + suffix), lw=0.8, color="tab:blue", label="true")
         ax.plot(t, conv("est_" + key + suffix), lw=0.6, color="tab:orange", alpha=0.8, label="estimated (RM-GA)")
         ax.plot(t, conv(dkey), lw=0.8, color="k", ls="--", label="desired")
         ax.set_ylabel(f"{key} of M in H [{unit}]")
@@ -149,21 +152,34 @@ def main():
     fig.savefig(os.path.join(args.dir, "position.png"), dpi=120)
     plt.close(fig)
 
-    # Thrust (paper Figs. 17g-j, 24 d, f, h, j).
+    # Thrust (paper Figs. 17g-j, 24 d, f, h, j); on camera images (`stereodock run`, no
+    # vehicle model) the commanded thruster voltages instead.
     fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
-    for ax, key, label in [
+    panels = [
         (axes[0], "force_surge_n", "surge thrust [N]"),
         (axes[1], "force_sway_n", "sway thrust [N]"),
         (axes[2], "force_heave_n", "heave thrust [N]"),
         (axes[3], "torque_yaw_nm", "yaw torque [N·m]"),
-    ]:
-        shade(ax, segs, legend=(key == "force_surge_n"))
-        ax.plot(t, c[key], lw=0.8, color="k", label="thrusters (in V, after lag)")
+    ]
+    if not has_truth:
+        panels = [
+            (axes[0], "v_hl_v", "left horizontal [V]"),
+            (axes[1], "v_hr_v", "right horizontal [V]"),
+            (axes[2], "v_vert_v", "vertical [V]"),
+            (axes[3], "v_lat_v", "lateral [V]"),
+        ]
+    for ax, key, label in panels:
+        shade(ax, segs, legend=(ax is axes[0]))
+        if has_truth:
+            ax.plot(t, c[key], lw=0.8, color="k", label="thrusters (in V, after lag)")
+        else:
+            ax.plot(t, c[key], lw=0.8, color="k", label="commanded voltage (2.5 V neutral)")
+            ax.axhline(2.5, color="grey", ls=":", lw=0.8)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=7, ncol=3)
     axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(f"{title}: thrust and torque")
+    axes[0].set_title(f"{title}: thrust and torque" if has_truth else f"{title}: thruster command voltages")
     fig.tight_layout()
     fig.savefig(os.path.join(args.dir, "thrust.png"), dpi=120)
     plt.close(fig)

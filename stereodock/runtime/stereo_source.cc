@@ -50,6 +50,7 @@ void Open(Stream* s, const std::string& name, const std::string& option, long fi
   if (cam >= 0) {
     s->kind = Stream::Kind::kCamera;
     if (!s->cap.open(cam)) throw InputError(name, option, "cannot open camera " + std::to_string(cam));
+    s->cap.set(cv::CAP_PROP_BUFFERSIZE, 1);  // the newest frame, not a queue of old ones (where supported)
     return;
   }
   if (IsSequencePattern(name)) {

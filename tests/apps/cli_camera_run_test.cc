@@ -49,7 +49,7 @@ class CliCameraRun : public ::testing::Test {
                                  "--no-plots", "--quiet"}));
     run_ = new CliResult(RunCli({"run", "--left", *dir_ + "/rec/left/%06d.png", "--right",
                                  *dir_ + "/rec/right/%06d.png", "--scenario", *scenario_, "--out", *dir_ + "/run",
-                                 "--commands", "-"}));
+                                 "--commands", "-", "--no-plots"}));
   }
   static std::string* dir_;
   static std::string* scenario_;
@@ -108,7 +108,7 @@ TEST(CliCameraRunBad, MissingStreamWrongSizeAndBudgetRecordAreOneLineErrors) {
   for (int k = 0; k < 3; ++k)
     cv::imwrite(dir + "/small/" + std::to_string(k) + ".png", cv::Mat(240, 320, CV_8UC3, cv::Scalar(50, 60, 70)));
   ExpectOneLineError(RunCli({"run", "--left", dir + "/small/%d.png", "--right", dir + "/small/%d.png", "--out",
-                             dir + "/o2", "--quiet"}),
+                             dir + "/o2", "--quiet", "--no-plots"}),
                      {dir + "/small/%d.png", "--left", "320 x 240", "640 x 480"});
   ExpectOneLineError(RunCli({"simulate", std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/regulate.yaml", "--out",
                              dir + "/o3", "--budget-ms", "33", "--record", dir + "/rec", "--quiet", "--no-plots"}),
