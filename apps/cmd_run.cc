@@ -27,7 +27,7 @@
 #include "stereodock/io/marker_io.h"
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/runtime/camera_loop.h"
-#include "stereodock/runtime/stereo_source.h"
+#include "stereodock/io/stereo_source.h"
 #include "stereodock/vision/overlay.h"
 
 namespace stereodock::apps {
@@ -72,13 +72,13 @@ int RunCameras(const RunArgs& a) {
   const marker::MarkerModel marker =
       a.marker.empty() ? s.world.marker : WithOption("--marker", [&] { return io::LoadMarker(a.marker); });
 
-  runtime::StereoSourceOptions so;
+  io::StereoSourceOptions so;
   so.left = a.left;
   so.right = a.right;
   so.side_by_side = a.sbs;
   so.fps = a.fps;
   so.first_index = a.first_index;
-  runtime::StereoSource source(so);
+  io::StereoSource source(so);
 
   runtime::CameraLoopOptions lo;
   lo.kind = s.estimator.kind;
@@ -139,7 +139,7 @@ int RunCameras(const RunArgs& a) {
   std::string last_check = "fresh";
   bool size_checked = false;
   const auto t0 = std::chrono::steady_clock::now();
-  runtime::StereoFrame f;
+  io::StereoFrame f;
   bool interrupted = false;
   while (a.max_frames <= 0 || frames < a.max_frames) {
     if (g_stop) {

@@ -34,7 +34,7 @@ CameraLoop::CameraLoop(const geometry::StereoRig& rig, const marker::MarkerModel
     throw std::invalid_argument("period_s must be finite and positive");
 }
 
-const CameraRow& CameraLoop::Process(const StereoFrame& f) {
+const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
   CameraRow& row = row_;
   row = CameraRow{};
   row.index = f.index;

@@ -1,5 +1,5 @@
 // The docking loop on real images (SPEC §1): every stereo frame from a recording or live
-// cameras (runtime/stereo_source.h) goes through the frame guard, the pose estimator, the
+// cameras (io/stereo_source.h) goes through the frame guard, the pose estimator, the
 // docking state machine and the P controller, the same classes with the same options the
 // simulator runs (sim/closed_loop.h); out come the thruster voltages to send. No vehicle
 // model and no truth: the row holds what the vehicle would be told.
@@ -21,7 +21,7 @@
 #include "stereodock/docking/docking_state_machine.h"
 #include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/frame_guard.h"
-#include "stereodock/runtime/stereo_source.h"
+#include "stereodock/io/stereo_source.h"
 
 namespace stereodock::runtime {
 
@@ -65,7 +65,7 @@ class CameraLoop {
   /// Decides on one frame. Never throws on a bad frame: a missing, black, frozen,
   /// mis-sized or stale image gives no pose, and the state machine's lost-marker rules
   /// take the vehicle to its safe state.
-  const CameraRow& Process(const StereoFrame& frame);
+  const CameraRow& Process(const io::StereoFrame& frame);
 
   const docking::DockingStateMachine& state_machine() const { return sm_; }
   const CameraLoopOptions& options() const { return options_; }

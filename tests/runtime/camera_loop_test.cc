@@ -32,7 +32,7 @@ CameraLoopOptions OptionsOf(const sim::Scenario& s) {
 
 struct Recorded {
   std::vector<sim::TelemetryRow> rows;
-  std::vector<StereoFrame> frames;
+  std::vector<io::StereoFrame> frames;
 };
 
 // Runs the simulator and keeps every period's images, as `simulate --record` writes them.
@@ -41,7 +41,7 @@ Recorded Record(const sim::Scenario& s) {
   Recorded r;
   while (!loop.Finished()) {
     r.rows.push_back(loop.Step());
-    StereoFrame f;
+    io::StereoFrame f;
     f.index = static_cast<long>(r.frames.size());
     f.t_s = static_cast<double>(f.index) * (1.0 / 30.0);
     f.left = loop.last_images().image[0].clone();
@@ -112,7 +112,7 @@ TEST(CameraLoopTest, BadFramesNeverDriveOnAPoseAndLeadToTheSafeState) {
     bool was_servoing = false;
     docking::DockingState last = docking::DockingState::kApproach;
     for (std::size_t k = 0; k < rec.frames.size(); ++k) {
-      StereoFrame f = rec.frames[k];
+      io::StereoFrame f = rec.frames[k];
       if (fault == 2) f.t_s = now - 100.0 + f.t_s;  // live, captured long ago: every pose stale
       const bool bad = k >= 20;
       if (bad && fault == 0) f.right.release();

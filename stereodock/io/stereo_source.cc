@@ -1,5 +1,5 @@
 // Stereo frames from recordings (video files, image sequences) and live cameras.
-#include "stereodock/runtime/stereo_source.h"
+#include "stereodock/io/stereo_source.h"
 
 #include <chrono>
 #include <cmath>
@@ -15,7 +15,7 @@
 
 #include "stereodock/common/errors.h"
 
-namespace stereodock::runtime {
+namespace stereodock::io {
 
 namespace {
 
@@ -251,4 +251,4 @@ std::string StereoSource::Describe() const {
   return os.str();
 }
 
-}  // namespace stereodock::runtime
+}  // namespace stereodock::io

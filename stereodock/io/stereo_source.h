@@ -16,7 +16,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace stereodock::runtime {
+namespace stereodock::io {
 
 struct StereoFrame {
   long index = 0;          ///< 0-based frame number
@@ -66,4 +66,4 @@ class StereoSource {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace stereodock::runtime
+}  // namespace stereodock::io

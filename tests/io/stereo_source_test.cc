@@ -1,6 +1,6 @@
 // Stereo sources: image sequences (with missing and corrupt images), video files,
 // side-by-side streams, and the errors for streams that cannot be opened.
-#include "stereodock/runtime/stereo_source.h"
+#include "stereodock/io/stereo_source.h"
 
 #include <filesystem>
 #include <fstream>
@@ -13,7 +13,7 @@
 #include "stereodock/common/errors.h"
 #include "tests/test_util.h"
 
-namespace stereodock::runtime {
+namespace stereodock::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -161,4 +161,4 @@ TEST(StereoSourceTest, StreamsThatCannotBeOpenedNameTheirOption) {
 }
 
 }  // namespace
-}  // namespace stereodock::runtime
+}  // namespace stereodock::io
