@@ -130,7 +130,7 @@ int RunCameras(const RunArgs& a) {
   std::unique_ptr<cv::VideoWriter> video;
   g_stop = false;
   auto previous = std::signal(SIGINT, OnRunSigint);
-  const bool tty = !a.quiet && !cmd && isatty(fileno(stderr));
+  const bool tty = !a.quiet && isatty(fileno(stderr));  // progress on stderr, commands on stdout
   std::map<std::string, long> checks;
   long frames = 0, estimated = 0, detected = 0, pose_used = 0, stale_thrust = 0;
   double est_ms = 0.0, t_first = 0.0, t_last = 0.0;

@@ -12,6 +12,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "stereodock/common/errors.h"
 
@@ -49,7 +50,10 @@ void Open(Stream* s, const std::string& name, const std::string& option, long fi
   const int cam = CameraIndex(name);
   if (cam >= 0) {
     s->kind = Stream::Kind::kCamera;
-    if (!s->cap.open(cam)) throw InputError(name, option, "cannot open camera " + std::to_string(cam));
+    // V4L2 where the build has it: CAP_ANY would also probe other camera APIs (USB
+    // enumeration that leaks, per LeakSanitizer).
+    const int api = cv::videoio_registry::hasBackend(cv::CAP_V4L2) ? cv::CAP_V4L2 : cv::CAP_ANY;
+    if (!s->cap.open(cam, api)) throw InputError(name, option, "cannot open camera " + std::to_string(cam));
     s->cap.set(cv::CAP_PROP_BUFFERSIZE, 1);  // the newest frame, not a queue of old ones (where supported)
     return;
   }
@@ -65,7 +69,10 @@ void Open(Stream* s, const std::string& name, const std::string& option, long fi
   s->kind = Stream::Kind::kVideo;
   if (name.find("://") == std::string::npos && !std::filesystem::exists(name))
     throw InputError(name, option, "file not found");
-  if (!s->cap.open(name)) throw InputError(name, option, "cannot open as a video (OpenCV videoio)");
+  // FFmpeg where the build has it (Debian's does): CAP_ANY would hand a file it cannot
+  // read on to every other backend, some of which probe USB devices and leak.
+  const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+  if (!s->cap.open(name, api)) throw InputError(name, option, "cannot open as a video (OpenCV videoio, FFmpeg)");
 }
 
 }  // namespace
