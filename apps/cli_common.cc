@@ -47,6 +47,19 @@ void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* a) {
       ->capture_default_str();
 }
 
+std::filesystem::path MakeOutputDir(const std::string& dir, const std::string& option) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw InputError(dir, option, "cannot create the output directory");
+  return std::filesystem::path(dir);
+}
+
+std::ofstream OpenForWrite(const std::filesystem::path& path, const std::string& option) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path.string(), option, "cannot write");
+  return f;
+}
+
 Inputs LoadInputs(const EstimatorArgs& a) {
   Inputs in;
   in.rig = WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -52,6 +54,12 @@ struct Inputs {
   marker::MarkerModel marker;
   io::StereoPair pair;
 };
+
+/// Creates the output directory `dir` (named by `option`, e.g. --out). Throws InputError
+/// when it cannot be created.
+std::filesystem::path MakeOutputDir(const std::string& dir, const std::string& option = "--out");
+/// `path` opened for writing. Throws InputError naming it and `option` when it cannot be.
+std::ofstream OpenForWrite(const std::filesystem::path& path, const std::string& option = "--out");
 
 /// Loads calibration, marker and the stereo pair (in this order). Throws InputError.
 Inputs LoadInputs(const EstimatorArgs& args);

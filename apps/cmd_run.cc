@@ -80,38 +80,23 @@ int RunCameras(const RunArgs& a) {
   so.first_index = a.first_index;
   io::StereoSource source(so);
 
-  runtime::CameraLoopOptions lo;
-  lo.kind = s.estimator.kind;
-  lo.rmga = s.estimator.options;
-  lo.blob = s.estimator.blob;
-  lo.budget = s.estimator.budget;
-  lo.latency_s = s.estimator.latency_s;
-  lo.seed = s.seed;
-  lo.controller = s.controller;
-  lo.docking = s.docking;
-  lo.docking.dock_enabled = s.mode == sim::RunMode::kDock;
+  runtime::CameraLoopOptions lo = runtime::CameraLoopOptionsFrom(s);
   lo.live = source.live();
   if (!source.live()) lo.period_s = 1.0 / source.fps();
   runtime::CameraLoop loop(rig, marker, lo);
 
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out)) throw InputError(a.out, "--out", "cannot create the output directory");
-  const fs::path out(a.out);
+  const fs::path out = MakeOutputDir(a.out);
   {
-    std::ofstream f(out / "config.yaml");
-    if (!f) throw InputError((out / "config.yaml").string(), "--out", "cannot write");
+    std::ofstream f = OpenForWrite(out / "config.yaml");
     f << "# configuration of this run (" << (a.scenario.empty() ? std::string("built-in defaults") : a.scenario)
       << "); only estimator, controller, docking and mode are used on camera images\n"
       << "# source: " << source.Describe() << "\n"
       << io::FormatScenario(s);
   }
-  std::ofstream csv(out / "telemetry.csv");
-  if (!csv) throw InputError((out / "telemetry.csv").string(), "--out", "cannot write");
+  std::ofstream csv = OpenForWrite(out / "telemetry.csv");
   csv << runtime::CameraCsvHeader() << '\n' << std::flush;
-  std::ofstream ev(out / "events.log");
-  if (!ev) throw InputError((out / "events.log").string(), "--out", "cannot write");
+  std::ofstream ev = OpenForWrite(out / "events.log");
   Event(ev, 0.0, "start", source.Describe());
   Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of SPEC §3 (no --calib)") : a.calib));
 
@@ -121,8 +106,7 @@ int RunCameras(const RunArgs& a) {
   if (a.commands == "-") {
     cmd = &std::cout;
   } else if (!a.commands.empty()) {
-    cmd_file.open(a.commands);
-    if (!cmd_file) throw InputError(a.commands, "--commands", "cannot write");
+    cmd_file = OpenForWrite(a.commands, "--commands");
     cmd = &cmd_file;
   }
   if (cmd) *cmd << "t_s,state,pose_used,v_hl_v,v_hr_v,v_vert_v,v_lat_v" << std::endl;

@@ -69,17 +69,12 @@ int RunSimulation(const SimulateArgs& a) {
                                       ? geometry::StereoRig::Default()
                                       : WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out)) throw InputError(a.out, "--out", "cannot create the output directory");
-  const fs::path out(a.out);
+  const fs::path out = MakeOutputDir(a.out);
   {
-    std::ofstream f(out / "scenario.yaml");
-    if (!f) throw InputError((out / "scenario.yaml").string(), "--out", "cannot write");
+    std::ofstream f = OpenForWrite(out / "scenario.yaml");
     f << "# resolved scenario of this run (from " << a.scenario << ")\n" << io::FormatScenario(s);
   }
-  std::ofstream csv(out / "telemetry.csv");
-  if (!csv) throw InputError((out / "telemetry.csv").string(), "--out", "cannot write");
+  std::ofstream csv = OpenForWrite(out / "telemetry.csv");
   csv << sim::CsvHeader() << '\n' << std::flush;
 
   sim::ClosedLoop loop(s, rig);
@@ -90,10 +85,7 @@ int RunSimulation(const SimulateArgs& a) {
     throw InputError(a.record, "--record", "needs a fixed generation count (--generations): a replay has one frame per period");
   if (!a.record.empty()) {
     record = a.record;
-    for (const char* side : {"left", "right"}) {
-      fs::create_directories(record / side, ec);
-      if (ec) throw InputError((record / side).string(), "--record", "cannot create the directory");
-    }
+    for (const char* side : {"left", "right"}) MakeOutputDir((record / side).string(), "--record");
     std::ofstream r(record / "README.txt");
     r << "Images of `stereodock simulate " << a.scenario << "` (seed " << s.seed << "), one pair per "
       << s.control_period_s << " s control period (" << 1.0 / s.control_period_s << " frames/s).\n"

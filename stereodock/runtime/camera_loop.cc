@@ -22,6 +22,21 @@ estimation::FrameGuard MakeGuard(const estimation::FrameGuardOptions& o) {
 
 }  // namespace
 
+CameraLoopOptions CameraLoopOptionsFrom(const sim::Scenario& s) {
+  CameraLoopOptions o;
+  o.kind = s.estimator.kind;
+  o.rmga = s.estimator.options;
+  o.blob = s.estimator.blob;
+  o.budget = s.estimator.budget;
+  o.latency_s = s.estimator.latency_s;
+  o.seed = s.seed;
+  o.controller = s.controller;
+  o.docking = s.docking;
+  o.docking.dock_enabled = s.mode == sim::RunMode::kDock;  // as sim::ClosedLoop
+  o.period_s = s.control_period_s;
+  return o;
+}
+
 CameraLoop::CameraLoop(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                        const CameraLoopOptions& options)
     : options_(options),

@@ -22,6 +22,7 @@
 #include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/frame_guard.h"
 #include "stereodock/io/stereo_source.h"
+#include "stereodock/sim/scenario.h"
 
 namespace stereodock::runtime {
 
@@ -38,6 +39,11 @@ struct CameraLoopOptions {
   bool live = false;               ///< ages and periods from the steady clock (live cameras)
   double period_s = 1.0 / 30.0;    ///< recordings: the frame period, 1 / fps, s
 };
+
+/// The options a scenario file gives the simulator's loop: its estimator, controller,
+/// docking and mode sections and its seed (only the configuration struct of sim/ is used;
+/// nothing of the simulator itself). `period_s` is the scenario's control period.
+CameraLoopOptions CameraLoopOptionsFrom(const sim::Scenario& scenario);
 
 /// One frame's decision.
 struct CameraRow {

@@ -15,20 +15,7 @@ namespace {
 
 using sim::testing_util::Load;
 
-CameraLoopOptions OptionsOf(const sim::Scenario& s) {
-  CameraLoopOptions o;
-  o.kind = s.estimator.kind;
-  o.rmga = s.estimator.options;
-  o.blob = s.estimator.blob;
-  o.budget = s.estimator.budget;
-  o.latency_s = s.estimator.latency_s;
-  o.seed = s.seed;
-  o.controller = s.controller;
-  o.docking = s.docking;
-  o.docking.dock_enabled = s.mode == sim::RunMode::kDock;
-  o.period_s = s.control_period_s;
-  return o;
-}
+CameraLoopOptions OptionsOf(const sim::Scenario& s) { return CameraLoopOptionsFrom(s); }
 
 struct Recorded {
   std::vector<sim::TelemetryRow> rows;
