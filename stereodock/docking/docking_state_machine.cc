@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, no_progress_s, progress_step_m})
+                   search_yaw_offset_v, no_progress_s, progress_step_m, approach_hold_fitness})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
   if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
@@ -62,6 +62,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
   if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
   if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
+  if (!(approach_hold_fitness >= -1.0 && approach_hold_fitness <= 1.0))
+    return fail("approach_hold_fitness must be in [-1, 1]");
   return true;
 }
 
@@ -93,6 +95,7 @@ void DockingStateMachine::Enter(DockingState s, double t, std::string cause) {
   stable_count_ = 0;
   docked_count_ = 0;
   detect_count_ = 0;  // a re-approach needs detect_frames fresh detections again
+  hold_periods_ = 0;
   if (s == DockingState::kServoing && from != DockingState::kDocking) {
     // A fresh start of the pose-using phase: the watchdog measures from here.
     progress_s_ = t;
@@ -112,6 +115,11 @@ double DockingStateMachine::ExpectedBearing() const {
 bool DockingStateMachine::FreshDetection(const Measurement& m) const {
   return m.valid && m.detected && m.age_s <= options_.max_pose_age_s &&
          m.H_T_M.matrix().allFinite() && std::isfinite(m.fitness);
+}
+
+bool DockingStateMachine::HoldPose(const Measurement& m) const {
+  return m.valid && m.age_s <= options_.max_pose_age_s && m.H_T_M.matrix().allFinite() &&
+         std::isfinite(m.fitness) && m.fitness >= options_.approach_hold_fitness;
 }
 
 DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
@@ -144,6 +152,7 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       if (detect_count_ >= options_.detect_frames) {
         std::ostringstream os;
         os << "marker detected in " << options_.detect_frames << " consecutive frames (F = " << m.fitness << ")";
+        if (options_.approach_hold) os << "; approach hold steered " << hold_periods_ << " periods";
         x_d_m_ = options_.servo_x_m;
         Enter(DockingState::kServoing, t, os.str());
       }
@@ -247,6 +256,26 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
     }
   } else if (state_ == DockingState::kApproach) {
     cmd.voltages = AxisVoltages::Neutral();
+    if (options_.approach_hold && HoldPose(m)) {
+      // Sway and yaw from this period's pose (the servoing laws, towards y_d and yaw_d);
+      // surge stays the approach's: x_d is not meaningful before the marker is detected.
+      const control::Setpoint sp{x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
+      const control::PoseError e = control::ComputeError(sp, m.H_T_M);
+      sway_rate_.Update(t, e.y_m);
+      const AxisVoltages v = controller_.Compute(e, {sway_rate_.rate(), sway_rate_.has_rate()});
+      cmd.voltages.sway_v = v.sway_v;
+      cmd.voltages.yaw_v = v.yaw_v;
+      cmd.setpoint = sp;
+      cmd.error = e;
+      cmd.pose_used = true;
+      cmd.approach_hold = true;
+      if (hold_periods_++ == 0) {
+        std::ostringstream os;
+        os << "approach hold: sway and yaw from the pose (F = " << m.fitness << ", e_y = " << 1000 * e.y_m
+           << " mm, e_yaw = " << e.yaw_rad * 180.0 / M_PI << " deg)";
+        notes_.push_back({t, os.str()});
+      }
+    }
     cmd.voltages.surge_v = options_.approach_surge_v;
   } else if (state_ == DockingState::kBackOff) {
     cmd.voltages = AxisVoltages::Neutral();

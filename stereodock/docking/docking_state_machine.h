@@ -69,6 +69,17 @@ struct DockingOptions {
   /// about ±20 mm, so a calm docking from the front already suspends 3-6 times.
   int max_docking_attempts = 20;
   bool dock_enabled = true;        ///< false: regulate at the servoing pose only (paper §6.3)
+  /// Beyond the paper, off by default (docs/control.md "Sway and yaw hold during the
+  /// approach"): in a period of the approach with a fresh pose of F >= approach_hold_fitness,
+  /// the sway and yaw loops steer towards y_d and yaw_d from that pose while the approach's
+  /// forward thrust (approach_surge_v) continues, so that a side current does not carry the
+  /// marker out of view. A period without such a pose is the paper's approach (sway and yaw
+  /// at 2.5 V); surge and heave are never taken from the pose here.
+  bool approach_hold = false;
+  /// F a pose needs to drive the approach hold. Below detect_fitness on purpose: with the
+  /// marker still beyond the search box (x > 1 m) the estimator's best pose sits at its
+  /// far edge with F ~ 0.1-0.3 but the marker's side right (docs/control.md).
+  double approach_hold_fitness = 0.3;
 
   bool IsValid(std::string* why) const;
 };
@@ -90,6 +101,7 @@ struct DockingCommand {
   control::ThrusterVoltages thrusters;  ///< what to send: mixed and dead-band compensated
   control::Setpoint setpoint;      ///< current desired pose
   bool pose_used = false;          ///< voltages were computed from this period's pose
+  bool approach_hold = false;      ///< approach: sway and yaw came from this period's pose
   control::PoseError error;        ///< e, when pose_used
 };
 
@@ -98,6 +110,12 @@ struct Transition {
   double time_s = 0.0;
   DockingState from = DockingState::kApproach, to = DockingState::kApproach;
   std::string cause;
+};
+
+/// A logged event that is not a state change (the approach hold starting).
+struct Note {
+  double time_s = 0.0;
+  std::string text;
 };
 
 class DockingStateMachine {
@@ -110,6 +128,8 @@ class DockingStateMachine {
 
   DockingState state() const { return state_; }
   const std::vector<Transition>& transitions() const { return transitions_; }
+  /// Events that are not transitions: the start of each approach's hold (approach_hold).
+  const std::vector<Note>& notes() const { return notes_; }
   /// Time of the first detection, s (negative before it).
   double first_detection_time_s() const { return first_detection_s_; }
   const DockingOptions& options() const { return options_; }
@@ -122,6 +142,8 @@ class DockingStateMachine {
  private:
   void Enter(DockingState s, double t, std::string cause);
   bool FreshDetection(const Measurement& m) const;
+  /// A pose the approach hold may steer on: fresh and finite, F >= approach_hold_fitness.
+  bool HoldPose(const Measurement& m) const;
 
   DockingOptions options_;
   control::PController controller_;
@@ -131,6 +153,7 @@ class DockingStateMachine {
   int stable_count_ = 0;
   int docked_count_ = 0;
   int detect_count_ = 0;
+  int hold_periods_ = 0;            ///< periods of this approach steered by the hold
   double last_seen_s_ = -1e9;
   /// atan2(y, x) of the marker in H at its detections, and its rate (low-passed), rad/s.
   control::RateFilter bearing_{0.1, 0.2};
@@ -142,6 +165,7 @@ class DockingStateMachine {
   int docking_attempts_ = 0;
   double first_detection_s_ = -1.0;
   std::vector<Transition> transitions_;
+  std::vector<Note> notes_;
 };
 
 }  // namespace stereodock::docking

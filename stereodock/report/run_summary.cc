@@ -64,6 +64,11 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
                          r.state == docking::DockingState::kDocked) &&
         !r.axis_v.IsNeutral())
       ++s.thrust_on_stale_pose;
+    // The approach's sway and yaw are 2.5 V unless the approach hold steered on this
+    // period's pose (docking.approach_hold).
+    if (!r.pose_used && r.fault != "estimator_busy" && r.state == docking::DockingState::kApproach &&
+        (r.axis_v.sway_v != control::kNeutralVolts || r.axis_v.yaw_v != control::kNeutralVolts))
+      ++s.thrust_on_stale_pose;
     const bool servo = r.state == docking::DockingState::kServoing || r.state == docking::DockingState::kDocking ||
                        r.state == docking::DockingState::kDocked;
     if (!servo) continue;

@@ -301,6 +301,10 @@ const TelemetryRow& ClosedLoop::Step() {
     Log(tr.time_s, "transition", std::string(docking::DockingStateName(tr.from)) + " -> " +
                                      docking::DockingStateName(tr.to) + ": " + tr.cause);
   }
+  for (; notes_logged_ < sm_->notes().size(); ++notes_logged_) {
+    const auto& note = sm_->notes()[notes_logged_];
+    Log(note.time_s, "hold", note.text);
+  }
   row.true_error = control::ComputeError(row.setpoint, row.true_H_T_M);
 
   // --- act: thrusters and dynamics over the period ------------------------------------------

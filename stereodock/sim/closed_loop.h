@@ -86,6 +86,7 @@ class ClosedLoop {
   TelemetryRow row_;
   std::vector<Event> events_;
   std::size_t transitions_logged_ = 0;
+  std::size_t notes_logged_ = 0;  ///< state machine notes (the approach hold) logged so far
   std::vector<bool> window_active_;
   double t_s_ = 0.0;
   long period_ = 0;
