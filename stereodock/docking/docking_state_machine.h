@@ -77,9 +77,10 @@ struct DockingOptions {
   /// at 2.5 V); surge and heave are never taken from the pose here.
   bool approach_hold = false;
   /// F a pose needs to drive the approach hold. Below detect_fitness on purpose: with the
-  /// marker still beyond the search box (x > 1 m) the estimator's best pose sits at its
-  /// far edge with F ~ 0.1-0.3 but the marker's side right (docs/control.md).
-  double approach_hold_fitness = 0.3;
+  /// marker still beyond the search box (x > 1 m) the estimator's best pose sits at its far
+  /// edge with F ~ 0.1-0.25 but on the marker's side; turned away from the marker (clean
+  /// pool) F stayed <= 0.107 in 450 frames, so 0.2 is about twice that (docs/control.md).
+  double approach_hold_fitness = 0.2;
 
   bool IsValid(std::string* why) const;
 };

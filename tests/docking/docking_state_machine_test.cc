@@ -3,6 +3,8 @@
 #include "stereodock/docking/docking_state_machine.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -331,6 +333,215 @@ TEST(DockingPropertyTest, OnlyFreshFinitePosesEverDriveTheController) {
   }
 }
 
+// A fixed input sequence that visits approach, servoing, docking, docked, safe, search and
+// back-off, with fresh, stale, invalid and NaN poses and F on both sides of every threshold,
+// and a digest of every bit of every command and transition. kGoldenDigest was printed by
+// this test at dd4b403, before the approach hold existed: with the default options the state
+// machine still behaves bit for bit as it did then. (The inputs come from std::mt19937's
+// raw, standardised output; the digest covers libm results, so it is this platform's.)
+struct GoldenRun {
+  std::uint64_t digest = 1469598103934665603ull;  // FNV-1a
+  int periods_in[8] = {};
+  void Add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) digest = (digest ^ b[i]) * 1099511628211ull;
+  }
+  void Add(double v) { Add(&v, sizeof v); }
+};
+
+GoldenRun RunGoldenSequence(const DockingOptions& o) {
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  std::mt19937 rng(20261215);
+  auto u = [&] { return rng() / 4294967296.0; };  // [0, 1), from the raw output only
+  GoldenRun g;
+  double t = 0.0;
+  DockingCommand last;
+  Vec3 p(0.95, 0.08, -0.02);  // the marker in H, drifting
+  int segment_left = 0, kind = 0;
+  for (int k = 0; k < 30 * 240; ++k) {
+    if (segment_left-- <= 0) {
+      // segments: 0 seen near the setpoint, 1 seen far off to a side (search), 2 hidden,
+      // 3 low fitness (0.2-0.5), 4 mixed stale/invalid/NaN, 5 seen near the setpoint
+      kind = static_cast<int>(rng() % 6);
+      segment_left = 10 + static_cast<int>(rng() % 400);
+      if (kind == 1) p = Vec3(0.7 + 0.2 * u(), (u() < 0.5 ? -1 : 1) * (0.25 + 0.1 * u()), -0.067);
+    }
+    const Vec3 target(last.setpoint.x_m, last.setpoint.y_m, last.setpoint.z_m);
+    if (kind == 0 || kind == 5) p += 0.05 * (target - p) + 0.002 * Vec3(u() - 0.5, u() - 0.5, u() - 0.5);
+    Measurement m;
+    if (kind == 2) {
+      m = Unseen(t);
+    } else {
+      const double yaw = 0.1 * (u() - 0.5);
+      m.time_s = t;
+      m.valid = true;
+      m.age_s = 0.01 + 0.03 * u();
+      m.fitness = kind == 3 ? 0.2 + 0.3 * u() : 0.45 + 0.5 * u();
+      m.detected = m.fitness >= 0.5;
+      m.H_T_M = geometry::MakeIsometry(Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(), p);
+      if (kind == 4) {
+        const int fault = static_cast<int>(rng() % 4);
+        if (fault == 0) m.valid = false;
+        if (fault == 1) m.age_s = 0.06 + 0.2 * u();
+        if (fault == 2) m.H_T_M.translation().y() = NAN;
+      }
+    }
+    const DockingCommand c = sm.Update(m, kDt);
+    last = c;
+    t += kDt;
+    ++g.periods_in[static_cast<int>(c.state)];
+    const int state = static_cast<int>(c.state);
+    const bool used = c.pose_used;
+    g.Add(&state, sizeof state);
+    g.Add(&used, sizeof used);
+    for (double v : {c.voltages.surge_v, c.voltages.sway_v, c.voltages.yaw_v, c.voltages.heave_v,
+                     c.thrusters.horizontal_left_v, c.thrusters.horizontal_right_v, c.thrusters.vertical_v,
+                     c.thrusters.lateral_v, c.setpoint.x_m, c.setpoint.y_m, c.setpoint.z_m, c.setpoint.yaw_rad,
+                     c.error.x_m, c.error.y_m, c.error.z_m, c.error.yaw_rad})
+      g.Add(v);
+  }
+  for (const auto& tr : sm.transitions()) {
+    g.Add(tr.time_s);
+    const int ft[2] = {static_cast<int>(tr.from), static_cast<int>(tr.to)};
+    g.Add(ft, sizeof ft);
+    g.Add(tr.cause.data(), tr.cause.size());
+  }
+  return g;
+}
+
+constexpr std::uint64_t kGoldenDigest = 0xc0ffecb1c57d4fd6ull;  // printed at dd4b403
+
+TEST(DockingGoldenTest, DefaultOptionsBehaveBitForBitAsBeforeTheApproachHold) {
+  const GoldenRun g = RunGoldenSequence(DockingOptions{});
+  std::printf("golden digest 0x%016llxull; periods A %d B %d C %d D %d L %d R %d S %d X %d\n",
+              static_cast<unsigned long long>(g.digest), g.periods_in[0], g.periods_in[1], g.periods_in[2],
+              g.periods_in[3], g.periods_in[4], g.periods_in[5], g.periods_in[6], g.periods_in[7]);
+  EXPECT_EQ(g.digest, kGoldenDigest);
+  // the sequence exercises every state but the terminal abort
+  for (const DockingState s : {DockingState::kApproach, DockingState::kServoing, DockingState::kDocking,
+                               DockingState::kDocked, DockingState::kSafe, DockingState::kBackOff,
+                               DockingState::kSearch}) {
+    EXPECT_GT(g.periods_in[static_cast<int>(s)], 0) << DockingStateName(s);
+  }
+}
+
+TEST(DockingGoldenTest, TheSequenceReachesTheApproachHoldWhenItIsOn) {
+  DockingOptions o;
+  o.approach_hold = true;
+  EXPECT_NE(RunGoldenSequence(o).digest, kGoldenDigest);  // so the digest above would see it
+  DockingOptions off;
+  off.approach_hold_fitness = 0.1;  // the threshold alone changes nothing while the hold is off
+  EXPECT_EQ(RunGoldenSequence(off).digest, kGoldenDigest);
+}
+
+// Approach hold (beyond the paper, docking.approach_hold, docs/control.md).
+DockingOptions WithHold() {
+  DockingOptions o;  // detect_frames = 3: the first two detections are still the approach
+  o.approach_hold = true;
+  return o;
+}
+
+TEST(ApproachHoldTest, IsOffByDefault) {
+  EXPECT_FALSE(DockingOptions{}.approach_hold);
+  DockingStateMachine sm(DockingOptions{}, control::PController(control::ControllerOptions{}));
+  const DockingCommand c = sm.Update(Seen(0.0, Vec3(0.9, 0.2, 0.0), 0.9), kDt);
+  EXPECT_EQ(c.state, DockingState::kApproach);
+  EXPECT_FALSE(c.pose_used);
+  EXPECT_FALSE(c.approach_hold);
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+  EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
+  EXPECT_TRUE(sm.notes().empty());
+}
+
+TEST(ApproachHoldTest, AFreshPoseSteersSwayAndYawWhileTheApproachThrustContinues) {
+  const control::PController ctl{control::ControllerOptions{}};
+  DockingStateMachine sm(WithHold(), ctl);
+  // marker 0.2 m to starboard and turned 0.1 rad: e_y < 0, e_yaw < 0
+  Measurement m = Seen(0.0, Vec3(0.95, 0.2, 0.0), 0.3);
+  m.H_T_M.linear() = Eigen::AngleAxisd(0.1, Vec3::UnitZ()).toRotationMatrix();
+  const DockingCommand c = sm.Update(m, kDt);
+  EXPECT_EQ(c.state, DockingState::kApproach);
+  EXPECT_TRUE(c.pose_used);
+  EXPECT_TRUE(c.approach_hold);
+  EXPECT_DOUBLE_EQ(c.voltages.surge_v, sm.options().approach_surge_v);
+  EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+  // the servoing laws' voltages for this error, sway and yaw only
+  const control::AxisVoltages v = ctl.Compute(c.error);
+  EXPECT_NEAR(c.error.y_m, -0.2, 1e-12);
+  EXPECT_NEAR(c.error.yaw_rad, -0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, v.sway_v);
+  EXPECT_GT(c.voltages.sway_v, 2.5);  // pushes to starboard, towards the marker's line
+  EXPECT_DOUBLE_EQ(c.voltages.yaw_v, v.yaw_v);
+  EXPECT_LT(c.voltages.yaw_v, 2.5);   // turns +yaw, as servoing would
+  ASSERT_EQ(sm.notes().size(), 1u);
+  EXPECT_NE(sm.notes()[0].text.find("approach hold"), std::string::npos);
+}
+
+TEST(ApproachHoldTest, NeverSteersOnAStaleMissingOrNonFinitePose) {
+  DockingStateMachine sm(WithHold(), control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  Measurement stale = Seen(t, Vec3(0.95, 0.2, 0.0), 0.9);
+  stale.age_s = 0.06;  // older than one frame
+  Measurement invalid = Seen(t, Vec3(0.95, 0.2, 0.0), 0.9);
+  invalid.valid = false;
+  Measurement nan_pose = Seen(t, Vec3(0.95, NAN, 0.0), 0.9);
+  Measurement nan_fitness = Seen(t, Vec3(0.95, 0.2, 0.0), 0.9);
+  nan_fitness.fitness = NAN;
+  for (Measurement m : {stale, invalid, nan_pose, nan_fitness, Measurement{}}) {
+    m.time_s = t;
+    const DockingCommand c = sm.Update(m, kDt);
+    t += kDt;
+    EXPECT_EQ(c.state, DockingState::kApproach);
+    EXPECT_FALSE(c.pose_used);
+    EXPECT_FALSE(c.approach_hold);
+    EXPECT_DOUBLE_EQ(c.voltages.surge_v, sm.options().approach_surge_v);  // the paper's approach
+    EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+    EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
+    EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+  }
+  EXPECT_TRUE(sm.notes().empty());
+  // a fresh pose after them steers; the next stale one does not
+  EXPECT_TRUE(sm.Update(Seen(t, Vec3(0.95, 0.2, 0.0), 0.4), kDt).approach_hold);
+  stale.time_s = t + kDt;
+  EXPECT_DOUBLE_EQ(sm.Update(stale, kDt).voltages.sway_v, 2.5);
+}
+
+TEST(ApproachHoldTest, SteersOnlyFromApproachHoldFitnessOn) {
+  DockingOptions o = WithHold();
+  o.approach_hold_fitness = 0.2;
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  EXPECT_FALSE(sm.Update(Seen(0.0, Vec3(1.0, 0.2, 0.0), 0.19), kDt).approach_hold);
+  EXPECT_TRUE(sm.Update(Seen(kDt, Vec3(1.0, 0.2, 0.0), 0.2), kDt).approach_hold);
+  EXPECT_TRUE(sm.Update(Seen(2 * kDt, Vec3(1.0, 0.2, 0.0), 0.45), kDt).approach_hold);  // not detected, still held
+  EXPECT_EQ(sm.state(), DockingState::kApproach);
+}
+
+TEST(ApproachHoldTest, DetectionStillNeedsDetectFramesAndTheHoldStartIsLoggedOncePerApproach) {
+  DockingOptions o = WithHold();
+  o.safe_hold_s = 0.1;
+  o.back_off_s = 0.1;
+  o.search_s = 0.0;
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  auto step = [&](const Measurement& m) {
+    t = m.time_s + kDt;
+    return sm.Update(m, kDt);
+  };
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(step(Seen(t, Vec3(1.0, 0.1, 0), 0.3)).state, DockingState::kApproach);
+  EXPECT_EQ(sm.notes().size(), 1u);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0.05, 0))).state, DockingState::kApproach);
+  EXPECT_EQ(step(Seen(t, Vec3(0.9, 0.05, 0))).state, DockingState::kApproach);
+  const DockingCommand c = step(Seen(t, Vec3(0.9, 0.05, 0)));
+  EXPECT_EQ(c.state, DockingState::kServoing);
+  EXPECT_FALSE(c.approach_hold);
+  EXPECT_NE(sm.transitions().back().cause.find("approach hold steered 12 periods"), std::string::npos)
+      << sm.transitions().back().cause;
+  while (sm.state() != DockingState::kApproach) step(Unseen(t));  // lost, safe, back off
+  EXPECT_EQ(sm.notes().size(), 1u);
+  step(Seen(t, Vec3(1.0, 0.1, 0), 0.3));
+  EXPECT_EQ(sm.notes().size(), 2u);  // the re-approach's hold is logged again
+}
+
 TEST(DockingOptionsTest, InvalidOptionsThrow) {
   DockingOptions o;
   o.docked_x_m = 0.7;
@@ -338,6 +549,11 @@ TEST(DockingOptionsTest, InvalidOptionsThrow) {
   o = DockingOptions{};
   o.lost_timeout_s = NAN;
   EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument);
+  for (const double f : {1.5, -1.5, static_cast<double>(NAN)}) {
+    o = DockingOptions{};
+    o.approach_hold_fitness = f;
+    EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument) << f;
+  }
 }
 
 }  // namespace

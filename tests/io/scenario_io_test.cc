@@ -79,6 +79,12 @@ TEST(ScenarioIoTest, LatencyBeyondThePoseAgeLimitIsNamed) {
 TEST(ScenarioIoTest, SearchBearingOutOfRangeIsNamed) {
   ExpectError("search_bearing_out_of_range.yaml", "docking.search_bearing_deg", "");
 }
+TEST(ScenarioIoTest, ApproachHoldThatIsNotABoolIsNamed) {
+  ExpectError("approach_hold_not_bool.yaml", "docking.approach_hold", "true or false");
+}
+TEST(ScenarioIoTest, ApproachHoldFitnessOutOfRangeIsNamed) {
+  ExpectError("approach_hold_fitness_out_of_range.yaml", "docking.approach_hold_fitness", "-1..1");
+}
 TEST(ScenarioIoTest, NegativeNanWindowIsNamed) { ExpectError("nan_window_bad.yaml", "faults.nan_pose[0].duration_s", "positive"); }
 TEST(ScenarioIoTest, MissingFileIsNamed) {
   try {
@@ -118,6 +124,19 @@ TEST(ScenarioIoTest, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(s.docking.tolerance_m, 0.020);
   EXPECT_EQ(s.docking.stable_periods, 5);
   EXPECT_DOUBLE_EQ(s.docking.x_rate_mps, 0.030);
+  EXPECT_FALSE(s.docking.approach_hold);  // beyond the paper: opt-in
+}
+
+TEST(ScenarioIoTest, ApproachHoldIsReadAndWrittenBack) {
+  const sim::Scenario s = ParseScenario(
+      "name: hold\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
+      "docking: {approach_hold: true, approach_hold_fitness: 0.2}\n",
+      "hold.yaml");
+  EXPECT_TRUE(s.docking.approach_hold);
+  EXPECT_DOUBLE_EQ(s.docking.approach_hold_fitness, 0.2);
+  const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
+  EXPECT_TRUE(back.docking.approach_hold);
+  EXPECT_DOUBLE_EQ(back.docking.approach_hold_fitness, 0.2);
 }
 
 }  // namespace

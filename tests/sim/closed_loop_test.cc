@@ -192,6 +192,33 @@ void ExpectSameTelemetry(const RunResult& a, const RunResult& b) {
   }
 }
 
+// Beyond the paper (docking.approach_hold, docs/control.md): under 0.04 m/s of side current
+// the paper's approach arrives ~0.24 m off the marker's line and loses it in servoing; with
+// the approach hold steering sway and yaw from the poses of the approach it docks. Same seed,
+// same damped sway law: the hold is the only difference. 45 s instead of 150 s (with the hold
+// it docked 18.3 s after the first detection when this test was written; without it the
+// marker was lost at 8.9 s and never docked in 150 s).
+TEST(ClosedLoopTest, ApproachHoldDocksAgainstACurrentThatTheApproachAloneDoesNot) {
+  if (testing::Sanitized()) GTEST_SKIP() << "two 45 s runs: Release only";
+  Scenario s = Load("stress/current-0.04-hold");
+  ASSERT_TRUE(s.docking.approach_hold);
+  s.duration_s = 45.0;
+  s.stop_after_docked_s = 1.0;
+  const RunResult held = RunScenario(s);
+  EXPECT_EQ(held.outcome, Outcome::kDocked);
+  EXPECT_TRUE(held.Has("hold", "approach hold"));
+  EXPECT_LT(held.When("hold", "approach hold"), held.When("transition", "approach -> servoing"));
+  EXPECT_FALSE(held.Has("transition", "servoing -> safe"));
+  EXPECT_EQ(held.summary.thrust_on_stale_pose, 0);
+
+  s.docking.approach_hold = false;
+  const RunResult paper = RunScenario(s);
+  EXPECT_NE(paper.outcome, Outcome::kDocked);
+  EXPECT_FALSE(paper.Has("hold", ""));
+  EXPECT_TRUE(paper.Has("transition", "servoing -> safe"));  // the marker left the view
+  EXPECT_EQ(paper.summary.thrust_on_stale_pose, 0);
+}
+
 TEST(ClosedLoopTest, SameSeedSameRun) {
   Scenario s = Load("regulate");
   s.duration_s = 3.0;
