@@ -257,22 +257,24 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   } else if (state_ == DockingState::kApproach) {
     cmd.voltages = AxisVoltages::Neutral();
     if (options_.approach_hold && HoldPose(m)) {
-      // Sway and yaw from this period's pose (the servoing laws, towards y_d and yaw_d);
-      // surge stays the approach's: x_d is not meaningful before the marker is detected.
+      // Sway from this period's pose, yaw only from a detection (the servoing laws, towards
+      // y_d and yaw_d): below detect_fitness the pose's side is right but its orientation is
+      // not (docs/control.md). Surge stays the approach's: x_d means nothing before detection.
       const control::Setpoint sp{x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
       const control::PoseError e = control::ComputeError(sp, m.H_T_M);
       sway_rate_.Update(t, e.y_m);
       const AxisVoltages v = controller_.Compute(e, {sway_rate_.rate(), sway_rate_.has_rate()});
       cmd.voltages.sway_v = v.sway_v;
-      cmd.voltages.yaw_v = v.yaw_v;
+      const bool detection = fresh && m.fitness >= options_.detect_fitness;
+      if (detection) cmd.voltages.yaw_v = v.yaw_v;
       cmd.setpoint = sp;
       cmd.error = e;
       cmd.pose_used = true;
       cmd.approach_hold = true;
       if (hold_periods_++ == 0) {
         std::ostringstream os;
-        os << "approach hold: sway and yaw from the pose (F = " << m.fitness << ", e_y = " << 1000 * e.y_m
-           << " mm, e_yaw = " << e.yaw_rad * 180.0 / M_PI << " deg)";
+        os << "approach hold: sway from the pose" << (detection ? " and yaw" : "") << " (F = " << m.fitness
+           << ", e_y = " << 1000 * e.y_m << " mm)";
         notes_.push_back({t, os.str()});
       }
     }

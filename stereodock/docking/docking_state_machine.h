@@ -71,15 +71,17 @@ struct DockingOptions {
   bool dock_enabled = true;        ///< false: regulate at the servoing pose only (paper §6.3)
   /// Beyond the paper, off by default (docs/control.md "Sway and yaw hold during the
   /// approach"): in a period of the approach with a fresh pose of F >= approach_hold_fitness,
-  /// the sway and yaw loops steer towards y_d and yaw_d from that pose while the approach's
-  /// forward thrust (approach_surge_v) continues, so that a side current does not carry the
-  /// marker out of view. A period without such a pose is the paper's approach (sway and yaw
-  /// at 2.5 V); surge and heave are never taken from the pose here.
+  /// the sway loop steers towards y_d from that pose, and the yaw loop towards yaw_d when the
+  /// pose is also a fresh detection (F >= detect_fitness), while the approach's forward thrust
+  /// (approach_surge_v) continues, so that a side current does not carry the marker out of
+  /// view. A period without such a pose is the paper's approach (sway and yaw at 2.5 V);
+  /// surge and heave are never taken from the pose here.
   bool approach_hold = false;
-  /// F a pose needs to drive the approach hold. Below detect_fitness on purpose: with the
-  /// marker still beyond the search box (x > 1 m) the estimator's best pose sits at its far
-  /// edge with F ~ 0.1-0.25 but on the marker's side; turned away from the marker (clean
-  /// pool) F stayed <= 0.107 in 450 frames, so 0.2 is about twice that (docs/control.md).
+  /// F a pose needs to drive the approach hold's sway. Below detect_fitness on purpose: with
+  /// the marker still beyond the search box (x > 1 m) the estimator's best pose sits at its
+  /// far edge with F ~ 0.1-0.3, on the marker's side (its y within ~40 mm) but with a wrong
+  /// orientation (yaw off by 7 deg median), hence no yaw from it; turned away from the marker
+  /// (clean pool) F stayed <= 0.107 in 450 frames, so 0.2 is about twice that (docs/control.md).
   double approach_hold_fitness = 0.2;
 
   bool IsValid(std::string* why) const;
@@ -102,7 +104,7 @@ struct DockingCommand {
   control::ThrusterVoltages thrusters;  ///< what to send: mixed and dead-band compensated
   control::Setpoint setpoint;      ///< current desired pose
   bool pose_used = false;          ///< voltages were computed from this period's pose
-  bool approach_hold = false;      ///< approach: sway and yaw came from this period's pose
+  bool approach_hold = false;      ///< approach: sway (and yaw) came from this period's pose
   control::PoseError error;        ///< e, when pose_used
 };
 
@@ -143,7 +145,7 @@ class DockingStateMachine {
  private:
   void Enter(DockingState s, double t, std::string cause);
   bool FreshDetection(const Measurement& m) const;
-  /// A pose the approach hold may steer on: fresh and finite, F >= approach_hold_fitness.
+  /// A pose the approach hold's sway may steer on: fresh and finite, F >= approach_hold_fitness.
   bool HoldPose(const Measurement& m) const;
 
   DockingOptions options_;

@@ -453,10 +453,10 @@ TEST(ApproachHoldTest, IsOffByDefault) {
   EXPECT_TRUE(sm.notes().empty());
 }
 
-TEST(ApproachHoldTest, AFreshPoseSteersSwayAndYawWhileTheApproachThrustContinues) {
+TEST(ApproachHoldTest, AFreshPoseSteersSwayWhileTheApproachThrustContinues) {
   const control::PController ctl{control::ControllerOptions{}};
   DockingStateMachine sm(WithHold(), ctl);
-  // marker 0.2 m to starboard and turned 0.1 rad: e_y < 0, e_yaw < 0
+  // below the detection threshold, marker 0.2 m to starboard and turned 0.1 rad: sway only
   Measurement m = Seen(0.0, Vec3(0.95, 0.2, 0.0), 0.3);
   m.H_T_M.linear() = Eigen::AngleAxisd(0.1, Vec3::UnitZ()).toRotationMatrix();
   const DockingCommand c = sm.Update(m, kDt);
@@ -465,16 +465,36 @@ TEST(ApproachHoldTest, AFreshPoseSteersSwayAndYawWhileTheApproachThrustContinues
   EXPECT_TRUE(c.approach_hold);
   EXPECT_DOUBLE_EQ(c.voltages.surge_v, sm.options().approach_surge_v);
   EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
-  // the servoing laws' voltages for this error, sway and yaw only
-  const control::AxisVoltages v = ctl.Compute(c.error);
   EXPECT_NEAR(c.error.y_m, -0.2, 1e-12);
   EXPECT_NEAR(c.error.yaw_rad, -0.1, 1e-12);
-  EXPECT_DOUBLE_EQ(c.voltages.sway_v, v.sway_v);
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, ctl.Compute(c.error).sway_v);  // the servoing law's voltage
   EXPECT_GT(c.voltages.sway_v, 2.5);  // pushes to starboard, towards the marker's line
-  EXPECT_DOUBLE_EQ(c.voltages.yaw_v, v.yaw_v);
-  EXPECT_LT(c.voltages.yaw_v, 2.5);   // turns +yaw, as servoing would
+  EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);  // a sub-detection pose's orientation is not trusted
   ASSERT_EQ(sm.notes().size(), 1u);
-  EXPECT_NE(sm.notes()[0].text.find("approach hold"), std::string::npos);
+  EXPECT_NE(sm.notes()[0].text.find("approach hold: sway from the pose (F = 0.3"), std::string::npos)
+      << sm.notes()[0].text;
+}
+
+TEST(ApproachHoldTest, AFreshDetectionSteersYawToo) {
+  const control::PController ctl{control::ControllerOptions{}};
+  DockingStateMachine sm(WithHold(), ctl);  // detect_frames = 3: this detection is still the approach
+  Measurement m = Seen(0.0, Vec3(0.95, 0.2, 0.0), 0.9);
+  m.H_T_M.linear() = Eigen::AngleAxisd(0.1, Vec3::UnitZ()).toRotationMatrix();
+  const DockingCommand c = sm.Update(m, kDt);
+  EXPECT_EQ(c.state, DockingState::kApproach);
+  EXPECT_TRUE(c.approach_hold);
+  const control::AxisVoltages v = ctl.Compute(c.error);
+  EXPECT_DOUBLE_EQ(c.voltages.surge_v, sm.options().approach_surge_v);
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, v.sway_v);
+  EXPECT_DOUBLE_EQ(c.voltages.yaw_v, v.yaw_v);
+  EXPECT_LT(c.voltages.yaw_v, 2.5);  // turns +yaw, as servoing would
+  EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+  ASSERT_EQ(sm.notes().size(), 1u);
+  EXPECT_NE(sm.notes()[0].text.find("sway from the pose and yaw"), std::string::npos) << sm.notes()[0].text;
+  // the estimator's verdict counts: F >= 0.5 but not detected (e.g. on the search box's edge)
+  DockingStateMachine sm2(WithHold(), ctl);
+  m.detected = false;
+  EXPECT_DOUBLE_EQ(sm2.Update(m, kDt).voltages.yaw_v, 2.5);
 }
 
 TEST(ApproachHoldTest, NeverSteersOnAStaleMissingOrNonFinitePose) {

@@ -194,10 +194,10 @@ void ExpectSameTelemetry(const RunResult& a, const RunResult& b) {
 
 // Beyond the paper (docking.approach_hold, docs/control.md): under 0.04 m/s of side current
 // the paper's approach arrives ~0.24 m off the marker's line and loses it in servoing; with
-// the approach hold steering sway and yaw from the poses of the approach it docks. Same seed,
-// same damped sway law: the hold is the only difference. 45 s instead of 150 s (with the hold
-// it docked 18.3 s after the first detection when this test was written; without it the
-// marker was lost at 8.9 s and never docked in 150 s).
+// the approach hold steering sway (and yaw, on detections) from the poses of the approach it
+// docks. Same seed, same damped sway law: the hold is the only difference. 45 s instead of
+// 150 s (with the hold it docked 18.1 s after the first detection when this test was
+// written; without it the marker was lost at 8.9 s and never docked in 150 s).
 TEST(ClosedLoopTest, ApproachHoldDocksAgainstACurrentThatTheApproachAloneDoesNot) {
   if (testing::Sanitized()) GTEST_SKIP() << "two 45 s runs: Release only";
   Scenario s = Load("stress/current-0.04-hold");
