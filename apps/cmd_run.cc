@@ -119,7 +119,7 @@ int RunCameras(const RunArgs& a) {
   long frames = 0, estimated = 0, detected = 0, pose_used = 0, stale_thrust = 0;
   double est_ms = 0.0, t_first = 0.0, t_last = 0.0;
   std::map<std::string, double> state_time;
-  std::size_t transitions = 0;
+  std::size_t transitions = 0, notes = 0;
   std::string last_check = "fresh";
   bool size_checked = false;
   const auto t0 = std::chrono::steady_clock::now();
@@ -155,7 +155,12 @@ int RunCameras(const RunArgs& a) {
     estimated += r.estimated;
     detected += r.detected;
     pose_used += r.command.pose_used;
-    if (r.command.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.docking.max_pose_age_s))
+    // Voltages from a pose that was not this frame's fresh one; or, in the approach, sway or
+    // yaw thrust without a pose (only the approach hold may steer there, from a pose).
+    const auto& cv = r.command.voltages;
+    if ((r.command.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.docking.max_pose_age_s)) ||
+        (!r.command.pose_used && r.command.state == docking::DockingState::kApproach &&
+         (cv.sway_v != control::kNeutralVolts || cv.yaw_v != control::kNeutralVolts)))
       ++stale_thrust;
     if (r.estimated) est_ms += r.estimator_ms;
     csv << runtime::FormatCameraCsvRow(r) << '\n' << std::flush;
@@ -176,6 +181,8 @@ int RunCameras(const RunArgs& a) {
       Event(ev, tr[transitions].time_s, "transition",
             std::string(docking::DockingStateName(tr[transitions].from)) + " -> " +
                 docking::DockingStateName(tr[transitions].to) + ": " + tr[transitions].cause);
+    const auto& nt = loop.state_machine().notes();
+    for (; notes < nt.size(); ++notes) Event(ev, nt[notes].time_s, "hold", nt[notes].text);
     if (a.video) {
       if (!video) {
         video = std::make_unique<cv::VideoWriter>((out / "video.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
