@@ -3,6 +3,7 @@
 // controller of the simulator, on real images, with the thruster voltages as output.
 // Writes telemetry.csv (one row per frame, flushed), events.log, summary.json and the
 // resolved configuration into DIR; --commands streams the voltages to a file or stdout.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <unistd.h>
 
 #include <opencv2/imgproc.hpp>
@@ -46,6 +48,7 @@ struct RunArgs {
   int generations = 0;
   double budget_ms = 0.0;
   bool video = false;
+  bool realtime = false;
   bool no_plots = false;
   bool quiet = false;
 };
@@ -131,6 +134,19 @@ int RunCameras(const RunArgs& a) {
       break;
     }
     if (!source.Next(&f)) break;
+    if (a.realtime && !source.live()) {
+      // Replay at the recorded rate: frame k not before k / fps after the first.
+      if (frames == 0) t_first = f.t_s;
+      const auto due = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(f.t_s - t_first));
+      while (!g_stop && std::chrono::steady_clock::now() < due)
+        std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+            due - std::chrono::steady_clock::now(), std::chrono::milliseconds(20)));
+      if (g_stop) {
+        interrupted = true;
+        break;
+      }
+    }
     // The first images must match the calibration: a wrong recording or rig is fatal.
     if (!size_checked && (!f.left.empty() || !f.right.empty())) {
       const std::string side[2] = {a.sbs.empty() ? a.left : a.sbs, a.sbs.empty() ? a.right : a.sbs};
@@ -286,6 +302,8 @@ Command AddRunCommand(CLI::App& app) {
   sub->add_option("--commands", args->commands,
                   "also stream t, state and the four thruster voltages per frame as CSV to FILE (- for stdout)");
   sub->add_flag("--video", args->video, "write video.mp4 of both views with the estimate overlaid");
+  sub->add_flag("--realtime", args->realtime,
+                "recordings: replay at the recorded frame rate instead of as fast as possible");
   sub->add_flag("--no-plots", args->no_plots, "skip the PNG plots (scripts/plot_run.py)");
   sub->add_flag("--quiet", args->quiet, "no progress line");
   return {sub, [args] { return RunCameras(*args); }};
