@@ -113,36 +113,12 @@ TEST_F(CliCameraRun, CommandsStreamHasOneLinePerFrame) {
 TEST_F(CliCameraRun, CtrlCKeepsTheTelemetryFlushedAndSaysInterrupted) {
   ASSERT_EQ(sim_->exit_code, 0) << sim_->err;
   const std::string out = *dir_ + "/run_sigint";
-  const std::string left = *dir_ + "/rec/left/%06d.png", right = *dir_ + "/rec/right/%06d.png";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execl(STEREODOCK_CLI_PATH, STEREODOCK_CLI_PATH, "run", "--left", left.c_str(), "--right", right.c_str(),
-          "--fps", "10", "--realtime", "--out", out.c_str(), "--quiet", "--no-plots", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const std::string csv = out + "/telemetry.csv";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline && Lines(ReadText(csv)).size() < 6)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(status), 0);
-  const std::string text = ReadText(csv);
-  ASSERT_FALSE(text.empty());
-  EXPECT_EQ(text.back(), '\n') << "last row cut";
-  const auto rows = Lines(text);
+  const auto rows = ExpectCleanInterrupt({"run", "--left", *dir_ + "/rec/left/%06d.png", "--right",
+                                          *dir_ + "/rec/right/%06d.png", "--fps", "10", "--realtime", "--out", out,
+                                          "--quiet", "--no-plots"},
+                                         out, 6, std::chrono::seconds(60));
   ASSERT_GE(rows.size(), 6u);
   EXPECT_LT(rows.size(), 46u) << "the replay ran to its end: not interrupted";
-  for (const auto& row : rows) EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(rows[0].begin(), rows[0].end(), ','));
-  const auto summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
-  EXPECT_EQ(summary.at("outcome"), "interrupted");
-  EXPECT_EQ(summary.at("frames").get<std::size_t>(), rows.size() - 1);
 }
 
 TEST(CliCameraRunBad, MissingStreamWrongSizeAndBudgetRecordAreOneLineErrors) {

@@ -3,14 +3,22 @@
 // tests/CMakeLists.txt compiles only *_test.cc files and test_util.cc.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "tests/test_util.h"
 
@@ -74,6 +82,50 @@ inline std::vector<std::string> Lines(const std::string& text) {
     start = nl + 1;
   }
   return lines;
+}
+
+/// Ctrl-C contract of a run writing `out`/telemetry.csv and `out`/summary.json: starts the
+/// CLI with `args` (stdout and stderr to /dev/null), waits until the CSV has `min_lines`
+/// lines (at most `timeout`), sends SIGINT, and checks that the run stopped by itself with
+/// exit 0, its CSV whole (every row as wide as the header, the last one ended) and
+/// summary.json saying "interrupted" with as many frames as CSV rows. Returns the CSV's
+/// lines (header first) for further checks; empty when a check failed fatally.
+inline std::vector<std::string> ExpectCleanInterrupt(const std::vector<std::string>& args, const std::string& out,
+                                                     std::size_t min_lines, std::chrono::seconds timeout) {
+  const pid_t pid = fork();
+  EXPECT_GE(pid, 0);
+  if (pid < 0) return {};
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    std::vector<char*> argv{const_cast<char*>(STEREODOCK_CLI_PATH)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(STEREODOCK_CLI_PATH, argv.data());
+    _exit(127);
+  }
+  const std::string csv = out + "/telemetry.csv";
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline && Lines(ReadText(csv)).size() < min_lines)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
+  if (!WIFEXITED(status)) return {};
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string text = ReadText(csv);
+  EXPECT_FALSE(text.empty());
+  if (text.empty()) return {};
+  EXPECT_EQ(text.back(), '\n') << "last row cut";
+  const auto rows = Lines(text);
+  auto commas = [](const std::string& r) { return std::count(r.begin(), r.end(), ','); };
+  for (const auto& row : rows) EXPECT_EQ(commas(row), commas(rows[0]));
+  const auto summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
+  EXPECT_EQ(summary.at("outcome"), "interrupted");
+  EXPECT_EQ(summary.at("frames").get<std::size_t>(), rows.size() - 1);  // summary and CSV agree
+  return rows;
 }
 
 /// The bad-input contract: exit code exactly 2, no crash, exactly one line on stderr

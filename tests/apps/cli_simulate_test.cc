@@ -100,36 +100,10 @@ TEST(CliSimulate, VideoHoldsBothCameraViewsOfEveryPeriod) {
 TEST(CliSimulate, CtrlCKeepsTheTelemetryFlushedAndSaysInterrupted) {
   const std::string dir = MakeTempDir("sim_sigint");
   const std::string out = dir + "/out";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    const std::string scenario = Scenario("dock-front");
-    execl(STEREODOCK_CLI_PATH, STEREODOCK_CLI_PATH, "simulate", scenario.c_str(), "--out", out.c_str(), "--quiet",
-          "--no-plots", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Wait until some periods are written, then interrupt.
-  const std::string csv = out + "/telemetry.csv";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline && Lines(ReadText(csv)).size() < 40)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(status), 0);
-  const std::string text = ReadText(csv);
-  ASSERT_FALSE(text.empty());
-  EXPECT_EQ(text.back(), '\n') << "last row cut";
-  const auto rows = Lines(text);
+  // Interrupt once some periods are written.
+  const auto rows = ExpectCleanInterrupt({"simulate", Scenario("dock-front"), "--out", out, "--quiet", "--no-plots"},
+                                         out, 40, std::chrono::seconds(120));
   ASSERT_GE(rows.size(), 40u);
-  for (const auto& row : rows) EXPECT_EQ(Columns(row), Columns(rows[0]));
-  const auto summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
-  EXPECT_EQ(summary.at("outcome"), "interrupted");
-  EXPECT_EQ(summary.at("frames").get<std::size_t>(), rows.size() - 1);  // summary and CSV agree
 }
 
 }  // namespace
