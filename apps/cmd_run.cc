@@ -233,6 +233,7 @@ int RunCameras(const RunArgs& a) {
   const docking::DockingState final_state = loop.state_machine().state();
   const std::string outcome = interrupted ? "interrupted"
                               : final_state == docking::DockingState::kDocked ? "docked"
+                              : final_state == docking::DockingState::kAborted ? "aborted"
                               : frames == 0 ? "no_frames"
                                             : "ended";
   Event(ev, t_last, "outcome", outcome + " after " + std::to_string(frames) + " frames");

@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, no_progress_s, progress_step_m, approach_hold_fitness})
+                   search_yaw_offset_v, no_progress_s, progress_step_m, approach_hold_fitness, approach_timeout_s})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
   if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
@@ -62,6 +62,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
   if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
   if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
+  if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
   if (!(approach_hold_fitness >= -1.0 && approach_hold_fitness <= 1.0))
     return fail("approach_hold_fitness must be in [-1, 1]");
   return true;
@@ -112,6 +113,15 @@ double DockingStateMachine::ExpectedBearing() const {
   return bearing_.last_value() + rate * options_.search_lookahead_s;
 }
 
+DockingCommand DockingStateMachine::Neutral() const {
+  DockingCommand cmd;
+  cmd.voltages = AxisVoltages::Neutral();
+  cmd.setpoint = {x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
+  cmd.thrusters = controller_.ToThrusters(cmd.voltages);
+  cmd.state = state_;
+  return cmd;
+}
+
 bool DockingStateMachine::FreshDetection(const Measurement& m) const {
   return m.valid && m.detected && m.age_s <= options_.max_pose_age_s &&
          m.H_T_M.matrix().allFinite() && std::isfinite(m.fitness);
@@ -124,20 +134,20 @@ bool DockingStateMachine::HoldPose(const Measurement& m) const {
 
 DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   const double t = m.time_s;
+  if (!started_) {
+    // The clock need not start at 0 (a recording from a later frame, a live camera's steady
+    // clock): the first approach starts with the first period.
+    started_ = true;
+    state_entered_s_ = t;
+  }
   const bool fresh = FreshDetection(m);
   if (fresh) {
     last_seen_s_ = t;
     bearing_.Update(t, std::atan2(m.H_T_M.translation().y(), m.H_T_M.translation().x()));
     if (first_detection_s_ < 0.0) first_detection_s_ = t;
   }
+  if (state_ == DockingState::kAborted) return Neutral();
   DockingCommand cmd;
-  if (state_ == DockingState::kAborted) {
-    cmd.voltages = AxisVoltages::Neutral();
-    cmd.setpoint = {x_d_m_, options_.y_m, options_.z_m, options_.yaw_rad};
-    cmd.thrusters = controller_.ToThrusters(cmd.voltages);
-    cmd.state = state_;
-    return cmd;
-  }
 
   // Marker lost while using it: the safety branch (beyond the paper).
   if (UsesPose(state_) && !fresh && t - last_seen_s_ > options_.lost_timeout_s) {
@@ -155,6 +165,11 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
         if (options_.approach_hold) os << "; approach hold steered " << hold_periods_ << " periods";
         x_d_m_ = options_.servo_x_m;
         Enter(DockingState::kServoing, t, os.str());
+      } else if (options_.approach_timeout_s > 0.0 && t - state_entered_s_ >= options_.approach_timeout_s) {
+        std::ostringstream os;
+        os << "no detection in " << options_.approach_timeout_s << " s of approach: aborted";
+        Enter(DockingState::kAborted, t, os.str());
+        return Neutral();
       }
       break;
     case DockingState::kSafe:
@@ -236,11 +251,9 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
         }
         if (!os.str().empty()) {
           Enter(DockingState::kAborted, t, os.str());
-          cmd.setpoint = sp;
-          cmd.voltages = AxisVoltages::Neutral();
-          cmd.thrusters = controller_.ToThrusters(cmd.voltages);
-          cmd.state = state_;
-          return cmd;
+          DockingCommand stop = Neutral();
+          stop.setpoint = sp;  // the setpoint of the period that aborted
+          return stop;
         }
       }
       sp.x_m = x_d_m_;

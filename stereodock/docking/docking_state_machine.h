@@ -22,7 +22,8 @@ enum class DockingState {
   kBackOff,   ///< then reverse slowly for back_off_s, then approach again
   kSearch,    ///< after the safe hold, when the marker left the view near its edge: yaw
               ///< towards the side it left for up to search_s, then back off
-  kAborted,   ///< no progress towards docking (e.g. a failed thruster): zero thrust, terminal
+  kAborted,   ///< no progress towards docking (e.g. a failed thruster), or an approach that
+              ///< detects nothing for approach_timeout_s: zero thrust, terminal
 };
 const char* DockingStateName(DockingState s);
 /// The paper's letters A-D for the first four states; "L" (safe), "R" (back off), "S"
@@ -68,6 +69,12 @@ struct DockingOptions {
   /// More docking attempts than this abort the run. The sway loop's on/off limit cycle is
   /// about ±20 mm, so a calm docking from the front already suspends 3-6 times.
   int max_docking_attempts = 20;
+  /// An approach (the first or one after a back-off) that has not detected the marker after
+  /// this long aborts the run with zero thrust (beyond the paper, whose approach has no
+  /// limit); 0 = no limit. At approach_surge_v the default vehicle covers ~2.7 m in 30 s, most
+  /// of the 3 m pool: an approach that long is heading past the marker, e.g. into a pool wall
+  /// after a failed search (docs/docking.md). In every mode.
+  double approach_timeout_s = 30.0;
   bool dock_enabled = true;        ///< false: regulate at the servoing pose only (paper §6.3)
   /// Beyond the paper, off by default (docs/control.md "Sway and yaw hold during the
   /// approach"): in a period of the approach with a fresh pose of F >= approach_hold_fitness,
@@ -145,6 +152,8 @@ class DockingStateMachine {
  private:
   void Enter(DockingState s, double t, std::string cause);
   bool FreshDetection(const Measurement& m) const;
+  /// All axes neutral in the current state, with the current setpoint (aborted).
+  DockingCommand Neutral() const;
   /// A pose the approach hold's sway may steer on: fresh and finite, F >= approach_hold_fitness.
   bool HoldPose(const Measurement& m) const;
 
@@ -152,6 +161,7 @@ class DockingStateMachine {
   control::PController controller_;
   DockingState state_ = DockingState::kApproach;
   double state_entered_s_ = 0.0;
+  bool started_ = false;            ///< the first Update has set state_entered_s_
   double x_d_m_;
   int stable_count_ = 0;
   int docked_count_ = 0;

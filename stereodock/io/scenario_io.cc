@@ -169,7 +169,7 @@ class ScenarioParser {
          "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
          "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
          "search_bearing_deg", "search_s", "search_yaw_offset_v", "no_progress_s", "max_docking_attempts",
-         "approach_hold", "approach_hold_fitness"});
+         "approach_timeout_s", "approach_hold", "approach_hold_fitness"});
     const std::string p = "docking.";
     auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
     auto pos = [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); };
@@ -210,6 +210,7 @@ class ScenarioParser {
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
     r_.Maybe(n, "no_progress_s", p, &d->no_progress_s, pos);
     r_.Maybe(n, "max_docking_attempts", p, &d->max_docking_attempts, count);
+    r_.Maybe(n, "approach_timeout_s", p, &d->approach_timeout_s, nn);  // 0: no limit
     // Beyond the paper (docs/control.md "Sway and yaw hold during the approach"); off by default.
     r_.Maybe(n, "approach_hold", p, &d->approach_hold, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
     r_.Maybe(n, "approach_hold_fitness", p, &d->approach_hold_fitness,
@@ -500,6 +501,7 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "search_yaw_offset_v" << YAML::Value << d.search_yaw_offset_v
     << YAML::Key << "no_progress_s" << YAML::Value << d.no_progress_s
     << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts
+    << YAML::Key << "approach_timeout_s" << YAML::Value << d.approach_timeout_s
     << YAML::Key << "approach_hold" << YAML::Value << d.approach_hold
     << YAML::Key << "approach_hold_fitness" << YAML::Value << d.approach_hold_fitness << YAML::EndMap;
   e << YAML::Key << "image" << YAML::Value << YAML::BeginMap

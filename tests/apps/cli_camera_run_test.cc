@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,6 +120,45 @@ TEST_F(CliCameraRun, CtrlCKeepsTheTelemetryFlushedAndSaysInterrupted) {
                                          out, 6, std::chrono::seconds(60));
   ASSERT_GE(rows.size(), 6u);
   EXPECT_LT(rows.size(), 46u) << "the replay ran to its end: not interrupted";
+}
+
+// A recording without the marker: the approach's timeout (here 0.3 s, from --scenario) aborts
+// the run, the commands are neutral from then on, and summary.json says "aborted".
+TEST(CliCameraRunAbort, AnApproachThatNeverDetectsTheMarkerAbortsWithNeutralCommands) {
+  const std::string dir = MakeTempDir("camrun_abort");
+  for (const char* side : {"left", "right"}) {
+    fs::create_directories(dir + "/" + side);
+    for (int k = 0; k < 20; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/%06d.png", k);
+      cv::imwrite(dir + "/" + side + name, cv::Mat(480, 640, CV_8UC3, cv::Scalar(150, 140, 60)));
+    }
+  }
+  const std::string scenario = dir + "/timeout.yaml";
+  std::ofstream(scenario) << "name: timeout\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
+                             "estimator: {generations: 2, latency_ms: 33.3}\ndocking: {approach_timeout_s: 0.3}\n";
+  const CliResult r = RunCli({"run", "--left", dir + "/left/%06d.png", "--right", dir + "/right/%06d.png",
+                              "--scenario", scenario, "--out", dir + "/out", "--no-plots", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadText(dir + "/out/summary.json"));
+  EXPECT_EQ(j["outcome"], "aborted");
+  EXPECT_EQ(j["final_state"], "aborted");
+  const auto t = ReadCsv(dir + "/out/telemetry.csv");
+  ASSERT_EQ(t.size(), 21u);
+  int aborted = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double ts = std::stod(Column(t, i, "t_s"));
+    if (ts < 0.3 - 1e-9) {
+      EXPECT_EQ(Column(t, i, "state"), "approach") << i;
+    } else {
+      ++aborted;
+      EXPECT_EQ(Column(t, i, "state"), "aborted") << i;
+      for (const char* c : {"v1_surge_v", "v2_sway_v", "v3_yaw_v", "v4_heave_v"})
+        EXPECT_DOUBLE_EQ(std::stod(Column(t, i, c)), 2.5) << "row " << i << " " << c;
+    }
+  }
+  EXPECT_GT(aborted, 5);
+  EXPECT_NE(ReadText(dir + "/out/events.log").find("no detection in 0.3 s of approach"), std::string::npos);
 }
 
 TEST(CliCameraRunBad, MissingStreamWrongSizeAndBudgetRecordAreOneLineErrors) {

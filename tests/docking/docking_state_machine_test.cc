@@ -562,6 +562,67 @@ TEST(ApproachHoldTest, DetectionStillNeedsDetectFramesAndTheHoldStartIsLoggedOnc
   EXPECT_EQ(sm.notes().size(), 2u);  // the re-approach's hold is logged again
 }
 
+// Approach timeout (beyond the paper): an approach that detects nothing stops for good.
+TEST_F(DockingTest, AnApproachThatDetectsNothingAbortsAfterTheTimeoutWithZeroThrust) {
+  const double limit = sm_.options().approach_timeout_s;
+  ASSERT_EQ(limit, 30.0);
+  DockingCommand c;
+  while (t_ < limit - kDt) {
+    c = Step(Unseen(t_));
+    ASSERT_EQ(c.state, DockingState::kApproach) << t_;
+    ASSERT_LT(c.voltages.surge_v, 2.5) << t_;  // still driving forward
+  }
+  while (sm_.state() == DockingState::kApproach && t_ < limit + 1.0) c = Step(Unseen(t_));
+  EXPECT_EQ(c.state, DockingState::kAborted);
+  EXPECT_NEAR(sm_.transitions().back().time_s, limit, kDt + 1e-9);
+  EXPECT_TRUE(c.voltages.IsNeutral());
+  EXPECT_FALSE(c.pose_used);
+  EXPECT_NE(sm_.transitions().back().cause.find("no detection in 30 s of approach"), std::string::npos)
+      << sm_.transitions().back().cause;
+  for (int k = 0; k < 60; ++k) {  // terminal: the marker appearing does not restart it
+    c = Step(Seen(t_, Vec3(0.8, 0.0, -0.067)));
+    EXPECT_EQ(c.state, DockingState::kAborted);
+    EXPECT_TRUE(c.voltages.IsNeutral());
+  }
+}
+
+TEST_F(DockingTest, ADetectionJustBeforeTheApproachTimeoutIsServoedOn) {
+  while (t_ < sm_.options().approach_timeout_s - 0.1) Step(Unseen(t_));
+  EXPECT_EQ(Step(Seen(t_, Vec3(0.9, 0.0, -0.067))).state, DockingState::kServoing);
+  for (int k = 0; k < 90; ++k) EXPECT_EQ(Step(Seen(t_, Vec3(0.9, 0.0, -0.067))).state, DockingState::kServoing);
+}
+
+TEST_F(DockingTest, TheApproachTimeoutCountsFromEachReapproach) {
+  Step(Seen(t_, Vec3(0.6, 0.0, -0.067)));
+  while (sm_.state() != DockingState::kApproach) Step(Unseen(t_));  // safe, back-off
+  const double reapproach_at = sm_.transitions().back().time_s;
+  ASSERT_GT(reapproach_at, 5.0);
+  while (sm_.state() == DockingState::kApproach && t_ < reapproach_at + 40.0) Step(Unseen(t_));
+  ASSERT_EQ(sm_.state(), DockingState::kAborted);
+  EXPECT_NEAR(sm_.transitions().back().time_s - reapproach_at, sm_.options().approach_timeout_s, kDt + 1e-9);
+}
+
+TEST(DockingApproachTimeoutTest, CountsFromTheFirstPeriodWhateverTheClock) {
+  // A live camera's steady clock or a recording started at a later frame.
+  DockingStateMachine sm(DockingOptions{}, control::PController(control::ControllerOptions{}));
+  double t = 86400.0;
+  EXPECT_EQ(sm.Update(Unseen(t), kDt).state, DockingState::kApproach);
+  while (sm.state() == DockingState::kApproach && t < 86400.0 + 40.0) sm.Update(Unseen(t += kDt), kDt);
+  ASSERT_EQ(sm.state(), DockingState::kAborted);
+  EXPECT_NEAR(sm.transitions().back().time_s - 86400.0, 30.0, kDt + 1e-6);
+}
+
+TEST(DockingApproachTimeoutTest, ZeroMeansTheApproachHasNoLimitAsInThePaper) {
+  DockingOptions o;
+  o.approach_timeout_s = 0.0;
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  for (int k = 0; k < 30 * 300; ++k) {
+    ASSERT_EQ(sm.Update(Unseen(t), kDt).state, DockingState::kApproach) << t;
+    t += kDt;
+  }
+}
+
 TEST(DockingOptionsTest, InvalidOptionsThrow) {
   DockingOptions o;
   o.docked_x_m = 0.7;
@@ -569,6 +630,11 @@ TEST(DockingOptionsTest, InvalidOptionsThrow) {
   o = DockingOptions{};
   o.lost_timeout_s = NAN;
   EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument);
+  for (const double v : {-1.0, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
+    o = DockingOptions{};
+    o.approach_timeout_s = v;
+    EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument) << v;
+  }
   for (const double f : {1.5, -1.5, static_cast<double>(NAN)}) {
     o = DockingOptions{};
     o.approach_hold_fitness = f;

@@ -85,6 +85,9 @@ TEST(ScenarioIoTest, ApproachHoldThatIsNotABoolIsNamed) {
 TEST(ScenarioIoTest, ApproachHoldFitnessOutOfRangeIsNamed) {
   ExpectError("approach_hold_fitness_out_of_range.yaml", "docking.approach_hold_fitness", "-1..1");
 }
+TEST(ScenarioIoTest, NegativeApproachTimeoutIsNamed) {
+  ExpectError("approach_timeout_negative.yaml", "docking.approach_timeout_s", "");
+}
 TEST(ScenarioIoTest, NegativeNanWindowIsNamed) { ExpectError("nan_window_bad.yaml", "faults.nan_pose[0].duration_s", "positive"); }
 TEST(ScenarioIoTest, MissingFileIsNamed) {
   try {
@@ -125,6 +128,14 @@ TEST(ScenarioIoTest, DefaultsAreThePapers) {
   EXPECT_EQ(s.docking.stable_periods, 5);
   EXPECT_DOUBLE_EQ(s.docking.x_rate_mps, 0.030);
   EXPECT_FALSE(s.docking.approach_hold);  // beyond the paper: opt-in
+  EXPECT_DOUBLE_EQ(s.docking.approach_timeout_s, 30.0);  // beyond the paper: 0 is its unlimited approach
+}
+
+TEST(ScenarioIoTest, ApproachTimeoutIsReadAndWrittenBack) {
+  const sim::Scenario s = ParseScenario(
+      "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {approach_timeout_s: 0}\n", "t.yaml");
+  EXPECT_EQ(s.docking.approach_timeout_s, 0.0);
+  EXPECT_EQ(ParseScenario(FormatScenario(s), "resolved.yaml").docking.approach_timeout_s, 0.0);
 }
 
 TEST(ScenarioIoTest, ApproachHoldIsReadAndWrittenBack) {
