@@ -46,7 +46,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, no_progress_s, progress_step_m, approach_hold_fitness, approach_timeout_s})
+                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, no_progress_s, progress_step_m, approach_hold_fitness,
+                   approach_timeout_s})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
   if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
@@ -60,6 +61,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(max_pose_age_s > 0.0)) return fail("max_pose_age_s must be positive");
   if (!(search_bearing_rad >= 0.0 && search_s >= 0.0 && search_lookahead_s >= 0.0)) return fail("search_bearing_rad and search_s must be >= 0");
   if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
+  if (!(search_sway_offset_v >= 0.0 && search_sway_offset_v <= 2.5)) return fail("search_sway_offset_v must be in [0, 2.5]");
+  if (!(search_turned_rad >= 0.0)) return fail("search_turned_rad must be >= 0");
   if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
   if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
   if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
@@ -113,6 +116,11 @@ double DockingStateMachine::ExpectedBearing() const {
   return bearing_.last_value() + rate * options_.search_lookahead_s;
 }
 
+double DockingStateMachine::ExpectedMarkerYaw() const {
+  const double rate = std::clamp(marker_yaw_.rate(), -1.0, 1.0);
+  return marker_yaw_.last_value() + rate * options_.search_lookahead_s;
+}
+
 DockingCommand DockingStateMachine::Neutral() const {
   DockingCommand cmd;
   cmd.voltages = AxisVoltages::Neutral();
@@ -144,6 +152,8 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
   if (fresh) {
     last_seen_s_ = t;
     bearing_.Update(t, std::atan2(m.H_T_M.translation().y(), m.H_T_M.translation().x()));
+    marker_yaw_.Update(t, geometry::RollPitchYaw(m.H_T_M.rotation()).z());
+    search_side_y_ = m.H_T_M.translation().y();
     if (first_detection_s_ < 0.0) first_detection_s_ = t;
   }
   if (state_ == DockingState::kAborted) return Neutral();
@@ -177,10 +187,15 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
         Enter(DockingState::kServoing, t, "marker detected again");
       } else if (t - state_entered_s_ >= options_.safe_hold_s) {
         if (options_.search_s > 0.0 && std::abs(ExpectedBearing()) >= options_.search_bearing_rad) {
+          search_sways_ = options_.search_sway_offset_v > 0.0 &&
+                          std::abs(ExpectedMarkerYaw()) < options_.search_turned_rad;
           std::ostringstream os;
           os << "safe hold elapsed; marker last seen at bearing " << bearing_.last_value() * 180.0 / M_PI
-             << " deg moving " << bearing_.rate() * 180.0 / M_PI << " deg/s: searching towards "
-             << ExpectedBearing() * 180.0 / M_PI << " deg";
+             << " deg moving " << bearing_.rate() * 180.0 / M_PI << " deg/s";
+          if (search_sways_)
+            os << ", turned by " << ExpectedMarkerYaw() * 180.0 / M_PI << " deg: swaying towards it";
+          else
+            os << ": searching towards " << ExpectedBearing() * 180.0 / M_PI << " deg";
           Enter(DockingState::kSearch, t, os.str());
         } else {
           Enter(DockingState::kBackOff, t, "safe hold elapsed, backing off");
@@ -300,11 +315,20 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
     // needs a positive yaw about z_H (down). The controller's yaw loop turns the vehicle
     // by -sign(e_yaw) (e_yaw = yaw_d - yaw of M in H, docs/control.md), so ask it for the
     // direction and scale to the search voltage.
-    control::PoseError turn;
-    turn.yaw_rad = ExpectedBearing() > 0.0 ? -1.0 : 1.0;
-    const double dir = controller_.Compute(turn).yaw_v - control::kNeutralVolts;
     cmd.voltages = AxisVoltages::Neutral();
-    if (dir != 0.0) cmd.voltages.yaw_v = control::kNeutralVolts + std::copysign(options_.search_yaw_offset_v, dir);
+    if (search_sways_) {
+      // Towards the side the marker was last seen on, as the servoing sway would move:
+      // e_y = y_d - y of M in H, so a marker at -y_H asks for e_y > 0.
+      control::PoseError side;
+      side.y_m = search_side_y_ > options_.y_m ? -1.0 : 1.0;
+      const double dir = controller_.Compute(side).sway_v - control::kNeutralVolts;
+      if (dir != 0.0) cmd.voltages.sway_v = control::kNeutralVolts + std::copysign(options_.search_sway_offset_v, dir);
+    } else {
+      control::PoseError turn;
+      turn.yaw_rad = ExpectedBearing() > 0.0 ? -1.0 : 1.0;
+      const double dir = controller_.Compute(turn).yaw_v - control::kNeutralVolts;
+      if (dir != 0.0) cmd.voltages.yaw_v = control::kNeutralVolts + std::copysign(options_.search_yaw_offset_v, dir);
+    }
   } else {
     cmd.voltages = AxisVoltages::Neutral();  // safe
   }

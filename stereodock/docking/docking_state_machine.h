@@ -60,6 +60,14 @@ struct DockingOptions {
   double search_lookahead_s = 0.3;
   double search_s = 8.0;           ///< longest search before backing off, s
   double search_yaw_offset_v = 0.6;  ///< |v3 - 2.5| (yaw) while searching, V
+  /// Beyond the search by yawing: when the marker was last seen turned by less than
+  /// search_turned_rad (its yaw in H, extrapolated like the bearing), it did not leave the
+  /// view by the vehicle turning but by the vehicle drifting sideways (a current, a push):
+  /// yawing towards it would turn the marker's face further from the cameras (the estimator
+  /// searches ±17°), so the search sways towards it instead, at |v2 - 2.5| =
+  /// search_sway_offset_v, heading kept. 0 V: always yaw (before 2026-12-15).
+  double search_turned_rad = 0.15;
+  double search_sway_offset_v = 1.2;
   /// Watchdog (dock mode only): servoing or docking without progress for this long aborts
   /// the run with zero thrust. Progress: the alignment error max(|e_y|, |e_z|, |e_x| beyond
   /// start_x_tolerance_m) reaching a new low by progress_step_m, docking starting, or x_d
@@ -148,6 +156,8 @@ class DockingStateMachine {
   /// Where the marker is expected to be now that it is lost: the last bearing extrapolated
   /// by search_lookahead_s (rad, atan2(y, x) in H).
   double ExpectedBearing() const;
+  /// The marker's yaw in H expected now, extrapolated as the bearing (rad).
+  double ExpectedMarkerYaw() const;
 
  private:
   void Enter(DockingState s, double t, std::string cause);
@@ -170,6 +180,10 @@ class DockingStateMachine {
   double last_seen_s_ = -1e9;
   /// atan2(y, x) of the marker in H at its detections, and its rate (low-passed), rad/s.
   control::RateFilter bearing_{0.1, 0.2};
+  /// The marker's yaw in H at its detections, and its rate, rad/s (the search's choice).
+  control::RateFilter marker_yaw_{0.1, 0.2};
+  bool search_sways_ = false;       ///< this search sways (true) or yaws (false)
+  double search_side_y_ = 0.0;      ///< y of the marker in H at its last detection, m
   /// d e_y / dt over the fresh poses of the pose-using states (the kPd sway law's damping);
   /// restarted when a pose-using state is entered from another state or left.
   control::RateFilter sway_rate_{0.1, 0.2};

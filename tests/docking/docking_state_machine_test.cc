@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -25,6 +27,13 @@ Measurement Seen(double t, const Vec3& p, double fitness = 0.9) {
   m.fitness = fitness;
   m.age_s = 0.01;
   m.H_T_M = geometry::MakeIsometry(geometry::Mat3::Identity(), p);
+  return m;
+}
+
+// Seen with the marker turned by `yaw` about z_H (its yaw in H).
+Measurement SeenTurned(double t, const Vec3& p, double yaw) {
+  Measurement m = Seen(t, p);
+  m.H_T_M = geometry::MakeIsometry(Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(), p);
   return m;
 }
 
@@ -203,7 +212,8 @@ TEST(DockingDebounceTest, ReapproachNeedsConsecutiveDetectionsAgain) {
 // The search turns the vehicle towards the side where the marker was last seen, with the
 // sign the controller itself uses: a marker at +y_H needs a positive yaw rate, which the
 // yaw loop produces for a negative yaw error (e_yaw = yaw_d - yaw of M in H).
-TEST_F(DockingTest, MarkerLostAtTheEdgeOfTheViewIsSearchedTowardsThatSide) {
+// The vehicle turned (the marker's yaw in H beyond search_turned_rad): the search yaws.
+TEST_F(DockingTest, MarkerTurnedOutOfViewIsSearchedByYawingTowardsThatSide) {
   const control::PController ctl{control::ControllerOptions{}};
   control::PoseError turn_right;  // the error the yaw loop sees when the vehicle must turn to +yaw
   turn_right.yaw_rad = -0.2;
@@ -216,18 +226,67 @@ TEST_F(DockingTest, MarkerLostAtTheEdgeOfTheViewIsSearchedTowardsThatSide) {
       t = m.time_s + kDt;
       return sm.Update(m, kDt);
     };
-    step(Seen(t, Vec3(0.6, side * 0.35, -0.067)));  // bearing 30 deg, near the edge
+    // bearing 30 deg, near the edge, and turned by 20 deg (as by a yaw push)
+    step(SeenTurned(t, Vec3(0.6, side * 0.35, -0.067), -side * 0.35));
     DockingCommand c;
     while (sm.state() != DockingState::kSearch && t < 10.0) c = step(Unseen(t));
     ASSERT_EQ(sm.state(), DockingState::kSearch) << side;
+    EXPECT_NE(sm.transitions().back().cause.find("searching towards"), std::string::npos);
     c = step(Unseen(t));
     EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), sm.options().search_yaw_offset_v, 1e-12);
     EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign * side, 0.0) << "turns away from the marker, side " << side;
+    EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
     EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
     EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
     c = step(Seen(t, Vec3(0.6, side * 0.2, -0.067)));
     EXPECT_EQ(c.state, DockingState::kServoing);
   }
+}
+
+// The marker left the view facing the cameras (turned by less than search_turned_rad): the
+// vehicle drifted sideways, and the search sways towards the marker's side, heading kept.
+TEST_F(DockingTest, MarkerThatDriftedOutOfViewIsSearchedBySwayingTowardsIt) {
+  const control::PController ctl{control::ControllerOptions{}};
+  for (const double turned : {0.0, 0.1, -0.1}) {
+    for (const double side : {+1.0, -1.0}) {
+      DockingStateMachine sm(SingleFrameDetection(), ctl);
+      double t = 0.0;
+      auto step = [&](const Measurement& m) {
+        t = m.time_s + kDt;
+        return sm.Update(m, kDt);
+      };
+      for (int k = 0; k < 5; ++k) step(SeenTurned(t, Vec3(0.6, side * (0.30 + 0.01 * k), -0.067), turned));
+      DockingCommand c;
+      while (sm.state() != DockingState::kSearch && t < 10.0) c = step(Unseen(t));
+      ASSERT_EQ(sm.state(), DockingState::kSearch) << side << " " << turned;
+      EXPECT_NE(sm.transitions().back().cause.find("swaying towards it"), std::string::npos)
+          << sm.transitions().back().cause;
+      const double search_from = t;
+      while (sm.state() == DockingState::kSearch && t < 30.0) {
+        c = step(Unseen(t));
+        if (c.state != DockingState::kSearch) break;
+        // 5 V pushes along +y_H: towards a marker at +y_H means v2 > 2.5 (docs/control.md)
+        EXPECT_NEAR(c.voltages.sway_v - 2.5, side * sm.options().search_sway_offset_v, 1e-12) << t;
+        EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
+        EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
+        EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+        EXPECT_FALSE(c.pose_used);
+      }
+      EXPECT_EQ(sm.state(), DockingState::kBackOff);  // nothing found: as the yaw search
+      EXPECT_NEAR(t - search_from, sm.options().search_s, 2 * kDt);
+    }
+  }
+  // With search_sway_offset_v = 0 the search yaws, as before the sway search.
+  DockingOptions o = SingleFrameDetection();
+  o.search_sway_offset_v = 0.0;
+  DockingStateMachine sm(o, ctl);
+  double t = 0.0;
+  sm.Update(Seen(t, Vec3(0.6, 0.35, -0.067)), kDt);
+  DockingCommand c;
+  while (sm.state() != DockingState::kSearch && t < 10.0) c = sm.Update(Unseen(t += kDt), kDt);
+  c = sm.Update(Unseen(t += kDt), kDt);
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+  EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), o.search_yaw_offset_v, 1e-12);
 }
 
 TEST_F(DockingTest, MarkerLostMidViewIsNotSearchedAndSearchTimesOut) {
@@ -336,12 +395,14 @@ TEST(DockingPropertyTest, OnlyFreshFinitePosesEverDriveTheController) {
 // A fixed input sequence that visits approach, servoing, docking, docked, safe, search and
 // back-off, with fresh, stale, invalid and NaN poses and F on both sides of every threshold,
 // and a digest of every bit of every command and transition. kGoldenDigest was printed by
-// this test at dd4b403, before the approach hold existed: with the default options the state
-// machine still behaves bit for bit as it did then. (The inputs come from std::mt19937's
+// this test at dd4b403, before the approach hold and the sway search existed: with the
+// default options but the sway search off (search_sway_offset_v = 0) the state machine still
+// behaves bit for bit as it did then. (The inputs come from std::mt19937's
 // raw, standardised output; the digest covers libm results, so it is this platform's.)
 struct GoldenRun {
   std::uint64_t digest = 1469598103934665603ull;  // FNV-1a
   int periods_in[8] = {};
+  std::vector<DockingCommand> commands;  // every period's
   void Add(const void* p, std::size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
     for (std::size_t i = 0; i < n; ++i) digest = (digest ^ b[i]) * 1099511628211ull;
@@ -387,6 +448,7 @@ GoldenRun RunGoldenSequence(const DockingOptions& o) {
       }
     }
     const DockingCommand c = sm.Update(m, kDt);
+    g.commands.push_back(c);
     last = c;
     t += kDt;
     ++g.periods_in[static_cast<int>(c.state)];
@@ -411,8 +473,14 @@ GoldenRun RunGoldenSequence(const DockingOptions& o) {
 
 constexpr std::uint64_t kGoldenDigest = 0xc0ffecb1c57d4fd6ull;  // printed at dd4b403
 
-TEST(DockingGoldenTest, DefaultOptionsBehaveBitForBitAsBeforeTheApproachHold) {
-  const GoldenRun g = RunGoldenSequence(DockingOptions{});
+DockingOptions AsAtDd4b403() {
+  DockingOptions o;
+  o.search_sway_offset_v = 0.0;  // the search always yaws
+  return o;
+}
+
+TEST(DockingGoldenTest, DefaultOptionsButTheSwaySearchBehaveBitForBitAsBeforeTheApproachHold) {
+  const GoldenRun g = RunGoldenSequence(AsAtDd4b403());
   std::printf("golden digest 0x%016llxull; periods A %d B %d C %d D %d L %d R %d S %d X %d\n",
               static_cast<unsigned long long>(g.digest), g.periods_in[0], g.periods_in[1], g.periods_in[2],
               g.periods_in[3], g.periods_in[4], g.periods_in[5], g.periods_in[6], g.periods_in[7]);
@@ -426,12 +494,36 @@ TEST(DockingGoldenTest, DefaultOptionsBehaveBitForBitAsBeforeTheApproachHold) {
 }
 
 TEST(DockingGoldenTest, TheSequenceReachesTheApproachHoldWhenItIsOn) {
-  DockingOptions o;
+  DockingOptions o = AsAtDd4b403();
   o.approach_hold = true;
   EXPECT_NE(RunGoldenSequence(o).digest, kGoldenDigest);  // so the digest above would see it
-  DockingOptions off;
+  DockingOptions off = AsAtDd4b403();
   off.approach_hold_fitness = 0.1;  // the threshold alone changes nothing while the hold is off
   EXPECT_EQ(RunGoldenSequence(off).digest, kGoldenDigest);
+}
+
+// The sway search (on by default) changes the commands only from the first period in which a
+// search sways: up to then every command is the same as without it, and it does happen.
+TEST(DockingGoldenTest, TheSwaySearchChangesNothingBeforeTheFirstSearchThatSways) {
+  const GoldenRun before = RunGoldenSequence(AsAtDd4b403());
+  const GoldenRun now = RunGoldenSequence(DockingOptions{});
+  ASSERT_EQ(before.commands.size(), now.commands.size());
+  std::size_t k = 0;
+  for (; k < now.commands.size(); ++k) {
+    const DockingCommand& a = before.commands[k];
+    const DockingCommand& b = now.commands[k];
+    if (b.state == DockingState::kSearch && b.voltages.sway_v != 2.5) break;
+    ASSERT_EQ(a.state, b.state) << k;
+    ASSERT_EQ(a.pose_used, b.pose_used) << k;
+    for (const auto& [va, vb] : {std::pair{a.voltages.surge_v, b.voltages.surge_v}, {a.voltages.sway_v, b.voltages.sway_v},
+                                  {a.voltages.yaw_v, b.voltages.yaw_v}, {a.voltages.heave_v, b.voltages.heave_v},
+                                  {a.setpoint.x_m, b.setpoint.x_m}})
+      ASSERT_EQ(va, vb) << k;
+  }
+  ASSERT_LT(k, now.commands.size()) << "no search swayed in the sequence";
+  EXPECT_EQ(before.commands[k].state, DockingState::kSearch);  // the same search, yawing
+  EXPECT_NE(before.commands[k].voltages.yaw_v, 2.5);
+  EXPECT_GT(now.periods_in[static_cast<int>(DockingState::kSearch)], 0);
 }
 
 // Approach hold (beyond the paper, docking.approach_hold, docs/control.md).
@@ -633,6 +725,14 @@ TEST(DockingOptionsTest, InvalidOptionsThrow) {
   for (const double v : {-1.0, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
     o = DockingOptions{};
     o.approach_timeout_s = v;
+    EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument) << v;
+  }
+  for (const double v : {-0.1, 2.6, static_cast<double>(NAN)}) {
+    o = DockingOptions{};
+    o.search_sway_offset_v = v;
+    EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument) << v;
+    o = DockingOptions{};
+    o.search_turned_rad = v < 0.0 ? v : static_cast<double>(NAN);
     EXPECT_THROW(DockingStateMachine(o, control::PController({})), std::invalid_argument) << v;
   }
   for (const double f : {1.5, -1.5, static_cast<double>(NAN)}) {

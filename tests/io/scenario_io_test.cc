@@ -2,6 +2,7 @@
 // writer; each kind of bad file fails with the file and the field named.
 #include "stereodock/io/scenario_io.h"
 
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -131,11 +132,28 @@ TEST(ScenarioIoTest, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(s.docking.approach_timeout_s, 30.0);  // beyond the paper: 0 is its unlimited approach
 }
 
-TEST(ScenarioIoTest, ApproachTimeoutIsReadAndWrittenBack) {
+TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
   const sim::Scenario s = ParseScenario(
-      "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {approach_timeout_s: 0}\n", "t.yaml");
+      "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
+      "docking: {approach_timeout_s: 0, search_turned_deg: 12, search_sway_offset_v: 0.9}\n",
+      "t.yaml");
   EXPECT_EQ(s.docking.approach_timeout_s, 0.0);
-  EXPECT_EQ(ParseScenario(FormatScenario(s), "resolved.yaml").docking.approach_timeout_s, 0.0);
+  EXPECT_NEAR(s.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(s.docking.search_sway_offset_v, 0.9);
+  const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
+  EXPECT_EQ(back.docking.approach_timeout_s, 0.0);
+  EXPECT_NEAR(back.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(back.docking.search_sway_offset_v, 0.9);
+}
+TEST(ScenarioIoTest, SwaySearchVoltageOutOfRangeIsNamed) {
+  try {
+    ParseScenario("name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {search_sway_offset_v: 3}\n",
+                  "sway.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "sway.yaml");
+    EXPECT_EQ(e.field(), "docking.search_sway_offset_v");
+  }
 }
 
 TEST(ScenarioIoTest, ApproachHoldIsReadAndWrittenBack) {

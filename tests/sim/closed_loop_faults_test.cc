@@ -136,6 +136,37 @@ TEST(ClosedLoopFaultTest, MarkerTurnedOutOfViewIsFoundBySearchingTowardsIt) {
   EXPECT_EQ(r.outcome, Outcome::kDocked);
 }
 
+// A side current of 0.04 m/s carries the vehicle out of the marker's view in servoing with
+// the paper's approach and sway law (seed 1, as stress/current-0.03 with 0.04 m/s): the
+// marker faced the cameras when last seen, so the search sways towards it (heading kept) and
+// finds it; the yaw search of before did not (the marker seen from 0.3 m to the side is
+// turned beyond the estimator's ±17°). 20 s of each.
+TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingTowardsIt) {
+  if (testing::Sanitized()) GTEST_SKIP() << "two 20 s closed-loop runs: Release only";
+  Scenario s = Load("stress/current-0.03");
+  s.disturbances.current.mean_W_m_per_s.y() = 0.04;
+  s.duration_s = 20.0;
+  const RunResult r = RunScenario(s);
+  const double search_at = r.When("transition", "swaying towards it");
+  const double found_at = r.When("transition", "search -> servoing");
+  ASSERT_GT(search_at, 5.0);
+  ASSERT_GT(found_at, search_at);
+  int swaying = 0;
+  for (const auto& row : r.rows) {
+    if (row.state != DockingState::kSearch) continue;
+    EXPECT_FALSE(row.pose_used) << row.t_s;
+    EXPECT_DOUBLE_EQ(row.axis_v.yaw_v, 2.5) << row.t_s;  // heading kept
+    swaying += row.axis_v.sway_v != 2.5;
+  }
+  EXPECT_GT(swaying, 30);
+  ExpectNoThrustWithoutAFreshPose(r);
+
+  s.docking.search_sway_offset_v = 0.0;  // the search yaws, as before
+  const RunResult yawed = RunScenario(s);
+  EXPECT_TRUE(yawed.Has("transition", "searching towards"));
+  EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
+}
+
 TEST(ClosedLoopFaultTest, DeadThrusterIsCaughtByTheWatchdogWhichStopsThrusting) {
   if (testing::Sanitized()) GTEST_SKIP() << "a long run: Release only";
   const Scenario s = Load("dock-front-thruster");
