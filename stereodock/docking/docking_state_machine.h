@@ -96,7 +96,8 @@ struct DockingOptions {
   /// the marker still beyond the search box (x > 1 m) the estimator's best pose sits at its
   /// far edge with F ~ 0.1-0.3, on the marker's side (its y within ~40 mm) but with a wrong
   /// orientation (yaw off by 7 deg median), hence no yaw from it; turned away from the marker
-  /// (clean pool) F stayed <= 0.107 in 450 frames, so 0.2 is about twice that (docs/control.md).
+  /// (clean pool) F stayed <= 0.107 in 450 frames, and <= 0.094 in 10 800 frames under bubbles,
+  /// noise, turbidity and dim light, so 0.2 is about twice that (docs/control.md).
   double approach_hold_fitness = 0.2;
 
   bool IsValid(std::string* why) const;
