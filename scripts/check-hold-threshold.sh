@@ -5,7 +5,8 @@
 # (docs/control.md "Sway and yaw hold during the approach"). Each run is dock-front or a
 # stress scenario with the vehicle turned away from the marker (yaw 180, 90, -90 deg: the end
 # wall with its T target, the side walls), the hold on, 12 s, seeds 1-2; the table lists the
-# largest F over all frames, its 99th percentile, and the periods the hold steered (must be 0).
+# largest F over all frames, its 99th percentile, and the periods the hold steered (0 wanted).
+# The last rows put three coloured balls (scenario distractors) into the empty view.
 # Usage: scripts/check-hold-threshold.sh [out_dir]   (default out/check-hold-threshold)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +24,23 @@ for src in dock-front stress/bubbles-640 stress/noise-32 stress/turbid-1.0 stres
     for s in 1 2; do echo "$out/$n.yaml $out/$n-s$s $s" >>"$out/jobs.txt"; done
   done
 done
+# Coloured balls in the empty view (the three sphere colours, 20 mm, spread 0.2-0.5 m apart,
+# not in the marker's layout), 1.05 m ahead of the vehicle turned away (yaw 180 deg).
+n=distractors-yaw180
+sed -e 's/^  yaw_deg: 0/  yaw_deg: 180/' -e 's/^duration_s: .*/duration_s: 12/' -e '/^name:/d' \
+  scenarios/dock-front.yaml >"$out/$n.yaml"
+cat >>"$out/$n.yaml" <<YAML
+name: $n
+docking:
+  approach_hold: true
+  approach_hold_fitness: 0.2
+disturbances:
+  distractors:
+    - {start_s: 0, duration_s: 12, position_m: [-1.2, 0.22, 0.35], radius_m: 0.02, colour: red}
+    - {start_s: 0, duration_s: 12, position_m: [-1.2, -0.24, 0.45], radius_m: 0.02, colour: green}
+    - {start_s: 0, duration_s: 12, position_m: [-1.2, 0.05, 0.25], radius_m: 0.02, colour: blue}
+YAML
+for s in 1 2; do echo "$out/$n.yaml $out/$n-s$s $s" >>"$out/jobs.txt"; done
 # shellcheck disable=SC2016
 xargs -P 2 -L 1 sh -c '"$0" simulate "$1" --out "$2" --seed "$3" --no-plots --quiet >/dev/null 2>&1' "$bin" <"$out/jobs.txt"
 /usr/bin/python3 - "$out" <<'PY'

@@ -97,7 +97,9 @@ struct DockingOptions {
   /// far edge with F ~ 0.1-0.3, on the marker's side (its y within ~40 mm) but with a wrong
   /// orientation (yaw off by 7 deg median), hence no yaw from it; turned away from the marker
   /// (clean pool) F stayed <= 0.107 in 450 frames, and <= 0.094 in 10 800 frames under bubbles,
-  /// noise, turbidity and dim light, so 0.2 is about twice that (docs/control.md).
+  /// noise, turbidity and dim light, so 0.2 is about twice that; but balls of the spheres'
+  /// colours in view reach F 0.32, and the hold then steers on them (docs/control.md).
+  /// Hence opt-in.
   double approach_hold_fitness = 0.2;
 
   bool IsValid(std::string* why) const;

@@ -268,7 +268,7 @@ class ScenarioParser {
 
   void Disturbances(const YAML::Node& root, Scenario* s) {
     const YAML::Node n = r_.Map(root, "disturbances", "disturbances",
-                                {"pushes", "current", "bubbles", "occluders", "light_steps"});
+                                {"pushes", "current", "bubbles", "occluders", "distractors", "light_steps"});
     if (!n.IsDefined()) return;
     const YAML::Node pushes = r_.List(n, "pushes", "disturbances.pushes");
     for (std::size_t i = 0; i < pushes.size(); ++i) {
@@ -346,6 +346,31 @@ class ScenarioParser {
         return r_.InRange(x, g, 0.0, 1.0);
       });
       s->image_disturbances.occluders.push_back(op);
+    }
+    const YAML::Node dis = r_.List(n, "distractors", "disturbances.distractors");
+    for (std::size_t i = 0; i < dis.size(); ++i) {
+      const std::string f = "disturbances.distractors[" + std::to_string(i) + "]";
+      const YAML::Node o = dis[i];
+      if (!o.IsMap()) r_.Fail(f, "must be a map");
+      r_.CheckKeys(o, f + ".", {"start_s", "duration_s", "position_m", "radius_m", "colour", "hue_deg"});
+      sim::ImageDisturbanceParams::Distractor dp;
+      dp.when = Window(o, f);
+      dp.center_W = r_.Vec3(r_.Required(o, "position_m", f + ".position_m"), f + ".position_m");
+      r_.Maybe(o, "radius_m", f + ".", &dp.radius_m, [&](const YAML::Node& x, const std::string& g) {
+        return r_.InRange(x, g, 0.005, 0.5);
+      });
+      const bool by_name = o["colour"].IsDefined(), by_hue = o["hue_deg"].IsDefined();
+      if (by_name == by_hue) r_.Fail(f, "needs either colour (a marker sphere's name) or hue_deg");
+      if (by_name) {
+        dp.colour = r_.String(o["colour"], f + ".colour");
+        bool known = false;
+        for (const auto& sp : s->world.marker.spheres)
+          if (sp.name == dp.colour) known = true, dp.hue_deg = sp.hue_deg;
+        if (!known) r_.Fail(f + ".colour", "no marker sphere is named '" + dp.colour + "'");
+      } else {
+        dp.hue_deg = r_.InRange(o["hue_deg"], f + ".hue_deg", 0.0, 360.0);
+      }
+      s->image_disturbances.distractors.push_back(dp);
     }
     const YAML::Node steps = r_.List(n, "light_steps", "disturbances.light_steps");
     for (std::size_t i = 0; i < steps.size(); ++i) {
@@ -570,6 +595,17 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::BeginMap;
     EmitWindow(e, o.when);
     e << YAML::Key << "sphere" << YAML::Value << o.sphere << YAML::Key << "fraction" << YAML::Value << o.fraction << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "distractors" << YAML::Value << YAML::BeginSeq;
+  for (const auto& ds : s.image_disturbances.distractors) {
+    e << YAML::BeginMap;
+    EmitWindow(e, ds.when);
+    EmitVec(e, "position_m", ds.center_W);
+    e << YAML::Key << "radius_m" << YAML::Value << ds.radius_m;
+    if (!ds.colour.empty()) e << YAML::Key << "colour" << YAML::Value << ds.colour;
+    else e << YAML::Key << "hue_deg" << YAML::Value << ds.hue_deg;
+    e << YAML::EndMap;
   }
   e << YAML::EndSeq;
   e << YAML::Key << "light_steps" << YAML::Value << YAML::BeginSeq;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "stereodock/common/check.h"
+#include "stereodock/render/marker_renderer.h"
 #include "stereodock/render/occluder_placement.h"
 
 namespace stereodock::sim {
@@ -144,6 +145,12 @@ render::FrameEffects ClosedLoop::EffectsAt(double t, const Isometry3& W_T_H) {
       fx.occluders.push_back(render::OccluderForFraction(c_W, sp.radius_m, eyes_W, std::min(1.0, o.fraction), side));
     }
   }
+  // Distractors: coloured balls fixed in the pool, with the marker spheres' look.
+  const auto& look = renderer_->options().look;
+  for (const auto& d : scenario_.image_disturbances.distractors)
+    if (d.when.Contains(t))
+      fx.occluders.push_back(
+          {d.center_W, d.radius_m, render::HsvToBgr(d.hue_deg, look.sphere_saturation, look.sphere_value) * (1.0 / 255.0)});
   return fx;
 }
 
@@ -207,6 +214,12 @@ void ClosedLoop::LogWindows(double t) {
   }
   for (const auto& b : scenario_.image_disturbances.bubbles) all.push_back({"bubbles", b.when});
   for (const auto& o : scenario_.image_disturbances.occluders) all.push_back({"occluder over " + o.sphere, o.when});
+  for (const auto& d : scenario_.image_disturbances.distractors) {
+    std::ostringstream os;
+    os << "distractor (" << (d.colour.empty() ? "hue " + std::to_string(static_cast<int>(std::lround(d.hue_deg))) + " deg" : d.colour)
+       << ", r " << d.radius_m << " m) at (" << d.center_W.x() << ", " << d.center_W.y() << ", " << d.center_W.z() << ") m";
+    all.push_back({os.str(), d.when});
+  }
   for (const auto& w : scenario_.camera.drop_bursts) all.push_back({"camera frames dropped", w});
   for (const auto& w : scenario_.camera.freezes) all.push_back({std::string("camera frozen (") + CameraSelName(w.camera) + ")", w.when});
   for (const auto& w : scenario_.camera.black) all.push_back({std::string("camera black (") + CameraSelName(w.camera) + ")", w.when});

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "stereodock/render/scene_renderer.h"
+
 namespace stereodock::sim {
 
 const char* RunModeName(RunMode m) { return m == RunMode::kDock ? "dock" : "regulate"; }
@@ -67,6 +69,21 @@ bool Scenario::IsValid(std::string* field, std::string* why) const {
   if (!estimator.budget.IsValid(&w)) return fail("estimator", w);
   if (!(estimator.latency_s >= 0.0)) return fail("estimator.latency_ms", "must not be negative");
   if (!disturbances.IsValid(&w)) return fail("disturbances", w);
+  if (image_disturbances.occluders.size() + image_disturbances.distractors.size() >
+      static_cast<std::size_t>(render::SceneRenderer::kMaxOccluders))
+    return fail("disturbances.distractors", "at most " + std::to_string(render::SceneRenderer::kMaxOccluders) +
+                                                " occluders and distractors in all");
+  for (std::size_t i = 0; i < image_disturbances.distractors.size(); ++i) {
+    const auto& d = image_disturbances.distractors[i];
+    const std::string f = "disturbances.distractors[" + std::to_string(i) + "]";
+    if (!world.pool.Contains(d.center_W, d.radius_m)) {
+      std::ostringstream os;
+      os << "a ball of radius " << d.radius_m << " m at (" << d.center_W.x() << ", " << d.center_W.y() << ", "
+         << d.center_W.z() << ") m would be outside the pool (x within ±" << 0.5 * world.pool.length_m
+         << ", y within ±" << 0.5 * world.pool.width_m << ", z in 0.." << world.pool.depth_m << " m)";
+      return fail(f + ".position_m", os.str());
+    }
+  }
   if (!(camera.drop_probability >= 0.0 && camera.drop_probability <= 1.0))
     return fail("faults.camera.drop_probability", "must be in 0..1");
   if (!(image.turbidity >= 0.0 && image.turbidity <= 1.0)) return fail("image.turbidity", "must be in 0..1");

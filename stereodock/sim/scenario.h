@@ -66,6 +66,18 @@ struct ImageDisturbanceParams {
     double fraction = 1.0;         ///< 0..1 of the sphere's silhouette hidden (mean of both cameras, placed each frame)
   };
   std::vector<Occluder> occluders;
+  /// A coloured ball fixed in the pool (another marker's sphere, a diver's buoy, a fish): an
+  /// opaque matte sphere with the marker spheres' look (render LookOptions sphere_saturation,
+  /// sphere_value) at `hue_deg`, so that it passes the same hue masks as the sphere it imitates.
+  struct Distractor {
+    TimeWindow when;
+    geometry::Vec3 center_W = geometry::Vec3::Zero();  ///< m, in W
+    double radius_m = 0.02;
+    double hue_deg = 0.0;          ///< deg, 0..360
+    std::string colour;            ///< the marker sphere whose hue it has, or empty (hue_deg given)
+  };
+  /// With the occluders at most render::SceneRenderer::kMaxOccluders (32) in all.
+  std::vector<Distractor> distractors;
   struct LightStep {
     double time_s = 0.0;
     double gain = 1.0;             ///< global light level from then on

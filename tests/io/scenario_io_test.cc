@@ -145,6 +145,61 @@ TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
   EXPECT_NEAR(back.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
   EXPECT_EQ(back.docking.search_sway_offset_v, 0.9);
 }
+TEST(ScenarioIoTest, DistractorsAreReadAndWrittenBack) {
+  const sim::Scenario s = LoadScenario(STEREODOCK_SOURCE_DIR "/scenarios/dock-front-distractors.yaml");
+  ASSERT_EQ(s.image_disturbances.distractors.size(), 3u);
+  const auto& red = s.image_disturbances.distractors[0];
+  EXPECT_EQ(red.colour, "red");
+  EXPECT_EQ(red.hue_deg, s.world.marker.spheres[0].hue_deg);
+  EXPECT_EQ(red.radius_m, 0.02);
+  EXPECT_EQ(red.center_W, geometry::Vec3(1.25, 0.22, 0.30));
+  const sim::Scenario hue = ParseScenario(
+      "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
+      "disturbances: {distractors: [{start_s: 1, duration_s: 2, position_m: [0.5, 0.1, 0.3], hue_deg: 300}]}\n",
+      "t.yaml");
+  for (const sim::Scenario& x : {s, hue}) {
+    const sim::Scenario back = ParseScenario(FormatScenario(x), "resolved.yaml");
+    ASSERT_EQ(back.image_disturbances.distractors.size(), x.image_disturbances.distractors.size());
+    for (std::size_t i = 0; i < x.image_disturbances.distractors.size(); ++i) {
+      const auto& a = x.image_disturbances.distractors[i];
+      const auto& b = back.image_disturbances.distractors[i];
+      EXPECT_EQ(a.colour, b.colour);
+      EXPECT_EQ(a.hue_deg, b.hue_deg);
+      EXPECT_EQ(a.radius_m, b.radius_m);
+      EXPECT_EQ(a.center_W, b.center_W);
+      EXPECT_EQ(a.when.start_s, b.when.start_s);
+      EXPECT_EQ(a.when.duration_s, b.when.duration_s);
+    }
+  }
+  EXPECT_EQ(hue.image_disturbances.distractors[0].hue_deg, 300.0);
+}
+
+TEST(ScenarioIoTest, BadDistractorsAreNamed) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndisturbances: {distractors: [";
+  const struct {
+    const char* entry;
+    const char* field;
+  } cases[] = {
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3], colour: purple}", "disturbances.distractors[0].colour"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3]}", "disturbances.distractors[0]"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3], colour: red, hue_deg: 3}", "disturbances.distractors[0]"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3], hue_deg: 400}", "disturbances.distractors[0].hue_deg"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3], hue_deg: 10, radius_m: 0}", "disturbances.distractors[0].radius_m"},
+      {"{start_s: 0, duration_s: 1, position_m: [9.0, 0, 0.3], colour: red}", "disturbances.distractors[0].position_m"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0], colour: red}", "disturbances.distractors[0].position_m"},
+      {"{start_s: 0, duration_s: 1, position_m: [0.5, 0, 0.3], colour: red, size: 2}", "disturbances.distractors[0].size"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ParseScenario(head + c.entry + "]}\n", "bad.yaml");
+      ADD_FAILURE() << c.entry << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.yaml") << c.entry;
+      EXPECT_EQ(e.field(), c.field) << c.entry << ": " << e.what();
+    }
+  }
+}
+
 TEST(ScenarioIoTest, SwaySearchVoltageOutOfRangeIsNamed) {
   try {
     ParseScenario("name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {search_sway_offset_v: 3}\n",

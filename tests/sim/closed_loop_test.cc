@@ -3,6 +3,7 @@
 // the lost-marker safety branch, the retry after leaving the tolerance, camera faults.
 #include "stereodock/sim/closed_loop.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -293,6 +294,53 @@ TEST(ClosedLoopTest, OccluderHidesItsSphereFromBothCamerasWhereverTheVehicleIs) 
       }
     }
   }
+}
+
+// Scenario distractors (disturbances.distractors): coloured balls with the marker spheres'
+// look, seen by both cameras through the same hue masks as the sphere each imitates.
+TEST(ClosedLoopTest, DistractorsAppearInBothCamerasInTheirSpheresHueMask) {
+  const Scenario base = Load("regulate");
+  auto counts = [&](const Scenario& s) {
+    ClosedLoop loop(s, geometry::StereoRig::Default());
+    loop.Step();
+    vision::HueMasker masker(s.world.marker);
+    std::array<std::array<int, 3>, 2> n{};
+    for (int c = 0; c < 2; ++c) {
+      vision::CodeImage code;
+      masker.Compute(loop.last_images().image[c], &code);
+      for (int y = 0; y < code.rows; ++y)
+        for (int x = 0; x < code.cols; ++x)
+          for (int i = 0; i < 3; ++i) n[c][i] += (code.ptr<std::uint8_t>(y)[x] >> i) & 1;
+    }
+    return n;
+  };
+  Scenario s = base;
+  // Where scenarios/dock-front-distractors.yaml puts them: beside the marker, clear of the
+  // docking block, in view of both cameras from the servoing pose.
+  const geometry::Vec3 at[3] = {{1.25, 0.22, 0.30}, {1.25, -0.24, 0.36}, {1.25, 0.05, 0.15}};
+  for (int i = 0; i < base.world.marker.size(); ++i) {
+    ImageDisturbanceParams::Distractor d;
+    d.when = {0.0, 100.0};
+    d.colour = base.world.marker.spheres[i].name;
+    d.hue_deg = base.world.marker.spheres[i].hue_deg;
+    d.radius_m = 0.02;
+    d.center_W = at[i];
+    s.image_disturbances.distractors.push_back(d);
+  }
+  const auto without = counts(base), with = counts(s);
+  for (int c = 0; c < 2; ++c)
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_GT(with[c][i] - without[c][i], 300) << "camera " << c << ", sphere " << i;
+    }
+}
+
+TEST(ClosedLoopTest, DocksWithABallOfEachSpheresColourBesideTheMarker) {
+  if (testing::Sanitized()) GTEST_SKIP() << "a full docking: Release only";
+  const RunResult r = RunScenario(Load("dock-front-distractors"));
+  EXPECT_EQ(r.outcome, Outcome::kDocked);
+  EXPECT_TRUE(r.Has("disturbance", "distractor (red"));
+  EXPECT_LT(r.summary.time_to_dock_s, 15.0);
+  EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
 }
 
 }  // namespace
