@@ -303,7 +303,8 @@ int RunReport(const ReportArgs& a) {
   const std::vector<std::string> starts = {"dock-front", "dock-left", "dock-right"};
   const std::vector<std::string> regulation = {"regulate", "regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"};
   const std::vector<std::string> disturbed = {"dock-front-current", "dock-front-bubbles", "dock-front-occluded",
-                                              "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops"};
+                                              "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops",
+                                              "dock-front-distractors"};
   for (const auto& s : starts)
     for (int k = 1; k <= a.seeds; ++k) add(s, k);
   for (const auto& s : regulation) add(s, 1);
