@@ -52,6 +52,16 @@ DockingOptions SingleFrameDetection() {
   return o;
 }
 
+// A state machine of its own with its clock: Step() advances one period past m.time_s.
+struct Driver {
+  DockingStateMachine sm;
+  double t = 0.0;
+  DockingCommand Step(const Measurement& m) {
+    t = m.time_s + kDt;
+    return sm.Update(m, kDt);
+  }
+};
+
 class DockingTest : public ::testing::Test {
  protected:
   DockingStateMachine sm_{SingleFrameDetection(), control::PController(control::ControllerOptions{})};
@@ -220,25 +230,21 @@ TEST_F(DockingTest, MarkerTurnedOutOfViewIsSearchedByYawingTowardsThatSide) {
   const double right_sign = ctl.Compute(turn_right).yaw_v - 2.5;
   ASSERT_NE(right_sign, 0.0);
   for (const double side : {+1.0, -1.0}) {
-    DockingStateMachine sm(SingleFrameDetection(), ctl);
-    double t = 0.0;
-    auto step = [&](const Measurement& m) {
-      t = m.time_s + kDt;
-      return sm.Update(m, kDt);
-    };
-    // bearing 30 deg, near the edge, and turned by 20 deg (as by a yaw push)
-    step(SeenTurned(t, Vec3(0.6, side * 0.35, -0.067), -side * 0.35));
+    Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
+    // bearing 30 deg, near the edge, and turned by 20 deg the same way, as the vehicle's own
+    // turn does it (a yaw push)
+    d.Step(SeenTurned(d.t, Vec3(0.6, side * 0.35, -0.067), side * 0.35));
     DockingCommand c;
-    while (sm.state() != DockingState::kSearch && t < 10.0) c = step(Unseen(t));
-    ASSERT_EQ(sm.state(), DockingState::kSearch) << side;
-    EXPECT_NE(sm.transitions().back().cause.find("searching towards"), std::string::npos);
-    c = step(Unseen(t));
-    EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), sm.options().search_yaw_offset_v, 1e-12);
+    while (d.sm.state() != DockingState::kSearch && d.t < 10.0) c = d.Step(Unseen(d.t));
+    ASSERT_EQ(d.sm.state(), DockingState::kSearch) << side;
+    EXPECT_NE(d.sm.transitions().back().cause.find("searching towards"), std::string::npos);
+    c = d.Step(Unseen(d.t));
+    EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), d.sm.options().search_yaw_offset_v, 1e-12);
     EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign * side, 0.0) << "turns away from the marker, side " << side;
     EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
     EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
     EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
-    c = step(Seen(t, Vec3(0.6, side * 0.2, -0.067)));
+    c = d.Step(Seen(d.t, Vec3(0.6, side * 0.2, -0.067)));
     EXPECT_EQ(c.state, DockingState::kServoing);
   }
 }
@@ -249,31 +255,26 @@ TEST_F(DockingTest, MarkerThatDriftedOutOfViewIsSearchedBySwayingTowardsIt) {
   const control::PController ctl{control::ControllerOptions{}};
   for (const double turned : {0.0, 0.1, -0.1}) {
     for (const double side : {+1.0, -1.0}) {
-      DockingStateMachine sm(SingleFrameDetection(), ctl);
-      double t = 0.0;
-      auto step = [&](const Measurement& m) {
-        t = m.time_s + kDt;
-        return sm.Update(m, kDt);
-      };
-      for (int k = 0; k < 5; ++k) step(SeenTurned(t, Vec3(0.6, side * (0.30 + 0.01 * k), -0.067), turned));
+      Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
+      for (int k = 0; k < 5; ++k) d.Step(SeenTurned(d.t, Vec3(0.6, side * (0.30 + 0.01 * k), -0.067), turned));
       DockingCommand c;
-      while (sm.state() != DockingState::kSearch && t < 10.0) c = step(Unseen(t));
-      ASSERT_EQ(sm.state(), DockingState::kSearch) << side << " " << turned;
-      EXPECT_NE(sm.transitions().back().cause.find("swaying towards it"), std::string::npos)
-          << sm.transitions().back().cause;
-      const double search_from = t;
-      while (sm.state() == DockingState::kSearch && t < 30.0) {
-        c = step(Unseen(t));
+      while (d.sm.state() != DockingState::kSearch && d.t < 10.0) c = d.Step(Unseen(d.t));
+      ASSERT_EQ(d.sm.state(), DockingState::kSearch) << side << " " << turned;
+      EXPECT_NE(d.sm.transitions().back().cause.find("swaying towards it"), std::string::npos)
+          << d.sm.transitions().back().cause;
+      const double search_from = d.t;
+      while (d.sm.state() == DockingState::kSearch && d.t < 30.0) {
+        c = d.Step(Unseen(d.t));
         if (c.state != DockingState::kSearch) break;
         // 5 V pushes along +y_H: towards a marker at +y_H means v2 > 2.5 (docs/control.md)
-        EXPECT_NEAR(c.voltages.sway_v - 2.5, side * sm.options().search_sway_offset_v, 1e-12) << t;
+        EXPECT_NEAR(c.voltages.sway_v - 2.5, side * d.sm.options().search_sway_offset_v, 1e-12) << d.t;
         EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
         EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
         EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
         EXPECT_FALSE(c.pose_used);
       }
-      EXPECT_EQ(sm.state(), DockingState::kBackOff);  // nothing found: as the yaw search
-      EXPECT_NEAR(t - search_from, sm.options().search_s, 2 * kDt);
+      EXPECT_EQ(d.sm.state(), DockingState::kBackOff);  // nothing found: as the yaw search
+      EXPECT_NEAR(d.t - search_from, d.sm.options().search_s, 2 * kDt);
     }
   }
   // With search_sway_offset_v = 0 the search yaws, as before the sway search.
