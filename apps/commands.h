@@ -21,5 +21,6 @@ Command AddSimulateCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
 Command AddRunCommand(CLI::App& app);
+Command AddCalibrateCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

@@ -37,6 +37,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddReportCommand(app),
       stereodock::apps::AddSweepCommand(app),
       stereodock::apps::AddRunCommand(app),
+      stereodock::apps::AddCalibrateCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,61 @@
+// Stereo calibration from chessboard views, with OpenCV's calib3d: corners by
+// cv::findChessboardCorners + cv::cornerSubPix, each camera by cv::calibrateCamera, then the
+// pair by cv::stereoCalibrate (intrinsics refined from those guesses). The result is the
+// StereoRig that io::SaveStereoCalibration writes in the calibration-file format the rest of
+// stereodock reads (SPEC §3; OpenCV's X_right = R * X_left + T, T in metres).
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "stereodock/geometry/stereo_rig.h"
+
+namespace stereodock::vision {
+
+/// The printed board: the number of inner corners per row and column (OpenCV's
+/// patternSize, e.g. 9 x 6 for a board of 10 x 7 squares) and the side of a square.
+struct ChessboardSpec {
+  cv::Size inner_corners{9, 6};
+  double square_m = 0.025;  ///< m
+  bool IsValid(std::string* why) const;
+};
+
+struct StereoCalibrationOptions {
+  ChessboardSpec board;
+  int min_pairs = 8;        ///< fewer pairs with the board found in both images: an error
+  bool free_k3 = false;     ///< estimate k3 too (needs many, well-spread views); else k3 = 0
+  bool IsValid(std::string* why) const;
+};
+
+/// The board's inner corners in `image` (8-bit, grey or BGR), refined to sub-pixel, in
+/// OpenCV's order; nullopt when the whole board is not found.
+std::optional<std::vector<cv::Point2f>> FindChessboard(const cv::Mat& image, const ChessboardSpec& board);
+
+struct StereoCalibrationResult {
+  geometry::StereoRig rig;
+  double rms_px = 0.0;                ///< cv::stereoCalibrate's RMS reprojection error, both cameras
+  std::vector<int> pairs_used;        ///< indices (into the input) of the pairs with the board in both
+  std::vector<double> pair_rms_px;    ///< per used pair: RMS reprojection error (left and right), px
+  std::vector<int> pairs_rejected;    ///< the board not found in one image or both
+};
+
+/// Thrown by CalibrateStereo when the input cannot give a calibration (too few pairs,
+/// images of different sizes, an empty image); the message says which and how many.
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Calibrates the pair from `left[i]`, `right[i]` (same size, 8-bit). Pairs where either
+/// image misses the board are skipped (listed in pairs_rejected).
+StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const std::vector<cv::Mat>& right,
+                                        const StereoCalibrationOptions& options);
+
+/// The board's corner positions in its own frame (z = 0, metres), OpenCV's order.
+std::vector<cv::Point3f> ChessboardCorners(const ChessboardSpec& board);
+
+}  // namespace stereodock::vision

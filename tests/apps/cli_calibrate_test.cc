@@ -1,0 +1,71 @@
+// `stereodock calibrate`: synthetic chessboard views written as image sequences become a
+// calibration file that --calib reads and that projects like the true rig; bad inputs are
+// one-line errors naming the option.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "stereodock/io/calibration_io.h"
+#include "tests/apps/cli_runner.h"
+#include "tests/test_util.h"
+#include "tests/vision/chessboard_views.h"
+
+namespace stereodock::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CliCalibrate : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(MakeTempDir("calibrate"));
+    const vision::ChessboardSpec board{cv::Size(9, 6), 0.03};
+    const Views v = MakeViews(TrueRig(), board, 20, 1);
+    for (const char* side : {"left", "right"}) fs::create_directories(*dir_ + "/" + side);
+    for (std::size_t k = 0; k < v.left.size(); ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/%02zu.png", k);
+      cv::imwrite(*dir_ + "/left" + name, v.left[k]);
+      cv::imwrite(*dir_ + "/right" + name, v.right[k]);
+    }
+  }
+  static std::string Left() { return *dir_ + "/left/%02d.png"; }
+  static std::string Right() { return *dir_ + "/right/%02d.png"; }
+  inline static std::string* dir_ = nullptr;
+};
+
+TEST_F(CliCalibrate, WritesACalibrationThatProjectsLikeTheTrueRig) {
+  const std::string out = *dir_ + "/out/calib.yaml";
+  const CliResult r = RunCli({"calibrate", "--left", Left(), "--right", Right(), "--board", "9x6", "--square", "0.03",
+                              "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("RMS reprojection error"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("of 20 pairs"), std::string::npos) << r.out;
+  const geometry::StereoRig rig = io::LoadStereoCalibration(out);  // the file --calib reads
+  EXPECT_LT(MaxProjectionDifference(TrueRig(), rig), 0.6);  // as the library test: 0.37 px
+  EXPECT_NEAR(rig.baseline_m(), TrueRig().baseline_m(), 0.003);
+}
+
+TEST_F(CliCalibrate, BadInputsAreOneLineErrorsNamingTheOption) {
+  const std::string out = *dir_ + "/bad.yaml";
+  // The board's squares given instead of its inner corners: found in no pair.
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--right", Right(), "--board", "10x7", "--square", "0.03",
+                             "--out", out}),
+                     {"found in both images of 0 of 20 pairs", "inner corners"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--right", Right(), "--board", "6x6", "--out", out}),
+                     {"--board", "ambiguous"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--right", Right(), "--board", "nine", "--out", out}),
+                     {"--board", "COLSxROWS"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", "camera:0", "--right", "camera:1", "--out", out}),
+                     {"--left", "recordings"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", *dir_ + "/nope/%02d.png", "--right", Right(), "--out", out}),
+                     {"--left"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--out", out}), {"--right", "required"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace stereodock::testing
