@@ -54,19 +54,18 @@ int RunCalibrate(const CalibrateArgs& a) {
       throw InputError(*s, s == &a.sbs ? "--sbs" : (s == &a.left ? "--left" : "--right"),
                        "calibrate reads recordings: record the board with both cameras first (image sequences or videos)");
   io::StereoSource source(so);
-  std::vector<cv::Mat> left, right;
-  std::vector<long> index;
+  std::vector<long> index;  // the frame number of each pair given to the calibrator
   io::StereoFrame f;
-  for (long k = 0; source.Next(&f); ++k) {
-    if (k % a.every != 0) continue;
-    left.push_back(f.left.clone());
-    right.push_back(f.right.clone());
-    index.push_back(f.index + a.first_index);
-    if (!f.problem.empty()) std::cerr << "warning: frame " << f.index + a.first_index << ": " << f.problem << "\n";
-  }
   vision::StereoCalibrationResult r;
   try {
-    r = vision::CalibrateStereo(left, right, o);
+    vision::StereoCalibrator calibrator(o);
+    for (long k = 0; source.Next(&f); ++k) {
+      if (k % a.every != 0) continue;
+      if (!f.problem.empty()) std::cerr << "warning: frame " << f.index + a.first_index << ": " << f.problem << "\n";
+      index.push_back(f.index + a.first_index);
+      calibrator.Add(f.left, f.right);
+    }
+    r = calibrator.Calibrate();
   } catch (const vision::CalibrationError& e) {
     throw InputError(source.Describe(), "", e.what());
   }
@@ -76,7 +75,7 @@ int RunCalibrate(const CalibrateArgs& a) {
 
   std::printf("board %dx%d inner corners, %.4g m squares: found in both images of %zu of %zu pairs\n",
               o.board.inner_corners.width, o.board.inner_corners.height, o.board.square_m, r.pairs_used.size(),
-              left.size());
+              index.size());
   if (!r.pairs_rejected.empty()) {
     std::printf("  not used (board not found in one image or both): frames");
     for (const int i : r.pairs_rejected) std::printf(" %ld", index[static_cast<std::size_t>(i)]);

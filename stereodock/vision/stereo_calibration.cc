@@ -74,58 +74,62 @@ geometry::CameraIntrinsics ToIntrinsics(const cv::Mat& K, const cv::Mat& D, cv::
 
 }  // namespace
 
-StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const std::vector<cv::Mat>& right,
-                                        const StereoCalibrationOptions& options) {
+StereoCalibrator::StereoCalibrator(const StereoCalibrationOptions& options) : options_(options) {
   std::string why;
-  if (!options.IsValid(&why)) throw CalibrationError(why);
-  if (left.size() != right.size()) throw CalibrationError("as many left as right images are needed");
-  StereoCalibrationResult r;
-  cv::Size size;
-  std::vector<std::vector<cv::Point2f>> pts_l, pts_r;
-  for (std::size_t i = 0; i < left.size(); ++i) {
-    if (left[i].empty() || right[i].empty()) {
-      r.pairs_rejected.push_back(static_cast<int>(i));
-      continue;
-    }
-    if (left[i].size() != right[i].size()) {
-      std::ostringstream os;
-      os << "pair " << i << ": the left image is " << left[i].cols << "x" << left[i].rows << " px, the right "
-         << right[i].cols << "x" << right[i].rows << " px";
-      throw CalibrationError(os.str());
-    }
-    if (size.area() == 0) size = left[i].size();
-    if (left[i].size() != size) {
-      std::ostringstream os;
-      os << "pair " << i << " is " << left[i].cols << "x" << left[i].rows << " px, the first pair " << size.width << "x"
-         << size.height << " px";
-      throw CalibrationError(os.str());
-    }
-    auto a = FindChessboard(left[i], options.board);
-    auto b = a ? FindChessboard(right[i], options.board) : std::nullopt;
-    if (!a || !b) {
-      r.pairs_rejected.push_back(static_cast<int>(i));
-      continue;
-    }
-    pts_l.push_back(std::move(*a));
-    pts_r.push_back(std::move(*b));
-    r.pairs_used.push_back(static_cast<int>(i));
+  if (!options_.IsValid(&why)) throw CalibrationError(why);
+}
+
+bool StereoCalibrator::Add(const cv::Mat& left, const cv::Mat& right) {
+  const int i = seen_++;
+  if (left.empty() || right.empty()) {
+    rejected_.push_back(i);
+    return false;
   }
-  const int n = static_cast<int>(pts_l.size());
-  if (n < options.min_pairs) {
+  if (left.size() != right.size()) {
     std::ostringstream os;
-    os << "the " << options.board.inner_corners.width << "x" << options.board.inner_corners.height
-       << " board was found in both images of " << n << " of " << left.size() << " pairs; at least "
-       << options.min_pairs << " are needed (check --board: inner corners, not squares)";
+    os << "pair " << i << ": the left image is " << left.cols << "x" << left.rows << " px, the right " << right.cols
+       << "x" << right.rows << " px";
     throw CalibrationError(os.str());
   }
-  const std::vector<std::vector<cv::Point3f>> obj(static_cast<std::size_t>(n), ChessboardCorners(options.board));
-  const int dist_flags = options.free_k3 ? 0 : cv::CALIB_FIX_K3;
+  if (size_.area() == 0) size_ = left.size();
+  if (left.size() != size_) {
+    std::ostringstream os;
+    os << "pair " << i << " is " << left.cols << "x" << left.rows << " px, the first pair " << size_.width << "x"
+       << size_.height << " px";
+    throw CalibrationError(os.str());
+  }
+  auto a = FindChessboard(left, options_.board);
+  auto b = a ? FindChessboard(right, options_.board) : std::nullopt;
+  if (!a || !b) {
+    rejected_.push_back(i);
+    return false;
+  }
+  left_.push_back(std::move(*a));
+  right_.push_back(std::move(*b));
+  used_.push_back(i);
+  return true;
+}
+
+StereoCalibrationResult StereoCalibrator::Calibrate() const {
+  const int n = pairs_found();
+  if (n < options_.min_pairs) {
+    std::ostringstream os;
+    os << "the " << options_.board.inner_corners.width << "x" << options_.board.inner_corners.height
+       << " board was found in both images of " << n << " of " << seen_ << " pairs; at least " << options_.min_pairs
+       << " are needed (check --board: inner corners, not squares)";
+    throw CalibrationError(os.str());
+  }
+  StereoCalibrationResult r;
+  r.pairs_used = used_;
+  r.pairs_rejected = rejected_;
+  const std::vector<std::vector<cv::Point3f>> obj(static_cast<std::size_t>(n), ChessboardCorners(options_.board));
+  const int dist_flags = options_.free_k3 ? 0 : cv::CALIB_FIX_K3;
   const cv::TermCriteria crit(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-10);
   cv::Mat K1, D1, K2, D2, R, T, E, F, per_view;
   std::vector<cv::Mat> rv, tv;
-  cv::calibrateCamera(obj, pts_l, size, K1, D1, rv, tv, dist_flags, crit);
-  cv::calibrateCamera(obj, pts_r, size, K2, D2, rv, tv, dist_flags, crit);
-  r.rms_px = cv::stereoCalibrate(obj, pts_l, pts_r, K1, D1, K2, D2, size, R, T, E, F, per_view,
+  cv::calibrateCamera(obj, left_, size_, K1, D1, rv, tv, dist_flags, crit);
+  cv::calibrateCamera(obj, right_, size_, K2, D2, rv, tv, dist_flags, crit);
+  r.rms_px = cv::stereoCalibrate(obj, left_, right_, K1, D1, K2, D2, size_, R, T, E, F, per_view,
                                  cv::CALIB_USE_INTRINSIC_GUESS | dist_flags, crit);
   for (int i = 0; i < n; ++i) {
     const double el = per_view.at<double>(i, 0), er = per_view.at<double>(i, 1);
@@ -137,8 +141,16 @@ StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const 
     tm(a) = T.at<double>(a);
     for (int b = 0; b < 3; ++b) Rm(a, b) = R.at<double>(a, b);
   }
-  r.rig = geometry::StereoRig(ToIntrinsics(K1, D1, size), ToIntrinsics(K2, D2, size), Rm, tm);
+  r.rig = geometry::StereoRig(ToIntrinsics(K1, D1, size_), ToIntrinsics(K2, D2, size_), Rm, tm);
   return r;
+}
+
+StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const std::vector<cv::Mat>& right,
+                                        const StereoCalibrationOptions& options) {
+  StereoCalibrator c(options);
+  if (left.size() != right.size()) throw CalibrationError("as many left as right images are needed");
+  for (std::size_t i = 0; i < left.size(); ++i) c.Add(left[i], right[i]);
+  return c.Calibrate();
 }
 
 }  // namespace stereodock::vision

@@ -50,8 +50,32 @@ class CalibrationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Calibrates the pair from `left[i]`, `right[i]` (same size, 8-bit). Pairs where either
-/// image misses the board are skipped (listed in pairs_rejected).
+/// Collects the board's corners pair by pair, keeping no image (a long recording needs only
+/// its corners in memory), then calibrates.
+class StereoCalibrator {
+ public:
+  /// Throws CalibrationError when `options` are invalid.
+  explicit StereoCalibrator(const StereoCalibrationOptions& options);
+  /// Looks for the board in both images (8-bit; empty = a missing image) and keeps its
+  /// corners when both show it. Returns whether they did. Throws CalibrationError when the
+  /// images differ in size from each other or from the first pair.
+  bool Add(const cv::Mat& left, const cv::Mat& right);
+  int pairs_seen() const { return seen_; }
+  int pairs_found() const { return static_cast<int>(left_.size()); }
+  /// cv::calibrateCamera for each camera, then cv::stereoCalibrate. Pair indices in the
+  /// result count the Add calls from 0. Throws CalibrationError with fewer than min_pairs.
+  StereoCalibrationResult Calibrate() const;
+
+ private:
+  StereoCalibrationOptions options_;
+  cv::Size size_;
+  int seen_ = 0;
+  std::vector<std::vector<cv::Point2f>> left_, right_;
+  std::vector<int> used_, rejected_;
+};
+
+/// Calibrates the pair from `left[i]`, `right[i]` (same size, 8-bit): StereoCalibrator over
+/// all pairs. Pairs where either image misses the board are skipped (pairs_rejected).
 StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const std::vector<cv::Mat>& right,
                                         const StereoCalibrationOptions& options);
 

@@ -3,6 +3,7 @@
 // back a rig that projects like the true one.
 #include "stereodock/vision/stereo_calibration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -66,6 +67,28 @@ TEST(StereoCalibrationTest, TooFewBoardsIsAnErrorThatSaysHowMany) {
   } catch (const CalibrationError& e) {
     EXPECT_NE(std::string(e.what()).find("found in both images of 0 of 5"), std::string::npos) << e.what();
   }
+}
+
+TEST(StereoCalibrationTest, TheCalibratorCountsPairsAsTheyAreAdded) {
+  StereoCalibrationOptions o;
+  o.board = {cv::Size(9, 6), 0.03};
+  o.min_pairs = 3;
+  const Views v = MakeViews(TrueRig(), o.board, 6, 1);
+  StereoCalibrator c(o);
+  std::vector<int> found;
+  for (std::size_t i = 0; i < v.left.size(); ++i) {
+    if (i == 2) {
+      EXPECT_FALSE(c.Add(v.left[i], cv::Mat()));  // a missing right image
+    }
+    if (c.Add(v.left[i], v.right[i])) found.push_back(c.pairs_seen() - 1);
+  }
+  EXPECT_EQ(c.pairs_seen(), 7);
+  EXPECT_EQ(c.pairs_found(), static_cast<int>(found.size()));
+  ASSERT_GE(c.pairs_found(), 3);
+  const StereoCalibrationResult r = c.Calibrate();
+  EXPECT_EQ(r.pairs_used, found);
+  EXPECT_EQ(r.pairs_used.size() + r.pairs_rejected.size(), 7u);
+  EXPECT_NE(std::find(r.pairs_rejected.begin(), r.pairs_rejected.end(), 2), r.pairs_rejected.end());
 }
 
 TEST(StereoCalibrationTest, BadInputsAreErrors) {
