@@ -311,10 +311,11 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
     cmd.voltages = AxisVoltages::Neutral();
     cmd.voltages.surge_v = options_.back_off_surge_v;
   } else if (state_ == DockingState::kSearch) {
-    // Turn towards the side where the marker was last seen: a marker at +y_H (starboard)
-    // needs a positive yaw about z_H (down). The controller's yaw loop turns the vehicle
-    // by -sign(e_yaw) (e_yaw = yaw_d - yaw of M in H, docs/control.md), so ask it for the
-    // direction and scale to the search voltage.
+    // Towards the side where the marker was last seen, without a pose: by swaying when it
+    // left the view facing the cameras (drift), else by turning. A marker at +y_H
+    // (starboard) needs a positive yaw about z_H (down); the controller's yaw loop turns the
+    // vehicle by -sign(e_yaw) (e_yaw = yaw_d - yaw of M in H, docs/control.md), so ask it
+    // for the direction (of either axis) and scale to the search voltage.
     cmd.voltages = AxisVoltages::Neutral();
     if (search_sways_) {
       // Towards the side the marker was last seen on, as the servoing sway would move:
