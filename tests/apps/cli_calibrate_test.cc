@@ -1,11 +1,13 @@
 // `stereodock calibrate`: synthetic chessboard views written as image sequences become a
 // calibration file that --calib reads and that projects like the true rig; bad inputs are
 // one-line errors naming the option.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "stereodock/io/calibration_io.h"
@@ -47,6 +49,22 @@ TEST_F(CliCalibrate, WritesACalibrationThatProjectsLikeTheTrueRig) {
   const geometry::StereoRig rig = io::LoadStereoCalibration(out);  // the file --calib reads
   EXPECT_LT(MaxProjectionDifference(TrueRig(), rig), 0.6);  // as the library test: 0.37 px
   EXPECT_NEAR(rig.baseline_m(), TrueRig().baseline_m(), 0.003);
+
+  // End to end: the marker imaged through the true rig, estimated through the calibrated one.
+  const std::string truth = *dir_ + "/truth.yaml", left = *dir_ + "/marker_l.png", right = *dir_ + "/marker_r.png";
+  io::SaveStereoCalibration(truth, TrueRig());
+  const CliResult rendered = RunCli({"render", "--calib", truth, "--marker", ConfigPath("marker.yaml"), "--pose",
+                                     "0.6,0.03,-0.05,0,0,4", "--left", left, "--right", right});
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  const CliResult est = RunCli({"estimate", "--calib", out, "--marker", ConfigPath("marker.yaml"), "--left", left,
+                                "--right", right, "--frames", "10", "--generations", "30", "--json"});
+  ASSERT_EQ(est.exit_code, 0) << est.err;
+  const auto j = nlohmann::json::parse(est.out);
+  EXPECT_TRUE(j.at("detected").get<bool>());
+  const auto p = j.at("position_m");
+  const double err = std::hypot(p[0].get<double>() - 0.6, p[1].get<double>() - 0.03, p[2].get<double>() + 0.05);
+  std::printf("marker at 0.6 m through the calibrated rig: %.2f mm from the truth\n", 1e3 * err);
+  EXPECT_LT(err, 0.002);  // 0.47 mm at this commit
 }
 
 TEST_F(CliCalibrate, BadInputsAreOneLineErrorsNamingTheOption) {
