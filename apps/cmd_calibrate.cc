@@ -127,8 +127,7 @@ Command AddCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--free-k3", a->free_k3, "estimate the third radial coefficient too (needs many well-spread views)");
   return {sub, [a] {
-            if (!a->sbs.empty() && (!a->left.empty() || !a->right.empty()))
-              throw InputError("command line", "--sbs", "give either --sbs or --left and --right");
+            // --sbs with --left/--right is refused by io::StereoSource, as for `run`.
             if (a->sbs.empty() && (a->left.empty() || a->right.empty()))
               throw InputError("command line", a->left.empty() ? "--left" : "--right", "is required (or --sbs)");
             return RunCalibrate(*a);
