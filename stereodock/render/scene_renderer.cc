@@ -240,6 +240,7 @@ struct Scratch {
   cv::Mat bubble_src;
   std::vector<const std::int8_t*> noise_rows;
   std::vector<V3> anchor;            // shaded colour of kAnchor pixels
+  std::vector<std::uint8_t> anchor_k;  // ... and the small object they show (index into CameraFrame::small)
   // One reduced row of pool hits, structure of arrays (PoolRow).
   std::vector<float> r_t, r_pz, r_u, r_v, r_fp, r_eled, r_dist, r_veil;
   std::vector<std::int32_t> r_face;
@@ -1742,6 +1743,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   if (sc->need.size() != npx) sc->need.assign(npx, 0);
   sc->id.resize(npx);
   sc->anchor.resize(npx);
+  sc->anchor_k.resize(npx);
   sc->span0.assign(h, w);
   sc->span1.assign(h, 0);
   auto mark_rect = [&](int x0, int y0, int x1, int y1, std::uint8_t bit) {
@@ -1934,12 +1936,103 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     p[1] = Sat8(c.y + (nz ? nz[1] : 0));
     p[2] = Sat8(c.z + (nz ? nz[2] : 0));
   };
+  // The mean of the anchors (interior pixels on the even grid) around (x, y) if they all
+  // show the object `k` (index, `same_object`) or objects with the id `id`.
+  auto anchor_mean = [&](int x, int y, bool same_object, int k, std::uint8_t id, V3* mean) {
+    int ax[4], ay[4], na = 0;
+    if (x & 1) {
+      if (y & 1) {
+        const int xs2[4] = {x - 1, x + 1, x - 1, x + 1}, ys2[4] = {y - 1, y - 1, y + 1, y + 1};
+        for (int q = 0; q < 4; ++q) ax[na] = xs2[q], ay[na++] = ys2[q];
+      } else {
+        ax[0] = x - 1, ay[0] = y, ax[1] = x + 1, ay[1] = y, na = 2;
+      }
+    } else {
+      ax[0] = x, ay[0] = y - 1, ax[1] = x, ay[1] = y + 1, na = 2;
+    }
+    V3 c(0, 0, 0);
+    for (int q = 0; q < na; ++q) {
+      if (ax[q] < 0 || ay[q] < 0 || ax[q] >= w || ay[q] >= h) return false;
+      const std::size_t j = static_cast<std::size_t>(ay[q]) * w + ax[q];
+      if (!(sc->need[j] & kAnchor) || (same_object ? sc->anchor_k[j] != k : sc->id[j] != id)) return false;
+      c += sc->anchor[j];
+    }
+    *mean = c * (1.0f / na);
+    return true;
+  };
+  // One marked pixel: the small objects along its ray (`mask`), composited over the
+  // background. Interior pixels on the even grid are kept as anchors for the second sweep;
+  // with `from_anchors`, interior pixels off it take the mean of their anchors.
+  auto cast = [&](int x, int y, bool full, std::uint64_t mask, bool from_anchors) {
+    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
+    SmallSample qs[8];
+    const int nq = mask ? small_query(re.d, mask, qs) : 0;
+    if (nq == 0) {
+      std::uint8_t id;
+      float tb;
+      if (!full) {
+        ids[x] = lid(cy[y], cx[x]);
+        return;  // the interpolated background stays
+      }
+      write(x, y, background(re.d, re.vig, x, y, float(x), float(y), true, &id, &tb));
+      ids[x] = id;
+      return;
+    }
+    int front = 0;
+    for (int i = 1; i < nq; ++i)
+      if (qs[i].depth < qs[front].depth) front = i;
+    const SmallSample& q = qs[front];
+    // The background matters when a box may be in front or the object covers partly.
+    std::uint8_t bid = lid(cy[y], cx[x]);
+    float tb = kNoHit;
+    V3 bg;
+    const unsigned may = f.small[q.k].occluders;
+    const unsigned bid_bit = bid == kIdPool ? 0u : (bid >= kIdPlate ? 2u : 1u);
+    const bool need_bg = full || (bid_bit & may) || q.cov < 1.f;
+    if (need_bg) bg = background(re.d, re.vig, x, y, float(x), float(y), full, &bid, &tb, may);
+    if (tb < q.depth) {  // a box in front of the small object
+      ids[x] = bid;
+      if (full) write(x, y, bg);
+      return;
+    }
+    const bool interior = q.hit && q.cov >= 1.f;
+    std::uint8_t& nb = sc->need[static_cast<std::size_t>(y) * w + x];
+    nb |= kHasSmall;
+    V3 mean;
+    if (interior && from_anchors && ((x | y) & 1) && anchor_mean(x, y, false, q.k, f.small[q.k].id, &mean)) {
+      ids[x] = f.small[q.k].id;
+      nb |= kDeferred;
+      write(x, y, mean);
+      return;
+    }
+    const V3 cf = shade_small(re.d, q) * re.vig;
+    V3 c = cf;
+    if (q.cov < 1.f) {
+      // What the pixel sees beside the object: the nearest other hit, or the background.
+      int second = -1;
+      for (int i = 0; i < nq; ++i)
+        if (i != front && qs[i].hit && qs[i].t < tb && (second < 0 || qs[i].t < qs[second].t)) second = i;
+      const V3 behind = second >= 0 ? shade_small(re.d, qs[second]) * re.vig : bg;
+      c = behind + (cf - behind) * q.cov;
+      ids[x] = q.cov >= 0.5f ? f.small[q.k].id : (second >= 0 ? f.small[qs[second].k].id : bid);
+    } else {
+      ids[x] = f.small[q.k].id;
+    }
+    if (interior && !((x | y) & 1)) {
+      nb |= kAnchor;
+      sc->anchor[static_cast<std::size_t>(y) * w + x] = c;
+      sc->anchor_k[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(q.k);
+    }
+    write(x, y, c);
+  };
+  // First sweep: every marked pixel except those off the even grid that may see a small
+  // object; these wait for the anchors around them.
   long detail = 0;
   sc->deferred_px.clear();
   sc->full_px.clear();
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
-    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
     const std::uint64_t* brow = &sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x];
     const std::uint64_t rmask = f.row_small[y];
     for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
@@ -1950,113 +2043,35 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         if (x >= sc->span1[y] || !n[x]) continue;
       }
       ++detail;
-      const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
       const bool full = (n[x] & kNeedFull) != 0;
       if (full) sc->full_px.push_back(y * w + x);
       const std::uint64_t mask = brow[x / kBlock] & rmask & f.col_small[x];
-      SmallSample qs[8];
-      const int nq = mask ? small_query(re.d, mask, qs) : 0;
-      if (nq == 0) {
-        std::uint8_t id;
-        float tb;
-        if (!full) {
-          ids[x] = lid(cy[y], cx[x]);
-          continue;  // the interpolated background stays
-        }
-        write(x, y, background(re.d, re.vig, x, y, float(x), float(y), true, &id, &tb));
-        ids[x] = id;
-        continue;
-      }
-      int front = 0;
-      for (int i = 1; i < nq; ++i)
-        if (qs[i].depth < qs[front].depth) front = i;
-      const SmallSample& q = qs[front];
-      // The background matters when a box may be in front or the object covers partly.
-      std::uint8_t bid = lid(cy[y], cx[x]);
-      float tb = kNoHit;
-      V3 bg;
-      const unsigned may = f.small[q.k].occluders;
-      const unsigned bid_bit = bid == kIdPool ? 0u : (bid >= kIdPlate ? 2u : 1u);
-      const bool need_bg = full || (bid_bit & may) || q.cov < 1.f;
-      if (need_bg) bg = background(re.d, re.vig, x, y, float(x), float(y), full, &bid, &tb, may);
-      if (tb < q.depth) {  // a box in front of the small object
-        ids[x] = bid;
-        if (full) write(x, y, bg);
-        continue;
-      }
-      const bool interior = q.hit && q.cov >= 1.f;
-      std::uint8_t& nb = sc->need[static_cast<std::size_t>(y) * w + x];
-      nb |= kHasSmall;
-      if (interior && ((x | y) & 1)) {
-        // Smooth inside the object: interpolated from the even grid in the second sweep.
-        ids[x] = f.small[q.k].id;
-        nb |= kDeferred;
+      if (mask && ((x | y) & 1)) {
         sc->deferred_px.push_back(y * w + x);
         continue;
       }
-      const V3 cf = shade_small(re.d, q) * re.vig;
-      V3 c = cf;
-      if (q.cov < 1.f) {
-        // What the pixel sees beside the object: the nearest other hit, or the background.
-        int second = -1;
-        for (int i = 0; i < nq; ++i)
-          if (i != front && qs[i].hit && qs[i].t < tb && (second < 0 || qs[i].t < qs[second].t)) second = i;
-        const V3 behind = second >= 0 ? shade_small(re.d, qs[second]) * re.vig : bg;
-        c = behind + (cf - behind) * q.cov;
-        ids[x] = q.cov >= 0.5f ? f.small[q.k].id : (second >= 0 ? f.small[qs[second].k].id : bid);
-      } else {
-        ids[x] = f.small[q.k].id;
-      }
-      if (interior) {
-        nb |= kAnchor;
-        sc->anchor[static_cast<std::size_t>(y) * w + x] = c;
-      }
-      write(x, y, c);
+      cast(x, y, full, mask, false);
     }
   }
-  // Second sweep: interior pixels between anchors of the same object take their mean;
-  // the others are shaded after all.
-  long shaded_late = 0;
+  // Second sweep: a deferred pixel that only one small object may reach, and whose anchors
+  // (the even-grid pixels around it) are all inside that object, takes their mean without
+  // a ray: the object is convex (a sphere or a capped cylinder), so the pixel is inside it
+  // too. The others are ray-cast, and take the mean of their anchors when they turn out to
+  // be inside an object that the anchors show as well.
   for (const std::int32_t px : sc->deferred_px) {
-    {
-      const int y = px / w, x = px - y * w;
-      const std::size_t row = static_cast<std::size_t>(y) * w;
-      const std::uint8_t id = sc->id[row + x];
-      int ax[4], ay[4], na = 0;
-      if (x & 1) {
-        if (y & 1) {
-          const int xs2[4] = {x - 1, x + 1, x - 1, x + 1}, ys2[4] = {y - 1, y - 1, y + 1, y + 1};
-          for (int q = 0; q < 4; ++q) ax[na] = xs2[q], ay[na++] = ys2[q];
-        } else {
-          ax[0] = x - 1, ay[0] = y, ax[1] = x + 1, ay[1] = y, na = 2;
-        }
-      } else {
-        ax[0] = x, ay[0] = y - 1, ax[1] = x, ay[1] = y + 1, na = 2;
-      }
-      bool ok = true;
-      V3 c(0, 0, 0);
-      for (int q = 0; q < na && ok; ++q) {
-        if (ax[q] < 0 || ay[q] < 0 || ax[q] >= w || ay[q] >= h) { ok = false; break; }
-        const std::size_t j = static_cast<std::size_t>(ay[q]) * w + ax[q];
-        ok = (sc->need[j] & kAnchor) && sc->id[j] == id;
-        if (ok) c += sc->anchor[j];
-      }
-      if (ok) {
-        write(x, y, c * (1.0f / na));
-        continue;
-      }
-      ++shaded_late;
-      const RayEntry& re = fr[row + x];
-      SmallSample qs[8];
-      const int nq = small_query(
-          re.d, sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x + x / kBlock] & f.row_small[y] & f.col_small[x], qs);
-      int front = 0;
-      for (int i = 1; i < nq; ++i)
-        if (qs[i].depth < qs[front].depth) front = i;
-      if (nq > 0) write(x, y, shade_small(re.d, qs[front]) * re.vig);
+    const int y = px / w, x = px - y * w;
+    const std::uint64_t mask =
+        sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x + x / kBlock] & f.row_small[y] & f.col_small[x];
+    const int k = __builtin_ctzll(mask);
+    V3 mean;
+    if ((mask & (mask - 1)) == 0 && anchor_mean(x, y, true, k, 0, &mean)) {
+      sc->id[px] = f.small[k].id;
+      sc->need[px] |= kHasSmall | kDeferred;
+      write(x, y, mean);
+      continue;
     }
+    cast(x, y, (sc->need[px] & kNeedFull) != 0, mask, true);
   }
-  (void)shaded_late;
   if (st) st->detail_pixels += detail;
 
   // 6. Antialias the edges between background objects (box faces, hole, pool) in the
