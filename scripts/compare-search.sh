@@ -42,12 +42,12 @@ xargs -P 2 -L 1 sh -c 'nice -n 10 "$0" simulate "$1" --out "$2" --seed "$3" --no
 /usr/bin/python3 - "$out" "$seeds" <<'PY'
 import json, statistics as st, sys
 out, seeds = sys.argv[1], int(sys.argv[2])
-print("| current | config | search | docked | time to dock, median / max (s) | docking attempts, median / max | searches: swayed / yawed / found the marker | aborted | thrust on a stale pose |")
+print("| current | config | search | docked | time to dock, median / max (s) | docking attempts, median / max | searches: swayed / yawed / faced and swayed / found the marker | aborted | thrust on a stale pose |")
 print("|---|---|---|---|---|---|---|---|---|")
 for v, cfg in (("0.04", "off"), ("0.05", "hold-pd")):
     for search in ("sway", "yaw"):
         docked, times, attempts, stale, aborted = 0, [], [], 0, 0
-        swayed = yawed = found = 0
+        swayed = yawed = faced = found = 0
         for s in range(1, seeds + 1):
             d = f"{out}/current-{v}-{cfg}-{search}-{s}"
             j = json.load(open(d + "/summary.json"))
@@ -60,8 +60,9 @@ for v, cfg in (("0.04", "off"), ("0.05", "hold-pd")):
             for line in open(d + "/events.log"):
                 swayed += "swaying towards it" in line
                 yawed += "searching towards" in line
+                faced += "to face it" in line
                 found += "search -> servoing" in line
         t = f"{st.median(times):.1f} / {max(times):.1f}" if times else "–"
         a = f"{st.median(attempts):g} / {max(attempts)}" if attempts else "–"
-        print(f"| {v} m/s | {cfg} | {search} | {docked}/{seeds} | {t} | {a} | {swayed} / {yawed} / {found} | {aborted} | {stale} |")
+        print(f"| {v} m/s | {cfg} | {search} | {docked}/{seeds} | {t} | {a} | {swayed} / {yawed} / {faced} / {found} | {aborted} | {stale} |")
 PY

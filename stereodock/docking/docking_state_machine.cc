@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, no_progress_s, progress_step_m, approach_hold_fitness,
+                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, no_progress_s, progress_step_m, approach_hold_fitness,
                    approach_timeout_s})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
@@ -63,6 +63,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
   if (!(search_sway_offset_v >= 0.0 && search_sway_offset_v <= 2.5)) return fail("search_sway_offset_v must be in [0, 2.5]");
   if (!(search_turned_rad >= 0.0)) return fail("search_turned_rad must be >= 0");
+  if (!(search_yaw_band_rad >= 0.0)) return fail("search_yaw_band_rad must be >= 0");
+  if (!(search_yaw_rate_rad_s > 0.0)) return fail("search_yaw_rate_rad_s must be > 0");
   if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
   if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
   if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
@@ -187,15 +189,29 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
         Enter(DockingState::kServoing, t, "marker detected again");
       } else if (t - state_entered_s_ >= options_.safe_hold_s) {
         if (options_.search_s > 0.0 && std::abs(ExpectedBearing()) >= options_.search_bearing_rad) {
-          search_sways_ = options_.search_sway_offset_v > 0.0 &&
-                          std::abs(ExpectedMarkerYaw()) < options_.search_turned_rad;
+          const double yaw = ExpectedMarkerYaw(), bearing = ExpectedBearing();
+          const bool can_sway = options_.search_sway_offset_v > 0.0;
+          if (can_sway && std::abs(yaw) < options_.search_turned_rad)
+            search_mode_ = SearchMode::kSway;
+          else if (!can_sway || std::abs(yaw - bearing) < options_.search_yaw_band_rad)
+            search_mode_ = SearchMode::kYaw;
+          else
+            search_mode_ = SearchMode::kFaceAndSway;
           std::ostringstream os;
           os << "safe hold elapsed; marker last seen at bearing " << bearing_.last_value() * 180.0 / M_PI
              << " deg moving " << bearing_.rate() * 180.0 / M_PI << " deg/s";
-          if (search_sways_)
-            os << ", turned by " << ExpectedMarkerYaw() * 180.0 / M_PI << " deg: swaying towards it";
-          else
-            os << ": searching towards " << ExpectedBearing() * 180.0 / M_PI << " deg";
+          if (search_mode_ == SearchMode::kSway) {
+            os << ", turned by " << yaw * 180.0 / M_PI << " deg: swaying towards it";
+          } else if (search_mode_ == SearchMode::kYaw) {
+            os << ": searching towards " << bearing * 180.0 / M_PI << " deg";
+          } else {
+            // Turning by the marker's yaw faces it and moves its bearing to bearing - yaw.
+            search_turn_rad_ = yaw;
+            search_sway_sign_ = bearing - yaw > 0.0 ? 1.0 : -1.0;
+            os << ", turned by " << yaw * 180.0 / M_PI << " deg: turning by " << yaw * 180.0 / M_PI
+               << " deg to face it (" << std::abs(yaw) / options_.search_yaw_rate_rad_s
+               << " s) while swaying towards " << (search_sway_sign_ > 0.0 ? "+" : "-") << "y";
+          }
           Enter(DockingState::kSearch, t, os.str());
         } else {
           Enter(DockingState::kBackOff, t, "safe hold elapsed, backing off");
@@ -317,18 +333,33 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
     // vehicle by -sign(e_yaw) (e_yaw = yaw_d - yaw of M in H, docs/control.md), so ask it
     // for the direction (of either axis) and scale to the search voltage.
     cmd.voltages = AxisVoltages::Neutral();
-    if (search_sways_) {
-      // Towards the side the marker was last seen on, as the servoing sway would move:
-      // e_y = y_d - y of M in H, so a marker at -y_H asks for e_y > 0.
+    // Sway towards a marker at +y_H (sign > 0) or -y_H, as the servoing sway would move:
+    // e_y = y_d - y of M in H, so a marker at -y_H asks for e_y > 0.
+    auto sway_towards = [&](double sign) {
       control::PoseError side;
-      side.y_m = search_side_y_ > options_.y_m ? -1.0 : 1.0;
+      side.y_m = sign > 0.0 ? -1.0 : 1.0;
       const double dir = controller_.Compute(side).sway_v - control::kNeutralVolts;
       if (dir != 0.0) cmd.voltages.sway_v = control::kNeutralVolts + std::copysign(options_.search_sway_offset_v, dir);
-    } else {
+    };
+    // Turn so that the marker's bearing (or yaw) in H decreases (sign > 0) or increases.
+    auto turn_to_reduce = [&](double sign) {
       control::PoseError turn;
-      turn.yaw_rad = ExpectedBearing() > 0.0 ? -1.0 : 1.0;
+      turn.yaw_rad = sign > 0.0 ? -1.0 : 1.0;
       const double dir = controller_.Compute(turn).yaw_v - control::kNeutralVolts;
       if (dir != 0.0) cmd.voltages.yaw_v = control::kNeutralVolts + std::copysign(options_.search_yaw_offset_v, dir);
+    };
+    switch (search_mode_) {
+      case SearchMode::kSway:
+        sway_towards(search_side_y_ - options_.y_m);
+        break;
+      case SearchMode::kYaw:
+        turn_to_reduce(ExpectedBearing());
+        break;
+      case SearchMode::kFaceAndSway:
+        if (t - state_entered_s_ < std::abs(search_turn_rad_) / options_.search_yaw_rate_rad_s)
+          turn_to_reduce(search_turn_rad_);
+        sway_towards(search_sway_sign_);
+        break;
     }
   } else {
     cmd.voltages = AxisVoltages::Neutral();  // safe

@@ -68,6 +68,19 @@ struct DockingOptions {
   /// search_sway_offset_v, heading kept. 0 V: always yaw (before 2026-12-15).
   double search_turned_rad = 0.15;
   double search_sway_offset_v = 1.2;
+  /// A marker last seen turned (beyond search_turned_rad) is searched by yawing towards its
+  /// bearing only when that leaves it turned by less than this: the marker's yaw in H minus
+  /// its bearing does not change when the vehicle yaws, and the estimator finds yaws within
+  /// ±0.30 rad (the search box's ε of ±0.15), so 0.25 rad keeps a margin. Beyond it (turned
+  /// one way and off to the other side, e.g. after a yaw search overshot) the search turns
+  /// the vehicle to face the marker (by its expected yaw, for |yaw| / search_yaw_rate_rad_s)
+  /// while swaying towards the side where that turn puts it. Used only when
+  /// search_sway_offset_v > 0.
+  double search_yaw_band_rad = 0.25;
+  /// The vehicle's yaw rate at |v3 - 2.5| = search_yaw_offset_v, rad/s, for the time of the
+  /// facing turn above (0.2 rad/s: the default vehicle turned 70° in 6 s of search,
+  /// docs/docking.md).
+  double search_yaw_rate_rad_s = 0.2;
   /// Watchdog (dock mode only): servoing or docking without progress for this long aborts
   /// the run with zero thrust. Progress: the alignment error max(|e_y|, |e_z|, |e_x| beyond
   /// start_x_tolerance_m) reaching a new low by progress_step_m, docking starting, or x_d
@@ -185,8 +198,13 @@ class DockingStateMachine {
   control::RateFilter bearing_{0.1, 0.2};
   /// The marker's yaw in H at its detections, and its rate, rad/s (the search's choice).
   control::RateFilter marker_yaw_{0.1, 0.2};
-  bool search_sways_ = false;       ///< this search sways (true) or yaws (false)
+  /// How this search moves: sway towards the marker, yaw towards its bearing, or turn to
+  /// face it while swaying (DockingOptions::search_yaw_band_rad).
+  enum class SearchMode { kSway, kYaw, kFaceAndSway };
+  SearchMode search_mode_ = SearchMode::kYaw;
   double search_side_y_ = 0.0;      ///< y of the marker in H at its last detection, m
+  double search_turn_rad_ = 0.0;    ///< kFaceAndSway: the turn that faces the marker, rad
+  double search_sway_sign_ = 0.0;   ///< kFaceAndSway: +1 sway towards +y_H, -1 towards -y_H
   /// d e_y / dt over the fresh poses of the pose-using states (the kPd sway law's damping);
   /// restarted when a pose-using state is entered from another state or left.
   control::RateFilter sway_rate_{0.1, 0.2};

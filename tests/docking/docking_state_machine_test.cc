@@ -290,6 +290,67 @@ TEST_F(DockingTest, MarkerThatDriftedOutOfViewIsSearchedBySwayingTowardsIt) {
   EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), o.search_yaw_offset_v, 1e-12);
 }
 
+// Turned one way and off to the other side (a yaw search that overshot): yawing towards the
+// bearing would turn the marker's face further away, and swaying alone leaves it turned
+// beyond what the estimator finds. The search turns the vehicle by the marker's yaw to face
+// it, for |yaw| / search_yaw_rate_rad_s, while swaying towards the side where that turn puts
+// it (bearing - yaw), and then sways only.
+TEST_F(DockingTest, MarkerTurnedAndOffToTheOtherSideIsFacedWhileSwayingTowardsIt) {
+  const control::PController ctl{control::ControllerOptions{}};
+  control::PoseError turn_right;  // the error the yaw loop sees when the vehicle must turn to +yaw
+  turn_right.yaw_rad = -0.2;
+  const double right_sign = ctl.Compute(turn_right).yaw_v - 2.5;
+  ASSERT_NE(right_sign, 0.0);
+  for (const double side : {+1.0, -1.0}) {
+    Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
+    // bearing 11 deg to `side`, turned 23 deg the other way: yaw - bearing = 34 deg
+    const double yaw = -side * 0.40;
+    for (int k = 0; k < 5; ++k) d.Step(SeenTurned(d.t, Vec3(0.6, side * 0.12, -0.067), yaw));
+    DockingCommand c;
+    while (d.sm.state() != DockingState::kSearch && d.t < 10.0) c = d.Step(Unseen(d.t));
+    ASSERT_EQ(d.sm.state(), DockingState::kSearch) << side;
+    EXPECT_NE(d.sm.transitions().back().cause.find("to face it"), std::string::npos)
+        << d.sm.transitions().back().cause;
+    const double search_from = d.t;
+    const double turn_s = std::abs(yaw) / d.sm.options().search_yaw_rate_rad_s;
+    int turning = 0, swaying_only = 0;
+    while (d.t < search_from + d.sm.options().search_s - 2 * kDt) {
+      c = d.Step(Unseen(d.t));
+      ASSERT_EQ(c.state, DockingState::kSearch) << d.t;
+      // The marker is at `side` after the turn: sway towards it throughout (docs/control.md:
+      // v2 > 2.5 pushes along +y_H).
+      EXPECT_NEAR(c.voltages.sway_v - 2.5, side * d.sm.options().search_sway_offset_v, 1e-12) << d.t;
+      if (c.voltages.yaw_v != 2.5) {
+        ++turning;
+        EXPECT_LT(d.t - search_from, turn_s + 2 * kDt);
+        EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), d.sm.options().search_yaw_offset_v, 1e-12);
+        // Facing it cancels its yaw: a marker turned to -yaw (side +1) needs the vehicle to
+        // turn to -yaw, i.e. away from the side where it is seen.
+        EXPECT_LT((c.voltages.yaw_v - 2.5) * right_sign * side, 0.0) << "turns the wrong way, side " << side;
+      } else {
+        ++swaying_only;
+        EXPECT_GT(d.t - search_from, turn_s - 2 * kDt);
+      }
+      EXPECT_DOUBLE_EQ(c.voltages.surge_v, 2.5);
+      EXPECT_DOUBLE_EQ(c.voltages.heave_v, 2.5);
+      EXPECT_FALSE(c.pose_used);
+    }
+    EXPECT_NEAR(turning * kDt, turn_s, 2 * kDt);
+    EXPECT_GT(swaying_only, 0);
+    c = d.Step(Seen(d.t, Vec3(0.6, side * 0.2, -0.067)));
+    EXPECT_EQ(c.state, DockingState::kServoing);
+  }
+  // With search_sway_offset_v = 0 the same marker is searched by yawing towards its bearing.
+  DockingOptions o = SingleFrameDetection();
+  o.search_sway_offset_v = 0.0;
+  Driver d{DockingStateMachine(o, ctl)};
+  for (int k = 0; k < 5; ++k) d.Step(SeenTurned(d.t, Vec3(0.6, 0.12, -0.067), -0.40));
+  while (d.sm.state() != DockingState::kSearch && d.t < 10.0) d.Step(Unseen(d.t));
+  const DockingCommand c = d.Step(Unseen(d.t));
+  EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+  EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign, 0.0);
+}
+
 TEST_F(DockingTest, MarkerLostMidViewIsNotSearchedAndSearchTimesOut) {
   Step(Seen(t_, Vec3(0.6, 0.02, -0.067)));  // bearing 2 deg: lost in view (occluded)
   DockingCommand c;

@@ -135,15 +135,16 @@ TEST(ScenarioIoTest, DefaultsAreThePapers) {
 TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
   const sim::Scenario s = ParseScenario(
       "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
-      "docking: {approach_timeout_s: 0, search_turned_deg: 12, search_sway_offset_v: 0.9}\n",
+      "docking: {approach_timeout_s: 0, search_turned_deg: 12, search_sway_offset_v: 0.9,\n"
+      "          search_yaw_band_deg: 20, search_yaw_rate_deg_s: 15}\n",
       "t.yaml");
-  EXPECT_EQ(s.docking.approach_timeout_s, 0.0);
-  EXPECT_NEAR(s.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
-  EXPECT_EQ(s.docking.search_sway_offset_v, 0.9);
-  const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
-  EXPECT_EQ(back.docking.approach_timeout_s, 0.0);
-  EXPECT_NEAR(back.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
-  EXPECT_EQ(back.docking.search_sway_offset_v, 0.9);
+  for (const sim::Scenario& x : {s, ParseScenario(FormatScenario(s), "resolved.yaml")}) {
+    EXPECT_EQ(x.docking.approach_timeout_s, 0.0);
+    EXPECT_NEAR(x.docking.search_turned_rad, 12.0 * M_PI / 180.0, 1e-12);
+    EXPECT_EQ(x.docking.search_sway_offset_v, 0.9);
+    EXPECT_NEAR(x.docking.search_yaw_band_rad, 20.0 * M_PI / 180.0, 1e-12);
+    EXPECT_NEAR(x.docking.search_yaw_rate_rad_s, 15.0 * M_PI / 180.0, 1e-12);
+  }
 }
 TEST(ScenarioIoTest, DistractorsAreReadAndWrittenBack) {
   const sim::Scenario s = LoadScenario(STEREODOCK_SOURCE_DIR "/scenarios/dock-front-distractors.yaml");
@@ -200,14 +201,16 @@ TEST(ScenarioIoTest, BadDistractorsAreNamed) {
   }
 }
 
-TEST(ScenarioIoTest, SwaySearchVoltageOutOfRangeIsNamed) {
-  try {
-    ParseScenario("name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {search_sway_offset_v: 3}\n",
-                  "sway.yaml");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "sway.yaml");
-    EXPECT_EQ(e.field(), "docking.search_sway_offset_v");
+TEST(ScenarioIoTest, BadSearchSettingsAreNamed) {
+  for (const std::string field : {"search_sway_offset_v: 3", "search_yaw_rate_deg_s: 0", "search_yaw_band_deg: -1"}) {
+    try {
+      ParseScenario("name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {" + field + "}\n",
+                    "search.yaml");
+      ADD_FAILURE() << field << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "search.yaml");
+      EXPECT_EQ(e.field(), "docking." + field.substr(0, field.find(':')));
+    }
   }
 }
 

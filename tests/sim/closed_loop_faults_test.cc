@@ -24,13 +24,19 @@ bool UsesPose(DockingState s) {
 
 // The invariant of every run: a period whose voltages did not come from this period's
 // fresh pose thrusts only with the fixed open-loop levels of approach, back-off and search;
-// in the pose-using, safe and aborted states it is neutral. Every used pose was fresh.
-void ExpectNoThrustWithoutAFreshPose(const RunResult& r) {
+// in the pose-using, safe and aborted states it is neutral. Every used pose was fresh, and a
+// detection, except the approach hold's (`hold_fitness` >= 0: the run has it on), which
+// needs F >= hold_fitness only.
+void ExpectNoThrustWithoutAFreshPose(const RunResult& r, double hold_fitness = -1.0) {
   int checked = 0;
   for (const auto& row : r.rows) {
     if (row.pose_used) {
       EXPECT_EQ(row.frame, estimation::FrameCheck::kFresh) << row.t_s;
-      EXPECT_TRUE(row.estimated && row.detected) << row.t_s;
+      if (row.state == DockingState::kApproach && hold_fitness >= 0.0) {
+        EXPECT_TRUE(row.estimated && row.fitness >= hold_fitness) << row.t_s;
+      } else {
+        EXPECT_TRUE(row.estimated && row.detected) << row.t_s;
+      }
       EXPECT_TRUE(std::isfinite(row.est_H_T_M.translation().norm())) << row.t_s;
       continue;
     }
@@ -165,6 +171,48 @@ TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingToward
   const RunResult yawed = RunScenario(s);
   EXPECT_TRUE(yawed.Has("transition", "searching towards"));
   EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
+}
+
+// A marker turned one way and off to the other side: under a 0.05 m/s side current with the
+// approach hold and the pd sway law (seed 14, as scripts/compare-search.sh's hold-pd runs),
+// the marker drifts out of view at -30° while turned -13°; yawing towards its bearing found it
+// at the estimator's ±17° edge with the vehicle still turning, lost it within 0.1 s, and the
+// next yaw search spun the vehicle away (the run aborted). Facing it while swaying finds it
+// turned by little, and the run goes on to dock. 22 s of each.
+TEST(ClosedLoopFaultTest, MarkerTurnedAndOffToTheOtherSideIsFoundFacingIt) {
+  if (testing::Sanitized()) GTEST_SKIP() << "two 22 s closed-loop runs: Release only";
+  Scenario s = Load("stress/current-0.03");
+  s.disturbances.current.mean_W_m_per_s.y() = 0.05;
+  s.controller.sway_law = control::SwayLaw::kPd;
+  s.docking.approach_hold = true;
+  s.docking.approach_hold_fitness = 0.2;
+  s.seed = 14;
+  s.duration_s = 22.0;
+  const RunResult r = RunScenario(s);
+  const double search_at = r.When("transition", "to face it");
+  const double found_at = r.When("transition", "search -> servoing");
+  ASSERT_GT(search_at, 5.0);
+  ASSERT_GT(found_at, search_at);
+  EXPECT_GT(r.When("transition", "servoing -> docking"), found_at);
+  // Found turned by little (within half the estimator's range) and kept for the rest.
+  for (const auto& row : r.rows) {
+    if (row.state == DockingState::kSearch) {
+      EXPECT_FALSE(row.pose_used) << row.t_s;
+    }
+    if (row.t_s > found_at && row.t_s < found_at + 0.1) {
+      EXPECT_LT(std::abs(geometry::RollPitchYaw(row.true_H_T_M.rotation()).z()), 0.15) << row.t_s;
+    }
+    if (row.t_s > found_at) {
+      EXPECT_NE(row.state, DockingState::kSearch) << row.t_s;
+    }
+  }
+  ExpectNoThrustWithoutAFreshPose(r, s.docking.approach_hold_fitness);
+
+  s.docking.search_yaw_band_rad = M_PI;  // a turned marker is always searched by yawing
+  const RunResult yawed = RunScenario(s);
+  EXPECT_FALSE(yawed.Has("transition", "to face it"));
+  EXPECT_TRUE(yawed.Has("transition", "searching towards"));
+  EXPECT_FALSE(yawed.Has("transition", "-> docking"));
 }
 
 TEST(ClosedLoopFaultTest, DeadThrusterIsCaughtByTheWatchdogWhichStopsThrusting) {

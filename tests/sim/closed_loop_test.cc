@@ -199,7 +199,11 @@ void ExpectSameTelemetry(const RunResult& a, const RunResult& b) {
 // docks. Same seed, same damped sway law: the hold is the only difference. 45 s instead of
 // 150 s (with the hold it docked 18.1 s after the first detection when this test was
 // written; without it the marker was lost at 8.9 s and never docked in 150 s).
-TEST(ClosedLoopTest, ApproachHoldDocksAgainstACurrentThatTheApproachAloneDoesNot) {
+// 0.04 m/s of side current, pd sway law, seed 1: with the approach hold the marker stays in
+// view and the run docks; without it the vehicle arrives drifting and loses the marker in
+// servoing. Before the search could turn to face the marker while swaying (docs/docking.md)
+// that run never docked; now the search finds it again and the run docks, later.
+TEST(ClosedLoopTest, ApproachHoldKeepsTheMarkerInViewAgainstACurrentThatCarriesItOutOtherwise) {
   if (testing::Sanitized()) GTEST_SKIP() << "two 45 s runs: Release only";
   Scenario s = Load("stress/current-0.04-hold");
   ASSERT_TRUE(s.docking.approach_hold);
@@ -210,13 +214,18 @@ TEST(ClosedLoopTest, ApproachHoldDocksAgainstACurrentThatTheApproachAloneDoesNot
   EXPECT_TRUE(held.Has("hold", "approach hold"));
   EXPECT_LT(held.When("hold", "approach hold"), held.When("transition", "approach -> servoing"));
   EXPECT_FALSE(held.Has("transition", "servoing -> safe"));
+  EXPECT_LT(held.summary.lost_marker_s, 0.5);
   EXPECT_EQ(held.summary.thrust_on_stale_pose, 0);
 
   s.docking.approach_hold = false;
   const RunResult paper = RunScenario(s);
-  EXPECT_NE(paper.outcome, Outcome::kDocked);
   EXPECT_FALSE(paper.Has("hold", ""));
   EXPECT_TRUE(paper.Has("transition", "servoing -> safe"));  // the marker left the view
+  EXPECT_GT(paper.summary.lost_marker_s, 1.0);
+  if (paper.outcome == Outcome::kDocked) {
+    EXPECT_TRUE(paper.Has("transition", "marker found by the search"));
+    EXPECT_GT(paper.summary.time_to_dock_s, held.summary.time_to_dock_s + 1.0);
+  }
   EXPECT_EQ(paper.summary.thrust_on_stale_pose, 0);
 }
 
