@@ -52,6 +52,14 @@ DockingOptions SingleFrameDetection() {
   return o;
 }
 
+// The sign of v3 - 2.5 with which the controller turns the vehicle to +yaw (starboard): its
+// yaw loop's command for the error it sees then (e_yaw = yaw_d - yaw of M in H < 0).
+double RightTurnSign(const control::PController& ctl) {
+  control::PoseError turn_right;
+  turn_right.yaw_rad = -0.2;
+  return ctl.Compute(turn_right).yaw_v - 2.5;
+}
+
 // A state machine of its own with its clock: Step() advances one period past m.time_s.
 struct Driver {
   DockingStateMachine sm;
@@ -225,9 +233,7 @@ TEST(DockingDebounceTest, ReapproachNeedsConsecutiveDetectionsAgain) {
 // The vehicle turned (the marker's yaw in H beyond search_turned_rad): the search yaws.
 TEST_F(DockingTest, MarkerTurnedOutOfViewIsSearchedByYawingTowardsThatSide) {
   const control::PController ctl{control::ControllerOptions{}};
-  control::PoseError turn_right;  // the error the yaw loop sees when the vehicle must turn to +yaw
-  turn_right.yaw_rad = -0.2;
-  const double right_sign = ctl.Compute(turn_right).yaw_v - 2.5;
+  const double right_sign = RightTurnSign(ctl);
   ASSERT_NE(right_sign, 0.0);
   for (const double side : {+1.0, -1.0}) {
     Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
@@ -297,9 +303,7 @@ TEST_F(DockingTest, MarkerThatDriftedOutOfViewIsSearchedBySwayingTowardsIt) {
 // it (bearing - yaw), and then sways only.
 TEST_F(DockingTest, MarkerTurnedAndOffToTheOtherSideIsFacedWhileSwayingTowardsIt) {
   const control::PController ctl{control::ControllerOptions{}};
-  control::PoseError turn_right;  // the error the yaw loop sees when the vehicle must turn to +yaw
-  turn_right.yaw_rad = -0.2;
-  const double right_sign = ctl.Compute(turn_right).yaw_v - 2.5;
+  const double right_sign = RightTurnSign(ctl);
   ASSERT_NE(right_sign, 0.0);
   for (const double side : {+1.0, -1.0}) {
     Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
