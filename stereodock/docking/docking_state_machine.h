@@ -20,8 +20,9 @@ enum class DockingState {
   kDocked,    ///< D: x_d = 0.350 m reached and held
   kSafe,      ///< marker lost too long: zero thrust for safe_hold_s
   kBackOff,   ///< then reverse slowly for back_off_s, then approach again
-  kSearch,    ///< after the safe hold, when the marker left the view near its edge: yaw
-              ///< towards the side it left for up to search_s, then back off
+  kSearch,    ///< after the safe hold, when the marker left the view near its edge: sway,
+              ///< yaw, or turn to face it while swaying, towards the side it left, for up
+              ///< to search_s, then back off (DockingOptions::search_*)
   kAborted,   ///< no progress towards docking (e.g. a failed thruster), or an approach that
               ///< detects nothing for approach_timeout_s: zero thrust, terminal
 };
