@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Measures the search's sway mode (docking.search_sway_offset_v, docs/docking.md "Search")
-# against the search that always yaws (search_sway_offset_v: 0, the behaviour before it),
+# Measures the default search (sway, yaw, or face-and-sway by the marker's last yaw and
+# bearing, docs/docking.md "Search under a current"; its runs are tagged `sway`, printed
+# `default`) against the search that always yaws (search_sway_offset_v: 0, the behaviour
+# before the sway search),
 # under a lateral current, where the marker leaves the view because the vehicle drifts:
 #   current-0.04 off      0.04 ± 0.01 m/s, the paper's approach and on/off sway
 #   current-0.05 hold-pd  0.05 ± 0.01 m/s, the approach hold and the pd sway law
@@ -64,5 +66,5 @@ for v, cfg in (("0.04", "off"), ("0.05", "hold-pd")):
                 found += "search -> servoing" in line
         t = f"{st.median(times):.1f} / {max(times):.1f}" if times else "–"
         a = f"{st.median(attempts):g} / {max(attempts)}" if attempts else "–"
-        print(f"| {v} m/s | {cfg} | {search} | {docked}/{seeds} | {t} | {a} | {swayed} / {yawed} / {faced} / {found} | {aborted} | {stale} |")
+        print(f"| {v} m/s | {cfg} | {'default' if search == 'sway' else search} | {docked}/{seeds} | {t} | {a} | {swayed} / {yawed} / {faced} / {found} | {aborted} | {stale} |")
 PY
