@@ -5,6 +5,7 @@
 # before the sway search),
 # under a lateral current, where the marker leaves the view because the vehicle drifts:
 #   current-0.04 off      0.04 ± 0.01 m/s, the paper's approach and on/off sway
+#   current-0.04 pd       0.04 ± 0.01 m/s, the paper's approach and the pd sway law
 #   current-0.05 hold-pd  0.05 ± 0.01 m/s, the approach hold and the pd sway law
 # (scenarios/stress/current-0.03.yaml with the velocity edited), N seeds each, two runs at a
 # time, and prints a Markdown table. Needs a Release build (scripts/build.sh).
@@ -18,16 +19,16 @@ bin=build/release/bin/stereodock
 mkdir -p "$out"
 jobs="$out/jobs.txt"
 : >"$jobs"
-for v in 0.04 0.05; do
-  cfg=off
-  [ "$v" = 0.05 ] && cfg=hold-pd
+for vc in 0.04:off 0.04:pd 0.05:hold-pd; do
+  v=${vc%%:*}
+  cfg=${vc#*:}
   for search in sway yaw; do
     yaml="$out/current-$v-$cfg-$search.yaml"
     sed -e "s/velocity_mps: \[0.0, 0.03, 0.0\]/velocity_mps: [0.0, $v, 0.0]/" -e '/^name:/d' \
       scenarios/stress/current-0.03.yaml >"$yaml"
     printf 'name: current-%s-%s-%s\n' "$v" "$cfg" "$search" >>"$yaml"
     {
-      [ "$cfg" = hold-pd ] && printf 'controller:\n  sway_law: pd\n'
+      [ "$cfg" != off ] && printf 'controller:\n  sway_law: pd\n'
       printf 'docking:\n'
       [ "$cfg" = hold-pd ] && printf '  approach_hold: true\n  approach_hold_fitness: 0.2\n'
       [ "$search" = yaw ] && printf '  search_sway_offset_v: 0\n'
@@ -46,7 +47,7 @@ import json, statistics as st, sys
 out, seeds = sys.argv[1], int(sys.argv[2])
 print("| current | config | search | docked | time to dock, median / max (s) | docking attempts, median / max | searches: swayed / yawed / faced and swayed / found the marker | aborted | thrust on a stale pose |")
 print("|---|---|---|---|---|---|---|---|---|")
-for v, cfg in (("0.04", "off"), ("0.05", "hold-pd")):
+for v, cfg in (("0.04", "off"), ("0.04", "pd"), ("0.05", "hold-pd")):
     for search in ("sway", "yaw"):
         docked, times, attempts, stale, aborted = 0, [], [], 0, 0
         swayed = yawed = faced = found = 0
