@@ -275,12 +275,9 @@ class ScenarioParser {
     const YAML::Node n = r_.Map(root, "disturbances", "disturbances",
                                 {"pushes", "current", "bubbles", "occluders", "distractors", "light_steps"});
     if (!n.IsDefined()) return;
-    const YAML::Node pushes = r_.List(n, "pushes", "disturbances.pushes");
-    for (std::size_t i = 0; i < pushes.size(); ++i) {
-      const std::string f = "disturbances.pushes[" + std::to_string(i) + "]";
-      const YAML::Node p = pushes[i];
-      if (!p.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(p, f + ".", {"time_s", "axis", "displacement_m", "yaw_deg", "duration_s", "frame"});
+    r_.ForEachMap(n, "pushes", "disturbances.pushes",
+                  {"time_s", "axis", "displacement_m", "yaw_deg", "duration_s", "frame"},
+                  [&](const YAML::Node& p, const std::string& f) {
       const double t = r_.NonNegative(r_.Required(p, "time_s", f + ".time_s"), f + ".time_s");
       const int axis = r_.Choice(r_.Required(p, "axis", f + ".axis"), f + ".axis", kAxisNames);
       sim::PushParams pp;
@@ -305,7 +302,7 @@ class ScenarioParser {
                                      frame == 0 ? sim::PushFrame::kWorld : sim::PushFrame::kVehicle, t, d, dur);
       }
       s->disturbances.pushes.push_back(pp);
-    }
+    });
     const YAML::Node c = r_.Map(n, "current", "disturbances.current",
                                 {"velocity_mps", "variation", "amplitude_mps", "period_s", "correlation_time_s"});
     if (c.IsDefined()) {
@@ -319,12 +316,9 @@ class ScenarioParser {
       r_.Maybe(c, "period_s", f, &cp.period_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
       r_.Maybe(c, "correlation_time_s", f, &cp.correlation_time_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
     }
-    const YAML::Node bubbles = r_.List(n, "bubbles", "disturbances.bubbles");
-    for (std::size_t i = 0; i < bubbles.size(); ++i) {
-      const std::string f = "disturbances.bubbles[" + std::to_string(i) + "]";
-      const YAML::Node b = bubbles[i];
-      if (!b.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(b, f + ".", {"start_s", "duration_s", "rate_per_s", "radius_min_m", "radius_max_m", "rise_speed_mps"});
+    r_.ForEachMap(n, "bubbles", "disturbances.bubbles",
+                  {"start_s", "duration_s", "rate_per_s", "radius_min_m", "radius_max_m", "rise_speed_mps"},
+                  [&](const YAML::Node& b, const std::string& f) {
       sim::ImageDisturbanceParams::Bubbles bp;
       bp.when = Window(b, f);
       auto pos = [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); };
@@ -334,13 +328,9 @@ class ScenarioParser {
       r_.Maybe(b, "rise_speed_mps", f + ".", &bp.rise_speed_mps, pos);
       if (bp.radius_max_m < bp.radius_min_m) r_.Fail(f + ".radius_max_m", "must not be below radius_min_m");
       s->image_disturbances.bubbles.push_back(bp);
-    }
-    const YAML::Node occ = r_.List(n, "occluders", "disturbances.occluders");
-    for (std::size_t i = 0; i < occ.size(); ++i) {
-      const std::string f = "disturbances.occluders[" + std::to_string(i) + "]";
-      const YAML::Node o = occ[i];
-      if (!o.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(o, f + ".", {"start_s", "duration_s", "sphere", "fraction"});
+    });
+    r_.ForEachMap(n, "occluders", "disturbances.occluders", {"start_s", "duration_s", "sphere", "fraction"},
+                  [&](const YAML::Node& o, const std::string& f) {
       sim::ImageDisturbanceParams::Occluder op;
       op.when = Window(o, f);
       op.sphere = r_.String(r_.Required(o, "sphere", f + ".sphere"), f + ".sphere");
@@ -351,13 +341,10 @@ class ScenarioParser {
         return r_.InRange(x, g, 0.0, 1.0);
       });
       s->image_disturbances.occluders.push_back(op);
-    }
-    const YAML::Node dis = r_.List(n, "distractors", "disturbances.distractors");
-    for (std::size_t i = 0; i < dis.size(); ++i) {
-      const std::string f = "disturbances.distractors[" + std::to_string(i) + "]";
-      const YAML::Node o = dis[i];
-      if (!o.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(o, f + ".", {"start_s", "duration_s", "position_m", "radius_m", "colour", "hue_deg"});
+    });
+    r_.ForEachMap(n, "distractors", "disturbances.distractors",
+                  {"start_s", "duration_s", "position_m", "radius_m", "colour", "hue_deg"},
+                  [&](const YAML::Node& o, const std::string& f) {
       sim::ImageDisturbanceParams::Distractor dp;
       dp.when = Window(o, f);
       dp.center_W = r_.Vec3(r_.Required(o, "position_m", f + ".position_m"), f + ".position_m");
@@ -376,35 +363,26 @@ class ScenarioParser {
         dp.hue_deg = r_.InRange(o["hue_deg"], f + ".hue_deg", 0.0, 360.0);
       }
       s->image_disturbances.distractors.push_back(dp);
-    }
-    const YAML::Node steps = r_.List(n, "light_steps", "disturbances.light_steps");
-    for (std::size_t i = 0; i < steps.size(); ++i) {
-      const std::string f = "disturbances.light_steps[" + std::to_string(i) + "]";
-      const YAML::Node l = steps[i];
-      if (!l.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(l, f + ".", {"time_s", "gain"});
+    });
+    r_.ForEachMap(n, "light_steps", "disturbances.light_steps", {"time_s", "gain"},
+                  [&](const YAML::Node& l, const std::string& f) {
       sim::ImageDisturbanceParams::LightStep ls;
       ls.time_s = r_.NonNegative(r_.Required(l, "time_s", f + ".time_s"), f + ".time_s");
       ls.gain = r_.InRange(r_.Required(l, "gain", f + ".gain"), f + ".gain", 0.0, 10.0);
       s->image_disturbances.light_steps.push_back(ls);
-    }
+    });
   }
 
   void CameraWindows(const YAML::Node& n, const std::string& key, const std::string& f0,
                      std::vector<sim::CameraFaultParams::Window>* out) {
-    const YAML::Node list = r_.List(n, key, f0 + key);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string f = f0 + key + "[" + std::to_string(i) + "]";
-      const YAML::Node w = list[i];
-      if (!w.IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(w, f + ".", {"start_s", "duration_s", "camera"});
+    r_.ForEachMap(n, key, f0 + key, {"start_s", "duration_s", "camera"}, [&](const YAML::Node& w, const std::string& f) {
       sim::CameraFaultParams::Window cw;
       cw.when = Window(w, f);
       r_.Maybe(w, "camera", f + ".", &cw.camera, [&](const YAML::Node& x, const std::string& g) {
         return static_cast<sim::CameraSel>(r_.Choice(x, g, kCameraNames));
       });
       out->push_back(cw);
-    }
+    });
   }
 
   void Faults(const YAML::Node& root, Scenario* s) {
@@ -415,35 +393,22 @@ class ScenarioParser {
       const std::string f = "faults.camera.";
       r_.Maybe(cam, "drop_probability", f, &s->camera.drop_probability,
                [&](const YAML::Node& x, const std::string& g) { return r_.InRange(x, g, 0.0, 1.0); });
-      const YAML::Node bursts = r_.List(cam, "drop_bursts", f + "drop_bursts");
-      for (std::size_t i = 0; i < bursts.size(); ++i) {
-        const std::string g = f + "drop_bursts[" + std::to_string(i) + "]";
-        if (!bursts[i].IsMap()) r_.Fail(g, "must be a map");
-        r_.CheckKeys(bursts[i], g + ".", {"start_s", "duration_s"});
-        s->camera.drop_bursts.push_back(Window(bursts[i], g));
-      }
+      r_.ForEachMap(cam, "drop_bursts", f + "drop_bursts", {"start_s", "duration_s"},
+                    [&](const YAML::Node& b, const std::string& g) { s->camera.drop_bursts.push_back(Window(b, g)); });
       CameraWindows(cam, "freezes", f, &s->camera.freezes);
       CameraWindows(cam, "black", f, &s->camera.black);
       CameraWindows(cam, "disconnects", f, &s->camera.disconnects);
     }
-    const YAML::Node nan = r_.List(n, "nan_pose", "faults.nan_pose");
-    for (std::size_t i = 0; i < nan.size(); ++i) {
-      const std::string g = "faults.nan_pose[" + std::to_string(i) + "]";
-      if (!nan[i].IsMap()) r_.Fail(g, "must be a map");
-      r_.CheckKeys(nan[i], g + ".", {"start_s", "duration_s"});
-      s->nan_pose.push_back(Window(nan[i], g));
-    }
-    const YAML::Node tf = r_.List(n, "thruster_failures", "faults.thruster_failures");
-    for (std::size_t i = 0; i < tf.size(); ++i) {
-      const std::string f = "faults.thruster_failures[" + std::to_string(i) + "]";
-      if (!tf[i].IsMap()) r_.Fail(f, "must be a map");
-      r_.CheckKeys(tf[i], f + ".", {"time_s", "thruster"});
+    r_.ForEachMap(n, "nan_pose", "faults.nan_pose", {"start_s", "duration_s"},
+                  [&](const YAML::Node& w, const std::string& g) { s->nan_pose.push_back(Window(w, g)); });
+    r_.ForEachMap(n, "thruster_failures", "faults.thruster_failures", {"time_s", "thruster"},
+                  [&](const YAML::Node& e, const std::string& f) {
       sim::ThrusterFailure t;
-      t.time_s = r_.NonNegative(r_.Required(tf[i], "time_s", f + ".time_s"), f + ".time_s");
+      t.time_s = r_.NonNegative(r_.Required(e, "time_s", f + ".time_s"), f + ".time_s");
       t.thruster = static_cast<sim::ThrusterId>(
-          r_.Choice(r_.Required(tf[i], "thruster", f + ".thruster"), f + ".thruster", kThrusterNames));
+          r_.Choice(r_.Required(e, "thruster", f + ".thruster"), f + ".thruster", kThrusterNames));
       s->thruster_failures.push_back(t);
-    }
+    });
   }
 
   YamlReader r_;

@@ -49,6 +49,20 @@ class YamlReader {
   geometry::Vec3 Vec3(const YAML::Node& n, const std::string& field) const;
   /// A list (possibly empty); a missing node is an empty list.
   YAML::Node List(const YAML::Node& map, const std::string& key, const std::string& field) const;
+  /// Each entry of the list `map[key]` (missing: none): a map whose keys are all in
+  /// `allowed`, passed to fn(entry, field path of the entry, e.g. "field[2]").
+  template <typename F>
+  void ForEachMap(const YAML::Node& map, const std::string& key, const std::string& field,
+                  const std::vector<std::string>& allowed, F fn) const {
+    const YAML::Node list = List(map, key, field);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      const YAML::Node entry = list[i];
+      if (!entry.IsMap()) Fail(f, "must be a map");
+      CheckKeys(entry, f + ".", allowed);
+      fn(entry, f);
+    }
+  }
   /// A map; a missing node yields an undefined node (callers use Optional on it).
   YAML::Node Map(const YAML::Node& map, const std::string& key, const std::string& field,
                  const std::vector<std::string>& allowed) const;
