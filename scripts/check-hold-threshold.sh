@@ -6,7 +6,9 @@
 # stress scenario with the vehicle turned away from the marker (yaw 180, 90, -90 deg: the end
 # wall with its T target, the side walls), the hold on, 12 s, seeds 1-2; the table lists the
 # largest F over all frames, its 99th percentile, and the periods the hold steered (0 wanted).
-# The last rows put three coloured balls (scenario distractors) into the empty view.
+# The last rows put three coloured balls (scenario distractors) into the empty view: they reach
+# F 0.32, and the hold's second test (docking.approach_hold_min_cover: every sphere of the pose
+# partly on its colour in both cameras) is what keeps it from steering on them.
 # Usage: scripts/check-hold-threshold.sh [out_dir]   (default out/check-hold-threshold)
 set -euo pipefail
 cd "$(dirname "$0")/.."

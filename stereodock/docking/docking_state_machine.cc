@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, no_progress_s, progress_step_m, approach_hold_fitness,
+                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, no_progress_s, progress_step_m, approach_hold_fitness, approach_hold_min_cover,
                    approach_timeout_s})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
@@ -70,6 +70,8 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
   if (!(approach_hold_fitness >= -1.0 && approach_hold_fitness <= 1.0))
     return fail("approach_hold_fitness must be in [-1, 1]");
+  if (!(approach_hold_min_cover >= 0.0 && approach_hold_min_cover <= 1.0))
+    return fail("approach_hold_min_cover must be in [0, 1]");
   return true;
 }
 
@@ -139,7 +141,8 @@ bool DockingStateMachine::FreshDetection(const Measurement& m) const {
 
 bool DockingStateMachine::HoldPose(const Measurement& m) const {
   return m.valid && m.age_s <= options_.max_pose_age_s && m.H_T_M.matrix().allFinite() &&
-         std::isfinite(m.fitness) && m.fitness >= options_.approach_hold_fitness;
+         std::isfinite(m.fitness) && m.fitness >= options_.approach_hold_fitness &&
+         std::isfinite(m.weakest_sphere_cover) && m.weakest_sphere_cover >= options_.approach_hold_min_cover;
 }
 
 DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {

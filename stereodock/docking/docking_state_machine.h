@@ -112,9 +112,16 @@ struct DockingOptions {
   /// orientation (yaw off by 7 deg median), hence no yaw from it; turned away from the marker
   /// (clean pool) F stayed <= 0.107 in 450 frames, and <= 0.094 in 10 800 frames under bubbles,
   /// noise, turbidity and dim light, so 0.2 is about twice that; but balls of the spheres'
-  /// colours in view reach F 0.32, and the hold then steers on them (docs/control.md).
-  /// Hence opt-in.
+  /// colours in view reach F 0.32, and the hold would steer on them; hence the second test
+  /// below. Opt-in all the same (the paper's approach has no steering).
   double approach_hold_fitness = 0.2;
+  /// The hold's second test (docs/control.md "A second test for the hold"): every sphere of
+  /// the pose must have at least this fraction of its silhouette's sample points on its own
+  /// colour in both cameras (Measurement::weakest_sphere_cover). A marker beyond the search
+  /// box, seen through a pose clamped to the box, had it > 0 in 96 % of such periods (40 runs,
+  /// median 0.28); three balls of the spheres' colours, not in the marker's layout, had it 0
+  /// in every frame (F up to 0.32). 0.03 = 2 of the 64 points, above one noisy pixel.
+  double approach_hold_min_cover = 0.03;
 
   bool IsValid(std::string* why) const;
 };
@@ -126,6 +133,10 @@ struct Measurement {
   double age_s = 0.0;       ///< time since the frame was captured
   bool detected = false;    ///< F >= detection threshold
   double fitness = 0.0;
+  /// FrameEstimate::weakest_sphere_cover: the smallest fraction of any sphere's silhouette
+  /// that shows its colour, in the weaker camera (the approach hold's second test,
+  /// DockingOptions::approach_hold_min_cover).
+  double weakest_sphere_cover = 0.0;
   geometry::Isometry3 H_T_M = geometry::Isometry3::Identity();
 };
 
@@ -181,7 +192,8 @@ class DockingStateMachine {
   bool FreshDetection(const Measurement& m) const;
   /// All axes neutral in the current state, with the current setpoint (aborted).
   DockingCommand Neutral() const;
-  /// A pose the approach hold's sway may steer on: fresh and finite, F >= approach_hold_fitness.
+  /// A pose the approach hold's sway may steer on: fresh and finite, F >= approach_hold_fitness
+  /// and every sphere partly on its colour in both cameras (approach_hold_min_cover).
   bool HoldPose(const Measurement& m) const;
 
   DockingOptions options_;

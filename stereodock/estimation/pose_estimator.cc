@@ -204,6 +204,15 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
       out.on_boundary |= p[d] < lo[d] + margin || p[d] > hi[d] - margin;
     }
   }
+  {
+    // The terms of F at the pose finally chosen, once per frame (one evaluation).
+    const FitnessDetail det = fitness_.EvaluateDetail(codes_, out.H_T_M);
+    out.weakest_sphere_cover = 1.0;
+    for (int i = 0; i < marker_.size(); ++i) {
+      out.sphere_cover[i] = std::min(det.inner_fraction[0][i], det.inner_fraction[1][i]);
+      out.weakest_sphere_cover = std::min(out.weakest_sphere_cover, out.sphere_cover[i]);
+    }
+  }
   const bool unconfirmed = options_.refine_enabled && !out.refined;
   const double threshold = unconfirmed ? std::max(options_.detection_threshold, options_.unconfirmed_detection_threshold)
                                        : options_.detection_threshold;

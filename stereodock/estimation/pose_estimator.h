@@ -4,6 +4,7 @@
 // returns a status the caller acts on, STYLE.md "Errors").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -91,6 +92,14 @@ struct FrameEstimate {
   /// All bits: a full pose; one missing: a partial pose (that sphere hidden or rejected).
   std::uint32_t spheres_used = 0;
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
+  /// Per marker sphere, its term f_ci of F at H_T_M in the camera where it is weaker (the
+  /// smaller of left and right; only the first marker.size() entries are set).
+  std::array<double, marker::MarkerModel::kMaxSpheres> sphere_cover{};
+  /// The smallest of `sphere_fitness`: how well the worst-explained sphere is matched in its
+  /// weaker camera. A marker in view has every sphere at least partly matched in both
+  /// cameras; coloured things that a pose happens to lay one or two spheres on do not
+  /// (docs/control.md, "A second test for the hold"). 0 for an invalid frame.
+  double weakest_sphere_cover = 0.0;
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s
 };
 

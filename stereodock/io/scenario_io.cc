@@ -170,7 +170,7 @@ class ScenarioParser {
          "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
          "search_bearing_deg", "search_s", "search_yaw_offset_v", "search_turned_deg", "search_sway_offset_v",
          "search_yaw_band_deg", "search_yaw_rate_deg_s", "no_progress_s", "max_docking_attempts",
-         "approach_timeout_s", "approach_hold", "approach_hold_fitness"});
+         "approach_timeout_s", "approach_hold", "approach_hold_fitness", "approach_hold_min_cover"});
     const std::string p = "docking.";
     auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
     auto pos = [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); };
@@ -224,6 +224,8 @@ class ScenarioParser {
     r_.Maybe(n, "approach_hold", p, &d->approach_hold, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
     r_.Maybe(n, "approach_hold_fitness", p, &d->approach_hold_fitness,
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
+    r_.Maybe(n, "approach_hold_min_cover", p, &d->approach_hold_min_cover,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
   }
 
   void Image(const YAML::Node& root, sim::ImageParams* im) {
@@ -506,7 +508,8 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts
     << YAML::Key << "approach_timeout_s" << YAML::Value << d.approach_timeout_s
     << YAML::Key << "approach_hold" << YAML::Value << d.approach_hold
-    << YAML::Key << "approach_hold_fitness" << YAML::Value << d.approach_hold_fitness << YAML::EndMap;
+    << YAML::Key << "approach_hold_fitness" << YAML::Value << d.approach_hold_fitness
+    << YAML::Key << "approach_hold_min_cover" << YAML::Value << d.approach_hold_min_cover << YAML::EndMap;
   e << YAML::Key << "image" << YAML::Value << YAML::BeginMap
     << YAML::Key << "turbidity" << YAML::Value << s.image.turbidity
     << YAML::Key << "light_gain" << YAML::Value << s.image.light_gain

@@ -66,6 +66,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
     row.refined = e.refined;
     row.spheres_used = e.refined ? e.spheres_used : 0u;
     row.fitness = e.fitness;
+    row.weakest_sphere_cover = e.weakest_sphere_cover;
     row.generations = e.generations;
     row.estimator_ms = 1e3 * e.total_s;
     row.est_H_T_M = e.H_T_M;
@@ -77,6 +78,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
     m.valid = row.estimated;
     m.detected = e.detected;
     m.fitness = e.fitness;
+    m.weakest_sphere_cover = e.weakest_sphere_cover;
     m.H_T_M = e.H_T_M;
     m.age_s = row.age_s;
   }
@@ -95,7 +97,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
 
 std::string CameraCsvHeader() {
   return "frame_index,t_s,state,state_letter,frame,estimated,detected,refined,spheres_used,pose_used,fitness,"
-         "generations,estimator_ms,age_ms,"
+         "weakest_sphere_cover,generations,estimator_ms,age_ms,"
          "est_x_m,est_y_m,est_z_m,est_roll_rad,est_pitch_rad,est_yaw_rad,"
          "xd_m,yd_m,zd_m,yawd_rad,"
          "ex_m,ey_m,ez_m,eyaw_rad,"
@@ -110,7 +112,7 @@ std::string FormatCameraCsvRow(const CameraRow& r) {
   os << r.index << ',' << r.t_s << ',' << docking::DockingStateName(c.state) << ','
      << docking::DockingStateLetter(c.state) << ',' << estimation::FrameCheckName(r.frame) << ','
      << int(r.estimated) << ',' << int(r.detected) << ',' << int(r.refined) << ',' << r.spheres_used << ','
-     << int(c.pose_used) << ',' << r.fitness << ',' << r.generations << ',' << r.estimator_ms << ','
+     << int(c.pose_used) << ',' << r.fitness << ',' << r.weakest_sphere_cover << ',' << r.generations << ',' << r.estimator_ms << ','
      << 1e3 * r.age_s;
   if (r.estimated) {
     const geometry::Vec3 p = r.est_H_T_M.translation();

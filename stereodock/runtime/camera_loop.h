@@ -56,6 +56,7 @@ struct CameraRow {
   bool refined = false;
   std::uint32_t spheres_used = 0;
   double fitness = 0.0;
+  double weakest_sphere_cover = 0.0;  ///< FrameEstimate::weakest_sphere_cover
   int generations = 0;
   double estimator_ms = 0.0;
   double age_s = 0.0;       ///< capture to decision, s (valid frames)

@@ -284,6 +284,7 @@ const TelemetryRow& ClosedLoop::Step() {
       row.refined = estimate_.refined;
       row.spheres_used = estimate_.refined ? estimate_.spheres_used : 0u;
       row.fitness = estimate_.fitness;
+      row.weakest_sphere_cover = estimate_.weakest_sphere_cover;
       row.generations = estimate_.generations;
       row.estimator_ms = 1e3 * estimate_.total_s;
       row.est_H_T_M = estimate_.H_T_M;
@@ -291,6 +292,7 @@ const TelemetryRow& ClosedLoop::Step() {
       m.valid = row.estimated;
       m.detected = estimate_.detected;
       m.fitness = estimate_.fitness;
+      m.weakest_sphere_cover = estimate_.weakest_sphere_cover;
       m.H_T_M = estimate_.H_T_M;
       m.age_s = latency;
     }

@@ -27,6 +27,7 @@ struct TelemetryRow {
   std::uint32_t spheres_used = 0;
   bool pose_used = false;                ///< thrust was computed from this frame's pose
   double fitness = 0.0;
+  double weakest_sphere_cover = 0.0;   ///< FrameEstimate::weakest_sphere_cover (if estimated)
   int generations = 0;
   double estimator_ms = 0.0;             ///< wall time of the estimator
   geometry::Isometry3 true_H_T_M = geometry::Isometry3::Identity();  ///< simulator truth

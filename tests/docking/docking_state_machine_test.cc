@@ -25,6 +25,7 @@ Measurement Seen(double t, const Vec3& p, double fitness = 0.9) {
   m.valid = true;
   m.detected = fitness >= 0.5;
   m.fitness = fitness;
+  m.weakest_sphere_cover = 1.0;  // every sphere on its colour
   m.age_s = 0.01;
   m.H_T_M = geometry::MakeIsometry(geometry::Mat3::Identity(), p);
   return m;
@@ -692,6 +693,45 @@ TEST(ApproachHoldTest, SteersOnlyFromApproachHoldFitnessOn) {
   EXPECT_TRUE(sm.Update(Seen(kDt, Vec3(1.0, 0.2, 0.0), 0.2), kDt).approach_hold);
   EXPECT_TRUE(sm.Update(Seen(2 * kDt, Vec3(1.0, 0.2, 0.0), 0.45), kDt).approach_hold);  // not detected, still held
   EXPECT_EQ(sm.state(), DockingState::kApproach);
+}
+
+// The second test: F alone is not enough when a sphere of the pose has no colour under it in
+// one camera (coloured objects that the pose lays only some spheres on).
+TEST(ApproachHoldTest, SteersOnlyWhenEverySphereIsPartlyOnItsColourInBothCameras) {
+  DockingOptions o = WithHold();
+  ASSERT_DOUBLE_EQ(o.approach_hold_min_cover, 0.03);
+  DockingStateMachine sm(o, control::PController(control::ControllerOptions{}));
+  double t = 0.0;
+  auto held = [&](double fitness, double cover) {
+    Measurement m = Seen(t, Vec3(1.0, 0.2, 0.0), fitness);
+    m.weakest_sphere_cover = cover;
+    t += kDt;
+    const DockingCommand c = sm.Update(m, kDt);
+    EXPECT_EQ(c.state, DockingState::kApproach);
+    if (!c.approach_hold) {
+      EXPECT_FALSE(c.pose_used);
+      EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+      EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
+    }
+    return c.approach_hold;
+  };
+  EXPECT_FALSE(held(0.32, 0.0));  // the distractors' case: F high, one sphere on nothing
+  EXPECT_FALSE(held(0.32, 0.02));
+  EXPECT_FALSE(held(0.32, static_cast<double>(NAN)));
+  EXPECT_TRUE(held(0.32, 0.03));
+  EXPECT_TRUE(held(0.25, 0.3));
+  EXPECT_FALSE(held(0.15, 1.0));  // the first test still holds
+  // With the second test off (0), F alone decides, as before it existed.
+  o.approach_hold_min_cover = 0.0;
+  DockingStateMachine off(o, control::PController(control::ControllerOptions{}));
+  Measurement m = Seen(0.0, Vec3(1.0, 0.2, 0.0), 0.32);
+  m.weakest_sphere_cover = 0.0;
+  EXPECT_TRUE(off.Update(m, kDt).approach_hold);
+  for (const double v : {-0.01, 1.01, static_cast<double>(NAN)}) {
+    DockingOptions bad = WithHold();
+    bad.approach_hold_min_cover = v;
+    EXPECT_THROW(DockingStateMachine(bad, control::PController({})), std::invalid_argument) << v;
+  }
 }
 
 TEST(ApproachHoldTest, DetectionStillNeedsDetectFramesAndTheHoldStartIsLoggedOncePerApproach) {

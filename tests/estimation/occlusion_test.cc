@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "stereodock/docking/docking_state_machine.h"
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/render/marker_renderer.h"
 #include "stereodock/render/occluder_placement.h"
@@ -88,6 +89,15 @@ TEST(OcclusionTest, OneSphereWhollyHiddenIsDetectedFromTheOtherTwo) {
       ++partial;
       EXPECT_EQ(r.spheres_used, 7u & ~(1u << hidden)) << "pose " << k;
     }
+    // The hidden sphere shows no colour under its silhouette; the others are covered.
+    for (int i = 0; i < 3; ++i) {
+      if (i == hidden) {
+        EXPECT_LE(r.sphere_cover[i], 0.05) << "pose " << k;
+      } else {
+        EXPECT_GE(r.sphere_cover[i], 0.8) << "pose " << k << " sphere " << i;
+      }
+    }
+    EXPECT_DOUBLE_EQ(r.weakest_sphere_cover, r.sphere_cover[hidden]) << "pose " << k;
   }
   std::printf("one sphere wholly hidden: %d/%d detected (%d partial), median %.2f mm, max %.2f mm\n",
               detected, n, partial, err_mm.empty() ? 0.0 : testing::Quantile(err_mm, 0.5),
@@ -204,7 +214,8 @@ TEST(OcclusionTest, DistractorsWithoutTheMarkerAreNeverDetected) {
   const auto& marker = pool.world.marker;
   std::mt19937_64 rng(14);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int fired = 0;
+  int fired = 0, would_hold = 0, f_hold = 0;
+  const docking::DockingOptions hold;  // the approach hold's two tests at their defaults
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const double yaw = (60.0 + 60.0 * u(rng)) * M_PI / 180 * (u(rng) < 0.5 ? -1.0 : 1.0);
     const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]) *
@@ -232,13 +243,25 @@ TEST(OcclusionTest, DistractorsWithoutTheMarkerAreNeverDetected) {
       }
     }
     const FrameEstimate r = pool.Run(pool.renderer.Render(W_T_H, fx), 1000 + k);
+    // Would the approach hold steer on this pose? F alone often says yes; the cover test no.
+    if (r.fitness >= hold.approach_hold_fitness) {
+      ++f_hold;
+      if (r.weakest_sphere_cover >= hold.approach_hold_min_cover) {
+        ++would_hold;
+        ADD_FAILURE() << "frame " << k << ": the hold would steer (F = " << r.fitness
+                      << ", weakest sphere cover " << r.weakest_sphere_cover << ")";
+      }
+    }
     if (r.detected) {
       ++fired;
       ADD_FAILURE() << "frame " << k << " (" << count << " distractors): detected with F = " << r.fitness
                     << ", spheres used " << SpheresUsedCount(r.spheres_used);
     }
   }
+  std::printf("distractors: %d of %zu frames with F >= %.2f, %d of them with every sphere covered\n", f_hold,
+              poses.size(), hold.approach_hold_fitness, would_hold);
   EXPECT_EQ(fired, 0);
+  EXPECT_EQ(would_hold, 0);
 }
 
 TEST(OcclusionTest, TwoDistractorsTooFarApartForTheMarkerGiveNoPartialPose) {

@@ -86,6 +86,9 @@ TEST(ScenarioIoTest, ApproachHoldThatIsNotABoolIsNamed) {
 TEST(ScenarioIoTest, ApproachHoldFitnessOutOfRangeIsNamed) {
   ExpectError("approach_hold_fitness_out_of_range.yaml", "docking.approach_hold_fitness", "-1..1");
 }
+TEST(ScenarioIoTest, ApproachHoldMinCoverOutOfRangeIsNamed) {
+  ExpectError("approach_hold_min_cover_out_of_range.yaml", "docking.approach_hold_min_cover", "0..1");
+}
 TEST(ScenarioIoTest, NegativeApproachTimeoutIsNamed) {
   ExpectError("approach_timeout_negative.yaml", "docking.approach_timeout_s", "");
 }
@@ -217,13 +220,19 @@ TEST(ScenarioIoTest, BadSearchSettingsAreNamed) {
 TEST(ScenarioIoTest, ApproachHoldIsReadAndWrittenBack) {
   const sim::Scenario s = ParseScenario(
       "name: hold\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
-      "docking: {approach_hold: true, approach_hold_fitness: 0.2}\n",
+      "docking: {approach_hold: true, approach_hold_fitness: 0.2, approach_hold_min_cover: 0.05}\n",
       "hold.yaml");
   EXPECT_TRUE(s.docking.approach_hold);
   EXPECT_DOUBLE_EQ(s.docking.approach_hold_fitness, 0.2);
+  EXPECT_DOUBLE_EQ(s.docking.approach_hold_min_cover, 0.05);
   const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
   EXPECT_TRUE(back.docking.approach_hold);
   EXPECT_DOUBLE_EQ(back.docking.approach_hold_fitness, 0.2);
+  EXPECT_DOUBLE_EQ(back.docking.approach_hold_min_cover, 0.05);
+  // Not given: the default second test.
+  EXPECT_DOUBLE_EQ(ParseScenario("name: d\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n", "d.yaml")
+                       .docking.approach_hold_min_cover,
+                   docking::DockingOptions{}.approach_hold_min_cover);
 }
 
 }  // namespace

@@ -352,5 +352,47 @@ TEST(ClosedLoopTest, DocksWithABallOfEachSpheresColourBesideTheMarker) {
   EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
 }
 
+// The approach hold against coloured balls without the marker (scripts/check-hold-threshold.sh's
+// distractor rows): the vehicle turned away from the station (yaw 180°) with a ball of each
+// sphere's colour 1.05 m ahead, not in the marker's layout. The best pose reaches F ≈ 0.32, above
+// the hold's 0.2, but one of its spheres always lies on nothing in a camera, so the second test
+// (every sphere partly on its colour in both cameras) keeps the hold off. Without that test the
+// hold steers most of the run on the balls. 6 s of each.
+TEST(ClosedLoopTest, ApproachHoldDoesNotSteerOnColouredBallsWithoutTheMarker) {
+  if (testing::Sanitized()) GTEST_SKIP() << "two 6 s closed-loop runs: Release only";
+  Scenario s = Load("dock-front");
+  s.duration_s = 6.0;
+  s.start_W_T_H = s.start_W_T_H * geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, M_PI), geometry::Vec3::Zero());
+  s.docking.approach_hold = true;
+  const geometry::Vec3 at[3] = {{-1.2, 0.22, 0.35}, {-1.2, -0.24, 0.45}, {-1.2, 0.05, 0.25}};
+  for (int i = 0; i < s.world.marker.size(); ++i) {
+    ImageDisturbanceParams::Distractor d;
+    d.when = {0.0, 100.0};
+    d.colour = s.world.marker.spheres[i].name;
+    d.hue_deg = s.world.marker.spheres[i].hue_deg;
+    d.radius_m = 0.02;
+    d.center_W = at[i];
+    s.image_disturbances.distractors.push_back(d);
+  }
+  auto held = [](const RunResult& r, int* high_f) {
+    int n = 0;
+    *high_f = 0;
+    for (const auto& row : r.rows) {
+      EXPECT_EQ(row.state, docking::DockingState::kApproach) << row.t_s;
+      *high_f += row.estimated && row.fitness >= 0.2;
+      n += row.pose_used;
+    }
+    return n;
+  };
+  int high_f = 0;
+  const RunResult r = RunScenario(s);
+  EXPECT_EQ(held(r, &high_f), 0);
+  EXPECT_GT(high_f, 100);  // F alone would have let the hold steer
+  EXPECT_FALSE(r.Has("hold", "approach hold"));
+
+  s.docking.approach_hold_min_cover = 0.0;  // F alone decides
+  EXPECT_GT(held(RunScenario(s), &high_f), 100);
+}
+
 }  // namespace
 }  // namespace stereodock::sim
