@@ -92,12 +92,13 @@ struct FrameEstimate {
   /// All bits: a full pose; one missing: a partial pose (that sphere hidden or rejected).
   std::uint32_t spheres_used = 0;
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
-  /// Per marker sphere, its term f_ci of F at H_T_M in the camera where it is weaker (the
-  /// smaller of left and right; only the first marker.size() entries are set).
+  /// Per marker sphere, the fraction of its silhouette's inner sample points (the fitness
+  /// pattern's) that show its colour at H_T_M, in the camera where that fraction is smaller;
+  /// only the first marker.size() entries are set.
   std::array<double, marker::MarkerModel::kMaxSpheres> sphere_cover{};
-  /// The smallest of `sphere_fitness`: how well the worst-explained sphere is matched in its
-  /// weaker camera. A marker in view has every sphere at least partly matched in both
-  /// cameras; coloured things that a pose happens to lay one or two spheres on do not
+  /// The smallest of `sphere_cover`. A marker in view has every sphere at least partly on its
+  /// colour in both cameras, even through a pose clamped to the search box; coloured things
+  /// that a pose happens to lay one or two spheres on leave another on nothing
   /// (docs/control.md, "A second test for the hold"). 0 for an invalid frame.
   double weakest_sphere_cover = 0.0;
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s

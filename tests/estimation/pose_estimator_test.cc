@@ -168,6 +168,7 @@ TEST(PoseEstimatorTest, InvalidFramesReturnAStatusAndNoPose) {
     EXPECT_EQ(e.status, FrameStatus::kInvalidFrame);
     EXPECT_FALSE(e.detected);
     EXPECT_FALSE(e.message.empty());
+    EXPECT_EQ(e.weakest_sphere_cover, 0.0);  // nothing seen: the approach hold cannot steer on it
   }
   EXPECT_EQ(est.ProcessFrame(good, good, FrameBudget{0, -1.0}).status, FrameStatus::kInvalidFrame);
 }
@@ -183,6 +184,7 @@ TEST(PoseEstimatorTest, WaterWithoutMarkerIsNotDetected) {
   EXPECT_EQ(r.status, FrameStatus::kOk);
   EXPECT_FALSE(r.detected);
   EXPECT_LT(r.fitness, 0.5);
+  EXPECT_EQ(r.weakest_sphere_cover, 0.0);
 }
 
 TEST(PoseEstimatorTest, MarkerBeyondTheSearchRangeIsNotDetected) {
@@ -198,6 +200,10 @@ TEST(PoseEstimatorTest, MarkerBeyondTheSearchRangeIsNotDetected) {
   EXPECT_TRUE(r.on_boundary);
   EXPECT_FALSE(r.detected);
   EXPECT_GT(r.H_T_M.translation().x(), 0.98);
+  // Through the clamped pose every sphere is still partly on its colour in both cameras
+  // (the approach hold's second test, docs/control.md).
+  EXPECT_GE(r.weakest_sphere_cover, 0.03);
+  std::printf("marker beyond the search box: F %.3f, weakest sphere cover %.3f\n", r.fitness, r.weakest_sphere_cover);
 }
 
 TEST(PoseEstimatorTest, SameSeedSameEstimateAnyThreadCount) {
