@@ -46,7 +46,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
                    docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
                    safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, no_progress_s, progress_step_m, approach_hold_fitness, approach_hold_min_cover,
+                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, search_turning_rad_s, no_progress_s, progress_step_m, approach_hold_fitness, approach_hold_min_cover,
                    approach_timeout_s})
     if (!std::isfinite(v)) return fail("docking options must be finite");
   if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
@@ -65,6 +65,7 @@ bool DockingOptions::IsValid(std::string* why) const {
   if (!(search_turned_rad >= 0.0)) return fail("search_turned_rad must be >= 0");
   if (!(search_yaw_band_rad >= 0.0)) return fail("search_yaw_band_rad must be >= 0");
   if (!(search_yaw_rate_rad_s > 0.0)) return fail("search_yaw_rate_rad_s must be > 0");
+  if (!(search_turning_rad_s >= 0.0)) return fail("search_turning_rad_s must be >= 0 (0: off)");
   if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
   if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
   if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
@@ -123,6 +124,12 @@ double DockingStateMachine::ExpectedBearing() const {
 double DockingStateMachine::ExpectedMarkerYaw() const {
   const double rate = std::clamp(marker_yaw_.rate(), -1.0, 1.0);
   return marker_yaw_.last_value() + rate * options_.search_lookahead_s;
+}
+
+bool DockingStateMachine::LostWhileTurning() const {
+  const double tb = bearing_.rate(), ty = marker_yaw_.rate(), r = options_.search_turning_rad_s;
+  return r > 0.0 && bearing_.has_rate() && marker_yaw_.has_rate() && std::abs(tb) >= r && std::abs(ty) >= r &&
+         (tb > 0.0) == (ty > 0.0);
 }
 
 DockingCommand DockingStateMachine::Neutral() const {
@@ -191,10 +198,13 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
       if (fresh) {
         Enter(DockingState::kServoing, t, "marker detected again");
       } else if (t - state_entered_s_ >= options_.safe_hold_s) {
-        if (options_.search_s > 0.0 && std::abs(ExpectedBearing()) >= options_.search_bearing_rad) {
+        const bool turning = LostWhileTurning();
+        if (options_.search_s > 0.0 && (turning || std::abs(ExpectedBearing()) >= options_.search_bearing_rad)) {
           const double yaw = ExpectedMarkerYaw(), bearing = ExpectedBearing();
           const bool can_sway = options_.search_sway_offset_v > 0.0;
-          if (can_sway && std::abs(yaw) < options_.search_turned_rad)
+          if (turning)
+            search_mode_ = SearchMode::kYaw;  // undo the turn that lost it
+          else if (can_sway && std::abs(yaw) < options_.search_turned_rad)
             search_mode_ = SearchMode::kSway;
           else if (!can_sway || std::abs(yaw - bearing) < options_.search_yaw_band_rad)
             search_mode_ = SearchMode::kYaw;
@@ -203,7 +213,10 @@ DockingCommand DockingStateMachine::Update(const Measurement& m, double dt) {
           std::ostringstream os;
           os << "safe hold elapsed; marker last seen at bearing " << bearing_.last_value() * 180.0 / M_PI
              << " deg moving " << bearing_.rate() * 180.0 / M_PI << " deg/s";
-          if (search_mode_ == SearchMode::kSway) {
+          if (turning) {
+            os << ", its yaw moving " << marker_yaw_.rate() * 180.0 / M_PI
+               << " deg/s: lost while turning, yawing back towards " << bearing * 180.0 / M_PI << " deg";
+          } else if (search_mode_ == SearchMode::kSway) {
             os << ", turned by " << yaw * 180.0 / M_PI << " deg: swaying towards it";
           } else if (search_mode_ == SearchMode::kYaw) {
             os << ": searching towards " << bearing * 180.0 / M_PI << " deg";

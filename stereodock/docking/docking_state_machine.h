@@ -82,6 +82,14 @@ struct DockingOptions {
   /// facing turn above (0.2 rad/s: the default vehicle turned 70° in 6 s of search,
   /// docs/docking.md).
   double search_yaw_rate_rad_s = 0.2;
+  /// A marker lost while the vehicle was turning (a yaw push): its bearing and its yaw in H
+  /// both changing faster than this, in the same direction (a turn of the vehicle moves both
+  /// alike; a sideways drift moves only the bearing), is searched by yawing back towards its
+  /// bearing even when it was last seen mid-view (|bearing| < search_bearing_rad): it was
+  /// lost by turning away (a push of 30° in 1 s loses it at a bearing of 3°, with the
+  /// estimator's tracking behind the image motion), and swaying or backing off does not
+  /// bring a turned marker back (docs/docking.md). 0 rad/s: off.
+  double search_turning_rad_s = 0.15;
   /// Watchdog (dock mode only): servoing or docking without progress for this long aborts
   /// the run with zero thrust. Progress: the alignment error max(|e_y|, |e_z|, |e_x| beyond
   /// start_x_tolerance_m) reaching a new low by progress_step_m, docking starting, or x_d
@@ -186,6 +194,9 @@ class DockingStateMachine {
   double ExpectedBearing() const;
   /// The marker's yaw in H expected now, extrapolated as the bearing (rad).
   double ExpectedMarkerYaw() const;
+  /// Whether the marker was lost while the vehicle turned (search_turning_rad_s): its
+  /// bearing and yaw rates at the last detections both beyond that, with the same sign.
+  bool LostWhileTurning() const;
 
  private:
   void Enter(DockingState s, double t, std::string cause);

@@ -169,7 +169,7 @@ class ScenarioParser {
          "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
          "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
          "search_bearing_deg", "search_s", "search_yaw_offset_v", "search_turned_deg", "search_sway_offset_v",
-         "search_yaw_band_deg", "search_yaw_rate_deg_s", "no_progress_s", "max_docking_attempts",
+         "search_yaw_band_deg", "search_yaw_rate_deg_s", "search_turning_deg_s", "no_progress_s", "max_docking_attempts",
          "approach_timeout_s", "approach_hold", "approach_hold_fitness", "approach_hold_min_cover"});
     const std::string p = "docking.";
     auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
@@ -217,6 +217,8 @@ class ScenarioParser {
              [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 180.0) * M_PI / 180.0; });
     r_.Maybe(n, "search_yaw_rate_deg_s", p, &d->search_yaw_rate_rad_s,
              [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f) * M_PI / 180.0; });
+    r_.Maybe(n, "search_turning_deg_s", p, &d->search_turning_rad_s,
+             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f) * M_PI / 180.0; });
     r_.Maybe(n, "no_progress_s", p, &d->no_progress_s, pos);
     r_.Maybe(n, "max_docking_attempts", p, &d->max_docking_attempts, count);
     r_.Maybe(n, "approach_timeout_s", p, &d->approach_timeout_s, nn);  // 0: no limit
@@ -504,6 +506,7 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "search_sway_offset_v" << YAML::Value << d.search_sway_offset_v
     << YAML::Key << "search_yaw_band_deg" << YAML::Value << d.search_yaw_band_rad * 180.0 / M_PI
     << YAML::Key << "search_yaw_rate_deg_s" << YAML::Value << d.search_yaw_rate_rad_s * 180.0 / M_PI
+    << YAML::Key << "search_turning_deg_s" << YAML::Value << d.search_turning_rad_s * 180.0 / M_PI
     << YAML::Key << "no_progress_s" << YAML::Value << d.no_progress_s
     << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts
     << YAML::Key << "approach_timeout_s" << YAML::Value << d.approach_timeout_s

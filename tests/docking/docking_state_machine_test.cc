@@ -356,6 +356,62 @@ TEST_F(DockingTest, MarkerTurnedAndOffToTheOtherSideIsFacedWhileSwayingTowardsIt
   EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign, 0.0);
 }
 
+// A marker lost mid-view while the vehicle turns (a yaw push): its bearing and its yaw in H
+// both moving at 30 deg/s. The search yaws back, towards where its bearing went, although it
+// was last seen at a bearing of 4 deg, below search_bearing_rad. A bearing moving as fast with
+// the marker's yaw constant (a sideways drift) is not a turn; with search_turning_rad_s = 0
+// the turn is not searched (mid-view: back-off).
+TEST_F(DockingTest, MarkerLostMidViewWhileTheVehicleTurnsIsSearchedByYawingBack) {
+  const control::PController ctl{control::ControllerOptions{}};
+  const double right_sign = RightTurnSign(ctl);
+  ASSERT_NE(right_sign, 0.0);
+  const double rate = 30.0 * M_PI / 180.0;
+  // Five detections with bearing and yaw moving at `b_rate`, `y_rate` from 0, then none.
+  auto lose = [&](Driver* d, double b_rate, double y_rate) {
+    for (int k = 0; k < 5; ++k) {
+      const double b = b_rate * k * kDt, yaw = y_rate * k * kDt;
+      d->Step(SeenTurned(d->t, Vec3(0.6 * std::cos(b), 0.6 * std::sin(b), -0.067), yaw));
+    }
+    while (d->sm.state() != DockingState::kSearch && d->sm.state() != DockingState::kBackOff && d->t < 10.0)
+      d->Step(Unseen(d->t));
+  };
+  for (const double side : {+1.0, -1.0}) {
+    Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
+    // The vehicle turning to -side: the marker's bearing and yaw move to +side.
+    lose(&d, side * rate, side * rate);
+    ASSERT_EQ(d.sm.state(), DockingState::kSearch) << side;
+    EXPECT_LT(std::abs(d.sm.ExpectedBearing()), d.sm.options().search_bearing_rad + 0.1);
+    EXPECT_NE(d.sm.transitions().back().cause.find("lost while turning"), std::string::npos)
+        << d.sm.transitions().back().cause;
+    for (int k = 0; k < 30; ++k) {
+      const DockingCommand c = d.Step(Unseen(d.t));
+      ASSERT_EQ(c.state, DockingState::kSearch);
+      EXPECT_DOUBLE_EQ(c.voltages.sway_v, 2.5);
+      EXPECT_NEAR(std::abs(c.voltages.yaw_v - 2.5), d.sm.options().search_yaw_offset_v, 1e-12);
+      // Back towards it: a marker gone to +y_H (side +1) needs a right turn.
+      EXPECT_GT((c.voltages.yaw_v - 2.5) * right_sign * side, 0.0) << "turns the wrong way, side " << side;
+      EXPECT_FALSE(c.pose_used);
+    }
+  }
+  {
+    Driver d{DockingStateMachine(SingleFrameDetection(), ctl)};
+    lose(&d, rate, 0.0);  // drifting sideways, not turning: swayed after, as before
+    ASSERT_EQ(d.sm.state(), DockingState::kSearch);
+    EXPECT_EQ(d.sm.transitions().back().cause.find("lost while turning"), std::string::npos);
+    const DockingCommand c = d.Step(Unseen(d.t));
+    EXPECT_DOUBLE_EQ(c.voltages.yaw_v, 2.5);
+    EXPECT_NE(c.voltages.sway_v, 2.5);
+  }
+  DockingOptions off = SingleFrameDetection();
+  off.search_turning_rad_s = 0.0;
+  Driver d{DockingStateMachine(off, ctl)};
+  lose(&d, 0.5 * rate, 0.5 * rate);  // 15 deg/s: expected bearing 4.5 deg, mid-view
+  EXPECT_EQ(d.sm.state(), DockingState::kBackOff);
+  DockingOptions bad = SingleFrameDetection();
+  bad.search_turning_rad_s = -0.1;
+  EXPECT_THROW(DockingStateMachine(bad, ctl), std::invalid_argument);
+}
+
 TEST_F(DockingTest, MarkerLostMidViewIsNotSearchedAndSearchTimesOut) {
   Step(Seen(t_, Vec3(0.6, 0.02, -0.067)));  // bearing 2 deg: lost in view (occluded)
   DockingCommand c;

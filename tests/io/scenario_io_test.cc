@@ -139,7 +139,7 @@ TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
   const sim::Scenario s = ParseScenario(
       "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"
       "docking: {approach_timeout_s: 0, search_turned_deg: 12, search_sway_offset_v: 0.9,\n"
-      "          search_yaw_band_deg: 20, search_yaw_rate_deg_s: 15}\n",
+      "          search_yaw_band_deg: 20, search_yaw_rate_deg_s: 15, search_turning_deg_s: 12}\n",
       "t.yaml");
   for (const sim::Scenario& x : {s, ParseScenario(FormatScenario(s), "resolved.yaml")}) {
     EXPECT_EQ(x.docking.approach_timeout_s, 0.0);
@@ -147,6 +147,7 @@ TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
     EXPECT_EQ(x.docking.search_sway_offset_v, 0.9);
     EXPECT_NEAR(x.docking.search_yaw_band_rad, 20.0 * M_PI / 180.0, 1e-12);
     EXPECT_NEAR(x.docking.search_yaw_rate_rad_s, 15.0 * M_PI / 180.0, 1e-12);
+    EXPECT_NEAR(x.docking.search_turning_rad_s, 12.0 * M_PI / 180.0, 1e-12);
   }
 }
 TEST(ScenarioIoTest, DistractorsAreReadAndWrittenBack) {
@@ -205,7 +206,8 @@ TEST(ScenarioIoTest, BadDistractorsAreNamed) {
 }
 
 TEST(ScenarioIoTest, BadSearchSettingsAreNamed) {
-  for (const std::string field : {"search_sway_offset_v: 3", "search_yaw_rate_deg_s: 0", "search_yaw_band_deg: -1"}) {
+  for (const std::string field : {"search_sway_offset_v: 3", "search_yaw_rate_deg_s: 0", "search_yaw_band_deg: -1",
+                                   "search_turning_deg_s: -5"}) {
     try {
       ParseScenario("name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\ndocking: {" + field + "}\n",
                     "search.yaml");

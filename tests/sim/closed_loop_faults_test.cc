@@ -173,6 +173,42 @@ TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingToward
   EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
 }
 
+// A yaw push twice the paper's (30° in 1 s) while regulating: the estimator's tracking falls
+// behind the image motion and the marker is lost at a bearing of ~3°, mid-view. Lost while
+// the vehicle turned, it is searched by yawing back and found within 2 s of the search; with
+// the turn not searched (search_turning_deg_s: 0) it goes to back-off and is not seen again.
+// 14 s of each.
+TEST(ClosedLoopFaultTest, MarkerLostMidViewByAYawPushIsFoundByYawingBack) {
+  if (testing::Sanitized()) GTEST_SKIP() << "two 14 s closed-loop runs: Release only";
+  Scenario s = Load("regulate-push-yaw");
+  s.disturbances.pushes = {PushParams::Yaw(5.0, 30.0 * M_PI / 180.0, 1.0)};
+  s.duration_s = 14.0;
+  const RunResult r = RunScenario(s);
+  const double lost_at = r.When("transition", "servoing -> safe");
+  const double search_at = r.When("transition", "lost while turning");
+  const double found_at = r.When("transition", "search -> servoing");
+  ASSERT_GT(lost_at, 5.0);
+  ASSERT_GT(search_at, lost_at);
+  ASSERT_GT(found_at, search_at);
+  EXPECT_LT(found_at - search_at, 2.5);
+  for (const auto& row : r.rows) {
+    if (row.state == DockingState::kSearch) {
+      EXPECT_FALSE(row.pose_used) << row.t_s;
+      EXPECT_DOUBLE_EQ(row.axis_v.sway_v, 2.5) << row.t_s;  // a yaw search
+    }
+  }
+  // Regulating again at the end, facing the marker.
+  EXPECT_EQ(r.rows.back().state, DockingState::kServoing);
+  EXPECT_LT(std::abs(geometry::RollPitchYaw(r.rows.back().true_H_T_M.rotation()).z()), 0.1);
+  ExpectNoThrustWithoutAFreshPose(r);
+
+  s.docking.search_turning_rad_s = 0.0;
+  const RunResult off = RunScenario(s);
+  EXPECT_TRUE(off.Has("transition", "safe -> back_off"));
+  EXPECT_FALSE(off.Has("transition", "-> servoing: marker found"));
+  EXPECT_NE(off.rows.back().state, DockingState::kServoing);
+}
+
 // A marker turned one way and off to the other side: under a 0.05 m/s side current with the
 // approach hold and the pd sway law (seed 14, as scripts/compare-search.sh's hold-pd runs),
 // the marker drifts out of view at -30° while turned -13°; yawing towards its bearing found it
