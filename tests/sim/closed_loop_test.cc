@@ -305,6 +305,20 @@ TEST(ClosedLoopTest, OccluderHidesItsSphereFromBothCamerasWhereverTheVehicleIs) 
   }
 }
 
+// Scenario distractors (disturbances.distractors): a 20 mm ball of each marker sphere's colour
+// at `at` (pool frame W), in view for the whole run.
+void AddBallOfEachSpheresColour(Scenario* s, const std::array<geometry::Vec3, 3>& at) {
+  for (int i = 0; i < s->world.marker.size(); ++i) {
+    ImageDisturbanceParams::Distractor d;
+    d.when = {0.0, 100.0};
+    d.colour = s->world.marker.spheres[i].name;
+    d.hue_deg = s->world.marker.spheres[i].hue_deg;
+    d.radius_m = 0.02;
+    d.center_W = at[static_cast<std::size_t>(i)];
+    s->image_disturbances.distractors.push_back(d);
+  }
+}
+
 // Scenario distractors (disturbances.distractors): coloured balls with the marker spheres'
 // look, seen by both cameras through the same hue masks as the sphere each imitates.
 TEST(ClosedLoopTest, DistractorsAppearInBothCamerasInTheirSpheresHueMask) {
@@ -326,16 +340,7 @@ TEST(ClosedLoopTest, DistractorsAppearInBothCamerasInTheirSpheresHueMask) {
   Scenario s = base;
   // Where scenarios/dock-front-distractors.yaml puts them: beside the marker, clear of the
   // docking block, in view of both cameras from the servoing pose.
-  const geometry::Vec3 at[3] = {{1.25, 0.22, 0.30}, {1.25, -0.24, 0.36}, {1.25, 0.05, 0.15}};
-  for (int i = 0; i < base.world.marker.size(); ++i) {
-    ImageDisturbanceParams::Distractor d;
-    d.when = {0.0, 100.0};
-    d.colour = base.world.marker.spheres[i].name;
-    d.hue_deg = base.world.marker.spheres[i].hue_deg;
-    d.radius_m = 0.02;
-    d.center_W = at[i];
-    s.image_disturbances.distractors.push_back(d);
-  }
+  AddBallOfEachSpheresColour(&s, {{{1.25, 0.22, 0.30}, {1.25, -0.24, 0.36}, {1.25, 0.05, 0.15}}});
   const auto without = counts(base), with = counts(s);
   for (int c = 0; c < 2; ++c)
     for (int i = 0; i < 3; ++i) {
@@ -364,16 +369,7 @@ TEST(ClosedLoopTest, ApproachHoldDoesNotSteerOnColouredBallsWithoutTheMarker) {
   s.duration_s = 6.0;
   s.start_W_T_H = s.start_W_T_H * geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, M_PI), geometry::Vec3::Zero());
   s.docking.approach_hold = true;
-  const geometry::Vec3 at[3] = {{-1.2, 0.22, 0.35}, {-1.2, -0.24, 0.45}, {-1.2, 0.05, 0.25}};
-  for (int i = 0; i < s.world.marker.size(); ++i) {
-    ImageDisturbanceParams::Distractor d;
-    d.when = {0.0, 100.0};
-    d.colour = s.world.marker.spheres[i].name;
-    d.hue_deg = s.world.marker.spheres[i].hue_deg;
-    d.radius_m = 0.02;
-    d.center_W = at[i];
-    s.image_disturbances.distractors.push_back(d);
-  }
+  AddBallOfEachSpheresColour(&s, {{{-1.2, 0.22, 0.35}, {-1.2, -0.24, 0.45}, {-1.2, 0.05, 0.25}}});
   auto held = [](const RunResult& r, int* high_f) {
     int n = 0;
     *high_f = 0;
