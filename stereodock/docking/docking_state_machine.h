@@ -126,9 +126,10 @@ struct DockingOptions {
   /// The hold's second test (docs/control.md "A second test for the hold"): every sphere of
   /// the pose must have at least this fraction of its silhouette's sample points on its own
   /// colour in both cameras (Measurement::weakest_sphere_cover). A marker beyond the search
-  /// box, seen through a pose clamped to the box, had it > 0 in 96 % of such periods (40 runs,
-  /// median 0.28); three balls of the spheres' colours, not in the marker's layout, had it 0
-  /// in every frame (F up to 0.32). 0.03 = 2 of the 64 points, above one noisy pixel.
+  /// box, seen through a pose clamped to the box, had it >= 0.03 in 94 % of such periods (939
+  /// periods of 20 hold runs, median 0.27); three balls of the spheres' colours, not in the
+  /// marker's layout, had it 0 in every frame (F up to 0.32). 0.03 = 2 of the 64 points,
+  /// above one noisy pixel.
   double approach_hold_min_cover = 0.03;
 
   bool IsValid(std::string* why) const;
