@@ -56,8 +56,8 @@ AnyEstimator& AnyEstimator::operator=(AnyEstimator&&) noexcept = default;
 AnyEstimator::~AnyEstimator() = default;
 
 FrameEstimate AnyEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                         const FrameBudget& budget) {
-  if (rmga_) return rmga_->ProcessFrame(left_bgr, right_bgr, budget);
+                                         const FrameBudget& budget, double time_s) {
+  if (rmga_) return rmga_->ProcessFrame(left_bgr, right_bgr, budget, time_s);
   std::string why;
   if (!budget.IsValid(&why)) {
     FrameEstimate out;

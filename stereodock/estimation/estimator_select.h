@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -50,9 +51,11 @@ class AnyEstimator {
 
   /// One stereo frame. `budget` drives the RM-GA; the blob estimator has no search and
   /// ignores it (an invalid budget is still reported as kInvalidFrame by either, so a
-  /// caller's mistake does not depend on the kind).
+  /// caller's mistake does not depend on the kind). `time_s`: the frame's capture time,
+  /// for the RM-GA's motion prediction (PoseEstimator::ProcessFrame).
   FrameEstimate ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                             const FrameBudget& budget);
+                             const FrameBudget& budget,
+                             double time_s = std::numeric_limits<double>::quiet_NaN());
   /// Forget tracked state (the GA population; nothing for the blob estimator).
   void Reset();
 

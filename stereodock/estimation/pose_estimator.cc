@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include <omp.h>
@@ -11,8 +12,21 @@ namespace stereodock::estimation {
 
 using Clock = std::chrono::steady_clock;
 
+bool MotionPredictionOptions::IsValid(std::string* why) const {
+  if (!(max_gap_s > 0.0 && std::isfinite(max_gap_s))) {
+    if (why) *why = "prediction.max_gap_s must be positive";
+    return false;
+  }
+  if (!(frame_period_s > 0.0 && std::isfinite(frame_period_s))) {
+    if (why) *why = "prediction.frame_period_s must be positive";
+    return false;
+  }
+  return true;
+}
+
 bool EstimatorOptions::IsValid(std::string* why) const {
   if (!space.IsValid(why)) return false;
+  if (!prediction.IsValid(why)) return false;
   if (!ga.IsValid(why)) return false;
   if (!fitness.IsValid(why)) return false;
   if (!refine.IsValid(why)) return false;
@@ -83,7 +97,33 @@ PoseEstimator::PoseEstimator(const geometry::StereoRig& rig, const marker::Marke
       ga_(options.space.Box(), options.ga, seed),
       masker_(marker, options.mask) {}
 
-void PoseEstimator::Reset() { ga_.Randomize(); }
+void PoseEstimator::Reset() {
+  ga_.Randomize();
+  history_size_ = 0;
+}
+
+geometry::Isometry3 ExtrapolatePose(const geometry::Isometry3& a, double t_a,
+                                    const geometry::Isometry3& b, double t_b, double t) {
+  // a to b in H, carried on for (t - t_b) / (t_b - t_a) of the same interval.
+  return geometry::PowerOfMotion(b * a.inverse(), (t - t_b) / (t_b - t_a)) * b;
+}
+
+bool PoseEstimator::InjectPrediction(double time_s) {
+  const MotionPredictionOptions& o = options_.prediction;
+  if (!o.enabled || history_size_ < 2) return false;
+  const Detection& a = history_[0];
+  const Detection& b = history_[1];
+  const double gap_ab = b.time_s - a.time_s, gap_now = time_s - b.time_s;
+  if (!(gap_ab > 0.0 && gap_ab <= o.max_gap_s + 1e-9 && gap_now > 0.0 && gap_now <= o.max_gap_s + 1e-9))
+    return false;
+  const geometry::Isometry3 p = ExtrapolatePose(a.H_T_M, a.time_s, b.H_T_M, b.time_s, time_s);
+  const std::vector<double> x = options_.space.FromPose(p);
+  for (const double v : x)
+    if (!std::isfinite(v)) return false;
+  // Its fitness is unknown until the GA rescores the population; the worst's is kept.
+  ga_.Inject(x, ga_.population().back().fitness);
+  return true;
+}
 
 void PoseEstimator::EvaluateCandidates(const double* params, int count, double* fitness) const {
   const int dim = options_.space.dim();
@@ -98,9 +138,13 @@ void PoseEstimator::EvaluateCandidates(const double* params, int count, double* 
 }
 
 FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                          const FrameBudget& budget) {
+                                          const FrameBudget& budget, double time_s) {
   const auto t0 = Clock::now();
   FrameEstimate out;
+  // The frame's time: given, or one nominal period after the previous frame's.
+  if (!std::isfinite(time_s))
+    time_s = std::isfinite(last_time_s_) ? last_time_s_ + options_.prediction.frame_period_s : 0.0;
+  last_time_s_ = time_s;
   std::string why;
   if (!budget.IsValid(&why)) {
     out.message = why;
@@ -141,6 +185,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   const optim::BatchObjective objective = [this](const double* p, int n, double* f) {
     EvaluateCandidates(p, n, f);
   };
+  out.predicted = InjectPrediction(time_s);
   const optim::RmgaSummary ga = ga_.Step(objective, stop);
   const auto t_ga = Clock::now();
   out.ga_s = std::chrono::duration<double>(t_ga - t_mask).count();
@@ -217,6 +262,11 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   const double threshold = unconfirmed ? std::max(options_.detection_threshold, options_.unconfirmed_detection_threshold)
                                        : options_.detection_threshold;
   out.detected = out.fitness >= threshold && !out.on_boundary;
+  if (out.detected) {
+    if (history_size_ == 2) history_[0] = history_[1];
+    history_[std::min(history_size_, 1)] = Detection{out.H_T_M, time_s};
+    history_size_ = std::min(history_size_ + 1, 2);
+  }
   if (out.on_boundary && out.message.empty()) out.message = "best pose on the search box's edge";
   out.status = FrameStatus::kOk;
   out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();

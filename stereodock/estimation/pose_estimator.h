@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,23 @@
 #include "stereodock/optim/rmga.h"
 
 namespace stereodock::estimation {
+
+/// Motion prediction (beyond the paper; docs/fitness.md "3a"): before a frame's GA step,
+/// the pose extrapolated from the last two detected frames at constant velocity (the same
+/// rigid motion in H per second) takes the place of the population's worst individual. The
+/// GA rescoring it decides whether it is any good: a wrong prediction costs one individual.
+/// The carried population alone follows image motion of only a few pixels per frame; a yaw
+/// push of the paper's 15 deg/s moves the marker by ~12 mm (~10 px) per frame at 0.6 m.
+struct MotionPredictionOptions {
+  bool enabled = true;
+  /// The two detections and this frame must each be at most this far apart (s), else
+  /// nothing is predicted (a dropped or slow frame, a marker lost in between).
+  double max_gap_s = 0.1;
+  /// Frame interval assumed when ProcessFrame is called without a frame time, s.
+  double frame_period_s = 1.0 / 30.0;
+
+  bool IsValid(std::string* why) const;
+};
 
 struct EstimatorOptions {
   SearchSpace space;
@@ -55,6 +73,7 @@ struct EstimatorOptions {
   /// sphere should be is not an occluder of this marker but another scene). Valid [-1, 1].
   double partial_missing_max_other = 0.5;
   int threads = 1;                   ///< threads evaluating one generation (OpenMP)
+  MotionPredictionOptions prediction;
 
   bool IsValid(std::string* why) const;
 };
@@ -92,6 +111,8 @@ struct FrameEstimate {
   /// All bits: a full pose; one missing: a partial pose (that sphere hidden or rejected).
   std::uint32_t spheres_used = 0;
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
+  /// A pose predicted from the last two detections was put into the population this frame.
+  bool predicted = false;
   /// Per marker sphere, the fraction of its silhouette's inner sample points (the fitness
   /// pattern's) that show its colour at H_T_M, in the camera where that fraction is smaller;
   /// only the first marker.size() entries are set.
@@ -110,11 +131,15 @@ class PoseEstimator {
   PoseEstimator(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                 const EstimatorOptions& options, std::uint64_t seed);
 
-  /// Process one stereo frame (BGR, CV_8UC3, the rig's size).
+  /// Process one stereo frame (BGR, CV_8UC3, the rig's size). `time_s`: when the frame was
+  /// captured, in any clock that increases (s); used only by the motion prediction. Without
+  /// it (NaN), frames are taken to be `prediction.frame_period_s` apart.
   FrameEstimate ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                             const FrameBudget& budget);
+                             const FrameBudget& budget,
+                             double time_s = std::numeric_limits<double>::quiet_NaN());
 
-  /// Forget the tracked population (e.g. after a long loss of the marker).
+  /// Forget the tracked population and the motion history (e.g. after a long loss of the
+  /// marker).
   void Reset();
 
   const FitnessFunction& fitness() const { return fitness_; }
@@ -134,6 +159,22 @@ class PoseEstimator {
   vision::HueMasker masker_;
   vision::StereoCodes codes_;
   double refine_reserve_s_ = 0.0;  ///< running estimate of the refinement's duration
+  /// The last two detections (index 1 the newer) with their frame times, for the prediction.
+  struct Detection {
+    geometry::Isometry3 H_T_M = geometry::Isometry3::Identity();
+    double time_s = 0.0;
+  };
+  std::array<Detection, 2> history_{};
+  int history_size_ = 0;
+  double last_time_s_ = std::numeric_limits<double>::quiet_NaN();  ///< previous frame's time
+  /// Put the predicted pose for a frame at `time_s` into the population; true if it did.
+  bool InjectPrediction(double time_s);
 };
+
+/// The pose at `t` of a marker seen at `a` (time t_a) and `b` (t_b > t_a), moving with the
+/// same rigid motion in H per second (constant twist): (b · a⁻¹)^s · b with
+/// s = (t − t_b) / (t_b − t_a) (geometry::PowerOfMotion).
+geometry::Isometry3 ExtrapolatePose(const geometry::Isometry3& a, double t_a,
+                                    const geometry::Isometry3& b, double t_b, double t);
 
 }  // namespace stereodock::estimation

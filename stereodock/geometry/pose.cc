@@ -57,4 +57,34 @@ Isometry3 MakeIsometry(const Mat3& R, const Vec3& t) {
   return T;
 }
 
+namespace {
+// V(θ) of the SE(3) exponential for a unit axis with cross-product matrix K:
+// I + (1 − cos θ)/θ · K + (θ − sin θ)/θ · K², by its series near 0.
+Mat3 ScrewV(const Mat3& K, double th) {
+  double a, b;
+  if (std::abs(th) < 1e-4) {
+    a = th / 2.0 - th * th * th / 24.0;
+    b = th * th / 6.0;
+  } else {
+    a = (1.0 - std::cos(th)) / th;
+    b = (th - std::sin(th)) / th;
+  }
+  return Mat3::Identity() + a * K + b * K * K;
+}
+}  // namespace
+
+Isometry3 PowerOfMotion(const Isometry3& D, double s) {
+  const Eigen::AngleAxisd aa(D.rotation());
+  const double th = aa.angle();
+  const Vec3 k = aa.axis();
+  Mat3 K;
+  K << 0.0, -k.z(), k.y(), k.z(), 0.0, -k.x(), -k.y(), k.x(), 0.0;
+  // D = exp(θk, u) with t = V(θ) u; D^s = exp(sθk, s u), translation V(sθ) s u.
+  const Vec3 u = ScrewV(K, th).inverse() * D.translation();
+  Isometry3 out = Isometry3::Identity();
+  out.linear() = Eigen::AngleAxisd(s * th, k).toRotationMatrix();
+  out.translation() = ScrewV(K, s * th) * (s * u);
+  return out;
+}
+
 }  // namespace stereodock::geometry

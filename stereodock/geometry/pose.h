@@ -42,4 +42,9 @@ double RotationAngleBetween(const Mat3& a, const Mat3& b);
 /// Build A_T_B from a rotation and a translation.
 Isometry3 MakeIsometry(const Mat3& R, const Vec3& t);
 
+/// D^s = exp(s · log D) on SE(3): the rigid motion D (a rotation by θ ≤ π about a fixed axis
+/// and the matching screw translation) carried out s times; s = 0 gives the identity, s = 1
+/// gives D, and D^a · D^b = D^(a+b). Used to extrapolate a motion seen between two frames.
+Isometry3 PowerOfMotion(const Isometry3& D, double s);
+
 }  // namespace stereodock::geometry

@@ -59,7 +59,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
   m.time_s = f.t_s;
   row.frame = guard_.Check(f.left, f.right, f.t_s);
   if (row.frame == estimation::FrameCheck::kFresh) {
-    const estimation::FrameEstimate e = estimator_.ProcessFrame(f.left, f.right, options_.budget);
+    const estimation::FrameEstimate e = estimator_.ProcessFrame(f.left, f.right, options_.budget, f.t_s);
     row.estimated = e.status == estimation::FrameStatus::kOk;
     if (!row.estimated) row.problem = row.problem.empty() ? e.message : row.problem + "; " + e.message;
     row.detected = e.detected;

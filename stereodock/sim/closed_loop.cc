@@ -270,7 +270,7 @@ const TelemetryRow& ClosedLoop::Step() {
     row.frame = guard_.Check(images_.image[0], images_.image[1], t);
     double latency = scenario_.estimator.latency_s;
     if (row.frame == estimation::FrameCheck::kFresh) {
-      estimate_ = estimator_->ProcessFrame(images_.image[0], images_.image[1], scenario_.estimator.budget);
+      estimate_ = estimator_->ProcessFrame(images_.image[0], images_.image[1], scenario_.estimator.budget, t);
       for (const auto& w : scenario_.nan_pose) {
         if (!w.Contains(t)) continue;
         const double nan = std::numeric_limits<double>::quiet_NaN();

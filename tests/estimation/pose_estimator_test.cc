@@ -4,6 +4,7 @@
 // invalid frames, determinism.
 #include "stereodock/estimation/pose_estimator.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -154,6 +155,110 @@ TEST(PoseEstimatorTest, TracksAMovingMarker) {
       EXPECT_LT(worst_mm, 10.0);
     }
   }
+}
+
+TEST(PoseEstimatorTest, ExtrapolatePoseIsExactForAConstantTwistOverRandomMotions) {
+  // A marker pose P(t) = D^t · P0 seen at two times is predicted exactly at a third, for
+  // unequal intervals too.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 500; ++k) {
+    const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Isometry3 D = geometry::MakeIsometry(Eigen::AngleAxisd(0.5 * u(rng), axis).toRotationMatrix(),
+                                               Vec3(0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng)));  // per second
+    const Isometry3 P0 = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(u(rng), u(rng), u(rng)),
+                                                Vec3(0.6 + 0.2 * u(rng), 0.1 * u(rng), 0.1 * u(rng)));
+    auto P = [&](double t) { return geometry::PowerOfMotion(D, t) * P0; };
+    const double ta = 0.1 * u(rng), tb = ta + 0.02 + 0.05 * (1 + u(rng)), t = tb + 0.1 * (1 + u(rng));
+    const Isometry3 got = ExtrapolatePose(P(ta), ta, P(tb), tb, t);
+    EXPECT_LT((got.matrix() - P(t).matrix()).norm(), 1e-9);
+  }
+}
+
+// Frames of a vehicle turning by 20° at `rate_deg_s` about its centre 0.2 m behind the
+// cameras (1 s still before), the marker 0.6 m ahead passing from one side of the view to the
+// other (y_H +0.14 to −0.14 m, its yaw in H +10° to −10°): the image motion of a yaw push.
+// Returns the frames of the turn without a detection and the worst position error of the
+// others.
+std::pair<int, double> RunYawTurn(bool predict, double rate_deg_s, bool give_times, std::uint64_t seed = 12) {
+  const auto rig = geometry::StereoRig::Default();
+  const auto marker = marker::MarkerModel::Default();
+  const render::MarkerRenderer renderer(rig, render::RenderOptions{});
+  EstimatorOptions o;
+  o.prediction.enabled = predict;
+  PoseEstimator est(rig, marker, o, seed);
+  const Vec3 c(-0.2, 0.0, 0.0);
+  auto turn = [&](double psi) {  // the marker turns by -psi about c in H
+    Isometry3 T = Isometry3::Identity();
+    T.linear() = geometry::RotationFromRollPitchYaw(0, 0, -psi);
+    T.translation() = c - T.linear() * c;
+    return T;
+  };
+  // Smooth like a push: ψ = total (1 − cos πτ) / 2 over the duration, the rate peaking at rate_deg_s.
+  const double total = 20.0 * M_PI / 180, duration = 20.0 * M_PI / (2.0 * rate_deg_s);
+  const Isometry3 P0 = turn(-total / 2) * geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(0.6, 0.0, -0.06));
+  int missed = 0;
+  double worst_mm = 0.0;
+  for (int f = 0; f < 30 + static_cast<int>(std::ceil(30 * duration)); ++f) {
+    const double t = f / 30.0;
+    const Isometry3 T = turn(total * (1.0 - std::cos(M_PI * std::clamp((t - 1.0) / duration, 0.0, 1.0))) / 2.0) * P0;
+    const auto im = renderer.Render(marker, T);
+    const FrameEstimate r = give_times ? est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(9), 5.0 + t)
+                                       : est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(9));
+    if (t < 1.0) continue;
+    if (!r.detected) ++missed;
+    else worst_mm = std::max(worst_mm, 1000.0 * testing::PositionError(r.H_T_M, T));
+  }
+  return {missed, worst_mm};
+}
+
+TEST(PoseEstimatorTest, MotionPredictionKeepsAFastTurnTracked) {
+  // A turn peaking at 30°/s (twice the paper's yaw push) moves the marker up to ~14 mm
+  // (~12 px) per frame. With the prediction every frame of it is detected, with frame times
+  // or without; the carried population alone falls behind and loses it for frames on end.
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto [missed_off, worst_off] = RunYawTurn(false, 30.0, true, seed);
+    const auto [missed_on, worst_on] = RunYawTurn(true, 30.0, true, seed);
+    std::printf("turn peaking at 30 deg/s, seed %d: %d frames missed without prediction, %d with (worst %.1f mm)\n",
+                static_cast<int>(seed), missed_off, missed_on, worst_on);
+    EXPECT_EQ(missed_on, 0) << "seed " << seed;
+    EXPECT_LT(worst_on, 5.0) << "seed " << seed;
+    EXPECT_GE(missed_off, 3) << "seed " << seed;
+  }
+  EXPECT_EQ(RunYawTurn(true, 30.0, false, 1).first, 0) << "without frame times";
+}
+
+TEST(PoseEstimatorTest, PredictsOnlyAfterTwoRecentDetections) {
+  const auto rig = geometry::StereoRig::Default();
+  const auto marker = marker::MarkerModel::Default();
+  const auto im = render::MarkerRenderer(rig, {}).Render(
+      marker, geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(0.6, 0.0, -0.06)));
+  PoseEstimator est(rig, marker, EstimatorOptions{}, 13);
+  auto frame = [&](double t) { return est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(30), t); };
+  // Acquire with frames 1 s apart: detections too far apart to predict from.
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(frame(k).predicted) << k;
+  ASSERT_TRUE(frame(10.0).detected);
+  EXPECT_FALSE(frame(10.033).predicted);  // the detection before is 1 s older
+  EXPECT_TRUE(frame(10.067).predicted);
+  EXPECT_TRUE(frame(10.1).predicted);
+  EXPECT_FALSE(frame(10.5).predicted);    // 0.4 s after the last detection: too old (max_gap_s 0.1)
+  EXPECT_FALSE(frame(10.533).predicted);  // the detection before is too old
+  EXPECT_TRUE(frame(10.567).predicted);
+  est.Reset();  // forgets the motion (and the population)
+  int f = 0;
+  while (!frame(11.0 + f / 30.0).detected && f < 30) ++f;
+  ASSERT_LT(f, 30) << "not found again after Reset";
+  EXPECT_FALSE(frame(11.0 + (f + 1) / 30.0).predicted) << "predicted from one detection";
+  EXPECT_TRUE(frame(11.0 + (f + 2) / 30.0).predicted);
+  EstimatorOptions off;
+  off.prediction.enabled = false;
+  PoseEstimator est_off(rig, marker, off, 13);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_FALSE(est_off.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(30), k / 30.0).predicted);
+  off.prediction.max_gap_s = 0.0;
+  std::string why;
+  EXPECT_FALSE(off.IsValid(&why));
+  EXPECT_NE(why.find("prediction.max_gap_s"), std::string::npos) << why;
 }
 
 TEST(PoseEstimatorTest, InvalidFramesReturnAStatusAndNoPose) {

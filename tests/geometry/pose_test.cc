@@ -72,5 +72,39 @@ TEST(PoseTest, RotationAngleBetweenIsTheRelativeAngle) {
   EXPECT_NEAR(RotationAngleBetween(a, a), 0.0, 1e-7);
 }
 
+TEST(PoseTest, PowerOfMotionIsAOneParameterGroupOverRandomMotions) {
+  // D^0 = I, D^1 = D, D^a D^b = D^(a+b), (D^(1/2))² = D, for rotations up to 170° and tiny ones.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), s(-2.0, 3.0);
+  for (int k = 0; k < 1000; ++k) {
+    const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const double angle = k % 4 == 0 ? 1e-6 * u(rng) : 2.96 * u(rng);
+    const Isometry3 D = MakeIsometry(Eigen::AngleAxisd(angle, axis).toRotationMatrix(), Vec3(u(rng), u(rng), u(rng)));
+    EXPECT_LT((PowerOfMotion(D, 0.0).matrix() - Isometry3::Identity().matrix()).norm(), 1e-12);
+    EXPECT_LT((PowerOfMotion(D, 1.0).matrix() - D.matrix()).norm(), 1e-9);
+    const Isometry3 h = PowerOfMotion(D, 0.5);
+    EXPECT_LT(((h * h).matrix() - D.matrix()).norm(), 1e-9);
+    const double a = s(rng) / 3.0, b = s(rng) / 3.0;  // |a + b| < 2: total angle below 2π
+    EXPECT_LT(((PowerOfMotion(D, a) * PowerOfMotion(D, b)).matrix() - PowerOfMotion(D, a + b).matrix()).norm(), 1e-9)
+        << "angle " << angle << ", a " << a << ", b " << b;
+  }
+}
+
+TEST(PoseTest, PowerOfMotionOfAPureTurnKeepsTheCentreOfRotation) {
+  // A yaw of 10° about the point c: any power of it still leaves c where it is, and moves
+  // a point 0.6 m ahead of c along the circle (not along the chord).
+  const Vec3 c(0.2, -0.1, 0.3);
+  Isometry3 D = Isometry3::Identity();
+  D.linear() = RotationFromRollPitchYaw(0, 0, 10.0 * M_PI / 180);
+  D.translation() = c - D.linear() * c;
+  for (const double s : {0.25, 0.5, 2.0, -1.0, 3.5}) {
+    const Isometry3 P = PowerOfMotion(D, s);
+    EXPECT_LT((P * c - c).norm(), 1e-12) << s;
+    const Vec3 p = c + Vec3(0.6, 0, 0);
+    EXPECT_NEAR((P * p - c).norm(), 0.6, 1e-12) << s;
+    EXPECT_NEAR(RollPitchYaw(P.rotation()).z(), s * 10.0 * M_PI / 180, 1e-12) << s;
+  }
+}
+
 }  // namespace
 }  // namespace stereodock::geometry
