@@ -100,7 +100,7 @@ class ScenarioParser {
   void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
     const YAML::Node n = r_.Map(root, "estimator", "estimator",
                                 {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads",
-                                 "colour_masks"});
+                                 "colour_masks", "motion_prediction"});
     if (!n.IsDefined()) return;
     r_.Maybe(n, "kind", "estimator.", &e->kind, [&](const YAML::Node& x, const std::string& f) {
       return r_.Choice(x, f, {"rmga", "blob"}) == 0 ? estimation::EstimatorKind::kRmga
@@ -125,6 +125,9 @@ class ScenarioParser {
       return d == 4 ? estimation::SearchDof::kFour : estimation::SearchDof::kSix;
     });
     r_.Maybe(n, "refine", "estimator.", &e->options.refine_enabled,
+             [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
+    // docs/fitness.md "Motion prediction": beyond the paper, on by default.
+    r_.Maybe(n, "motion_prediction", "estimator.", &e->options.prediction.enabled,
              [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
     r_.Maybe(n, "threads", "estimator.", &e->options.threads, [&](const YAML::Node& x, const std::string& f) {
       const long long t = r_.Integer(x, f);
@@ -464,6 +467,7 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "latency_ms" << YAML::Value << 1e3 * s.estimator.latency_s;
   e << YAML::Key << "dof" << YAML::Value << s.estimator.options.space.dim();
   e << YAML::Key << "refine" << YAML::Value << s.estimator.options.refine_enabled;
+  e << YAML::Key << "motion_prediction" << YAML::Value << s.estimator.options.prediction.enabled;
   e << YAML::Key << "threads" << YAML::Value << s.estimator.options.threads;
   e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
   e << YAML::EndMap;

@@ -133,6 +133,22 @@ TEST(ScenarioIoTest, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(s.docking.x_rate_mps, 0.030);
   EXPECT_FALSE(s.docking.approach_hold);  // beyond the paper: opt-in
   EXPECT_DOUBLE_EQ(s.docking.approach_timeout_s, 30.0);  // beyond the paper: 0 is its unlimited approach
+  EXPECT_TRUE(s.estimator.options.prediction.enabled);  // beyond the paper, on (docs/fitness.md)
+}
+
+TEST(ScenarioIoTest, MotionPredictionIsReadWrittenBackAndChecked) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n";
+  const sim::Scenario s = ParseScenario(head + "estimator: {motion_prediction: false}\n", "t.yaml");
+  EXPECT_FALSE(s.estimator.options.prediction.enabled);
+  EXPECT_FALSE(ParseScenario(FormatScenario(s), "resolved.yaml").estimator.options.prediction.enabled);
+  EXPECT_TRUE(ParseScenario(FormatScenario(ParseScenario(head, "t.yaml")), "resolved.yaml")
+                  .estimator.options.prediction.enabled);
+  try {
+    ParseScenario(head + "estimator: {motion_prediction: 3}\n", "bad.yaml");
+    ADD_FAILURE() << "motion_prediction: 3 loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "estimator.motion_prediction") << e.what();
+  }
 }
 
 TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
