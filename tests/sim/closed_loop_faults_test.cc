@@ -173,16 +173,27 @@ TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingToward
   EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
 }
 
-// A yaw push twice the paper's (30° in 1 s) while regulating: the estimator's tracking falls
-// behind the image motion and the marker is lost at a bearing of ~3°, mid-view. Lost while
-// the vehicle turned, it is searched by yawing back and found within 2 s of the search; with
-// the turn not searched (search_turning_deg_s: 0) it goes to back-off and is not seen again.
-// 14 s of each.
+// A yaw push twice the paper's (30° in 1 s) while regulating, the estimator without its
+// motion prediction: its tracking falls behind the image motion and the marker is lost at a
+// bearing of ~3°, mid-view. Lost while the vehicle turned, it is searched by yawing back and
+// found within 2 s of the search; with the turn not searched (search_turning_deg_s: 0) it goes
+// to back-off and is not seen again. With the prediction (the default) the marker is followed
+// until it leaves the estimator's yaw range near the edge of the view, and the bearing alone
+// finds it again. 14 s of each.
 TEST(ClosedLoopFaultTest, MarkerLostMidViewByAYawPushIsFoundByYawingBack) {
-  if (testing::Sanitized()) GTEST_SKIP() << "two 14 s closed-loop runs: Release only";
+  if (testing::Sanitized()) GTEST_SKIP() << "three 14 s closed-loop runs: Release only";
   Scenario s = Load("regulate-push-yaw");
   s.disturbances.pushes = {PushParams::Yaw(5.0, 30.0 * M_PI / 180.0, 1.0)};
   s.duration_s = 14.0;
+  s.docking.search_turning_rad_s = 0.0;
+  const RunResult predicted = RunScenario(s);
+  EXPECT_TRUE(predicted.Has("transition", "servoing -> safe"));
+  EXPECT_TRUE(predicted.Has("transition", "search -> servoing"));
+  EXPECT_EQ(predicted.rows.back().state, DockingState::kServoing);
+  ExpectNoThrustWithoutAFreshPose(predicted);
+
+  s.docking.search_turning_rad_s = docking::DockingOptions{}.search_turning_rad_s;
+  s.estimator.options.prediction.enabled = false;
   const RunResult r = RunScenario(s);
   const double lost_at = r.When("transition", "servoing -> safe");
   const double search_at = r.When("transition", "lost while turning");
