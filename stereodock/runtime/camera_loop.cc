@@ -64,6 +64,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
     if (!row.estimated) row.problem = row.problem.empty() ? e.message : row.problem + "; " + e.message;
     row.detected = e.detected;
     row.refined = e.refined;
+    row.predicted = e.predicted;
     row.spheres_used = e.refined ? e.spheres_used : 0u;
     row.fitness = e.fitness;
     row.weakest_sphere_cover = e.weakest_sphere_cover;
@@ -96,7 +97,7 @@ const CameraRow& CameraLoop::Process(const io::StereoFrame& f) {
 }
 
 std::string CameraCsvHeader() {
-  return "frame_index,t_s,state,state_letter,frame,estimated,detected,refined,spheres_used,pose_used,fitness,"
+  return "frame_index,t_s,state,state_letter,frame,estimated,detected,refined,predicted,spheres_used,pose_used,fitness,"
          "weakest_sphere_cover,generations,estimator_ms,age_ms,"
          "est_x_m,est_y_m,est_z_m,est_roll_rad,est_pitch_rad,est_yaw_rad,"
          "xd_m,yd_m,zd_m,yawd_rad,"
@@ -111,7 +112,8 @@ std::string FormatCameraCsvRow(const CameraRow& r) {
   const auto& c = r.command;
   os << r.index << ',' << r.t_s << ',' << docking::DockingStateName(c.state) << ','
      << docking::DockingStateLetter(c.state) << ',' << estimation::FrameCheckName(r.frame) << ','
-     << int(r.estimated) << ',' << int(r.detected) << ',' << int(r.refined) << ',' << r.spheres_used << ','
+     << int(r.estimated) << ',' << int(r.detected) << ',' << int(r.refined) << ',' << int(r.predicted) << ','
+     << r.spheres_used << ','
      << int(c.pose_used) << ',' << r.fitness << ',' << r.weakest_sphere_cover << ',' << r.generations << ',' << r.estimator_ms << ','
      << 1e3 * r.age_s;
   if (r.estimated) {

@@ -54,6 +54,7 @@ struct CameraRow {
   bool estimated = false;   ///< the estimator accepted the frame
   bool detected = false;
   bool refined = false;
+  bool predicted = false;   ///< FrameEstimate::predicted
   std::uint32_t spheres_used = 0;
   double fitness = 0.0;
   double weakest_sphere_cover = 0.0;  ///< FrameEstimate::weakest_sphere_cover

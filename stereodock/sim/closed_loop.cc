@@ -282,6 +282,7 @@ const TelemetryRow& ClosedLoop::Step() {
       row.estimated = estimate_.status == estimation::FrameStatus::kOk;
       row.detected = estimate_.detected;
       row.refined = estimate_.refined;
+      row.predicted = estimate_.predicted;
       row.spheres_used = estimate_.refined ? estimate_.spheres_used : 0u;
       row.fitness = estimate_.fitness;
       row.weakest_sphere_cover = estimate_.weakest_sphere_cover;

@@ -23,7 +23,7 @@ void Error(std::ostringstream& os, const control::PoseError& e) {
 }  // namespace
 
 std::string CsvHeader() {
-  return "t_s,state,state_letter,frame,estimated,detected,refined,spheres_used,pose_used,fitness,weakest_sphere_cover,generations,"
+  return "t_s,state,state_letter,frame,estimated,detected,refined,predicted,spheres_used,pose_used,fitness,weakest_sphere_cover,generations,"
          "estimator_ms,"
          "true_x_m,true_y_m,true_z_m,true_roll_rad,true_pitch_rad,true_yaw_rad,"
          "est_x_m,est_y_m,est_z_m,est_roll_rad,est_pitch_rad,est_yaw_rad,"
@@ -43,7 +43,8 @@ std::string FormatCsvRow(const TelemetryRow& r) {
   os.precision(7);
   os << r.t_s << ',' << docking::DockingStateName(r.state) << ','
      << docking::DockingStateLetter(r.state) << ',' << estimation::FrameCheckName(r.frame) << ','
-     << int(r.estimated) << ',' << int(r.detected) << ',' << int(r.refined) << ',' << r.spheres_used << ','
+     << int(r.estimated) << ',' << int(r.detected) << ',' << int(r.refined) << ',' << int(r.predicted) << ','
+     << r.spheres_used << ','
      << int(r.pose_used) << ',' << r.fitness << ',' << r.weakest_sphere_cover << ',' << r.generations << ','
      << r.estimator_ms;
   Pose(os, r.true_H_T_M);

@@ -22,6 +22,7 @@ struct TelemetryRow {
   bool estimated = false;                ///< the estimator ran on this frame
   bool detected = false;
   bool refined = false;
+  bool predicted = false;                ///< FrameEstimate::predicted (a motion prediction joined the GA)
   /// Bit i set when marker sphere i carried the refined pose (all bits: a full pose; one
   /// missing: the partial pose of docs/occlusion.md); 0 when the pose is not refined.
   std::uint32_t spheres_used = 0;

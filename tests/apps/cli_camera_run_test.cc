@@ -80,14 +80,17 @@ TEST_F(CliCameraRun, ReplayWritesEveryOutputAndDecidesAsTheSimulatorDid) {
   const auto run = ReadCsv(*dir_ + "/run/telemetry.csv");
   ASSERT_EQ(sim.size(), 46u) << "header + 45 periods";
   ASSERT_EQ(run.size(), sim.size());
-  int used = 0;
+  int used = 0, predicted = 0;
   for (std::size_t i = 1; i < run.size(); ++i) {
-    for (const char* c : {"t_s", "state", "frame", "pose_used", "fitness", "est_x_m", "est_y_m", "est_yaw_rad",
-                          "ey_m", "v1_surge_v", "v2_sway_v", "v3_yaw_v", "v4_heave_v"})
+    // The same motion prediction too: a recording's frame times are the simulator's clock.
+    for (const char* c : {"t_s", "state", "frame", "pose_used", "predicted", "fitness", "est_x_m", "est_y_m",
+                          "est_yaw_rad", "ey_m", "v1_surge_v", "v2_sway_v", "v3_yaw_v", "v4_heave_v"})
       ASSERT_EQ(Column(run, i, c), Column(sim, i, c)) << "row " << i << " column " << c;
     used += Column(run, i, "pose_used") == "1";
+    predicted += Column(run, i, "predicted") == "1";
   }
   EXPECT_GT(used, 30);
+  EXPECT_GT(predicted, 30);
   const auto j = nlohmann::json::parse(ReadText(*dir_ + "/run/summary.json"));
   EXPECT_EQ(j["frames"], 45);
   EXPECT_EQ(j["stale_pose_thrust"], 0);
