@@ -262,9 +262,9 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   const double threshold = unconfirmed ? std::max(options_.detection_threshold, options_.unconfirmed_detection_threshold)
                                        : options_.detection_threshold;
   out.detected = out.fitness >= threshold && !out.on_boundary;
-  if (out.detected) {
-    if (history_size_ == 2) history_[0] = history_[1];
-    history_[std::min(history_size_, 1)] = Detection{out.H_T_M, time_s};
+  if (out.detected) {  // the newest detection in [1], the one before in [0]
+    history_[0] = history_[1];
+    history_[1] = Detection{out.H_T_M, time_s};
     history_size_ = std::min(history_size_ + 1, 2);
   }
   if (out.on_boundary && out.message.empty()) out.message = "best pose on the search box's edge";

@@ -159,7 +159,8 @@ class PoseEstimator {
   vision::HueMasker masker_;
   vision::StereoCodes codes_;
   double refine_reserve_s_ = 0.0;  ///< running estimate of the refinement's duration
-  /// The last two detections (index 1 the newer) with their frame times, for the prediction.
+  /// The last two detections (index 1 the newer) with their frame times, for the prediction;
+  /// `history_size_` of them are valid (counted from index 1).
   struct Detection {
     geometry::Isometry3 H_T_M = geometry::Isometry3::Identity();
     double time_s = 0.0;
