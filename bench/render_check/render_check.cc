@@ -7,6 +7,7 @@
 // approach, 30 random marker poses (seed 7), turbidity 0.5 with 12 bubbles, a light step with
 // other noise, two occluders (one coloured), and the docked pose under the light step.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -49,8 +50,10 @@ int main(int argc, char** argv) {
     }
     if (repeat < 1) return Usage();
   }
-  const render::SceneRenderer r(stereodock::geometry::StereoRig::Default(), stereodock::world::DefaultWorld(),
+  render::SceneRenderer r(stereodock::geometry::StereoRig::Default(), stereodock::world::DefaultWorld(),
                                 render::SceneRenderOptions{});
+  // STEREODOCK_FORCE_SSE2=1: the SSE2/scalar code even where the CPU has AVX2 (same images).
+  if (const char* e = std::getenv("STEREODOCK_FORCE_SSE2"); e && std::strcmp(e, "1") == 0) r.ForceSse2(true);
   std::vector<std::pair<Isometry3, render::FrameEffects>> cases;
   cases.push_back({MarkerPose(0.600, 0.01, -0.067, 0.03), {}});
   cases.push_back({MarkerPose(0.350, 0.01, -0.067, 0.03), {}});

@@ -239,8 +239,6 @@ struct Scratch {
   cv::Vec3d lut_attenuation{-1.0, -1.0, -1.0};  // the c it was built for
   cv::Mat bubble_src;
   std::vector<const std::int8_t*> noise_rows;
-  std::vector<V3> anchor;            // shaded colour of kAnchor pixels
-  std::vector<std::uint8_t> anchor_k;  // ... and the small object they show (index into CameraFrame::small)
   // One reduced row of pool hits, structure of arrays (PoolRow).
   std::vector<float> r_t, r_pz, r_u, r_v, r_fp, r_eled, r_dist, r_veil;
   std::vector<std::int32_t> r_face;
@@ -250,7 +248,6 @@ struct Scratch {
   std::vector<std::pair<int, int>> edge_px;
   std::vector<cv::Vec3b> edge_col;
   std::vector<std::uint64_t> block_small;  // per culling block: small objects that may reach it
-  std::vector<std::int32_t> deferred_px;   // pixels (y·w + x) interpolated in the second sweep
   std::vector<std::int32_t> full_px;       // ray-cast pixels of disagreeing cells, row-major
 };
 
@@ -259,8 +256,6 @@ enum : std::uint8_t {
   kNeedFull = 2,    // in a disagreeing cell: trace the background too
   kNeedEdge = 4,    // on an edge between background objects
   kHasSmall = 8,    // a small object contributes to the pixel
-  kAnchor = 16,     // interior pixel on the even grid, shaded; colour in Scratch::anchor
-  kDeferred = 32,   // interior pixel off the even grid: interpolated from its anchors
 };
 
 std::uint8_t Sat8(float v) {
@@ -365,10 +360,10 @@ bool HasAvx2() {
 #endif
 }
 
-int VerticalRow(const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,
+int VerticalRow(bool avx2, const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,
                 const std::int8_t* nz, std::uint8_t* dst, int n) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (HasAvx2()) return VerticalRowAvx2(h0, h1, w0, w1, nz, dst, n);
+  if (avx2) return VerticalRowAvx2(h0, h1, w0, w1, nz, dst, n);
 #endif
   return VerticalRowSse2(h0, h1, w0, w1, nz, dst, n);
 }
@@ -517,11 +512,337 @@ __attribute__((target("avx2"))) int PoolIndexAvx2(const PoolIndex& g, int n) {
 
 }  // namespace
 
+// ---------------------------------------------------------------------------------------
+// Small objects, 8 pixels at a time (AVX2)
+// ---------------------------------------------------------------------------------------
+
+// Eight pixels of one row for the small-object path of RenderCamera: per lane the object
+// mask (0: not in the batch) and the pixel ray; then what SmallQueryAvx2 found (the front
+// object and its sample, as `cast` would choose them) and what ShadeAvx2 made of it.
+struct SmallLanes {
+  std::uint64_t mask[8];
+  alignas(32) float dx[8], dy[8], dz[8];
+  alignas(32) float depth[8], t[8], s[8], cov[8];
+  alignas(32) std::int32_t front[8], hit[8], nfound[8], nhit[8];
+  alignas(32) float nx[8], ny[8], nz[8], ab[8], ag[8], ar[8], spec[8];  // shading inputs
+  alignas(32) float cb[8], cg[8], cr[8];                                 // ShadeC's colour
+};
+
+// The frame's constants that ShadeC reads.
+struct ShadeConsts {
+  const CameraFrame* f;
+  float ground_fraction, beam_inv_se, shininess;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define STEREODOCK_AVX2 __attribute__((target("avx2")))
+STEREODOCK_AVX2 inline __m256 Dot8(__m256 ax, __m256 ay, __m256 az, __m256 bx, __m256 by, __m256 bz) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz));
+}
+// std::clamp(v, lo, hi): (v < lo) ? lo : (hi < v) ? hi : v.
+STEREODOCK_AVX2 inline __m256 Clamp8(__m256 v, __m256 lo, __m256 hi) {
+  return Sel8(_mm256_cmp_ps(v, lo, _CMP_LT_OQ), lo, Sel8(_mm256_cmp_ps(hi, v, _CMP_LT_OQ), hi, v));
+}
+// std::max(0.f, v): (0 < v) ? v : 0.
+STEREODOCK_AVX2 inline __m256 Max0(__m256 v) {
+  const __m256 zero = _mm256_setzero_ps();
+  return Sel8(_mm256_cmp_ps(zero, v, _CMP_LT_OQ), v, zero);
+}
+
+// `cast`'s small_query and choice of the front object, for the lanes' masks at once: per
+// lane the front sample (first minimum of depth over the found samples, in object order),
+// how many samples were found and how many of them hit.
+STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLanes* sl) {
+#define set _mm256_set1_ps
+  const __m256 zero = _mm256_setzero_ps(), one = set(1.f), half = set(0.5f);
+  const __m256 dx = _mm256_load_ps(sl->dx), dy = _mm256_load_ps(sl->dy), dz = _mm256_load_ps(sl->dz);
+  __m256 fdepth = zero, ft = zero, fs = zero, fcov = zero, fhit = zero, have = zero;
+  __m256i fk = _mm256_set1_epi32(-1), nfound = _mm256_setzero_si256(), nhit = _mm256_setzero_si256();
+  std::uint64_t any = 0;
+  for (int i = 0; i < 8; ++i) any |= sl->mask[i];
+  const __m256 vfxp = set(fxp);
+  for (std::uint64_t mm = any; mm; mm &= mm - 1) {
+    const int k = __builtin_ctzll(mm);
+    const std::uint64_t bit = std::uint64_t{1} << k;
+    auto on = [&](int i) { return (sl->mask[i] & bit) ? -1 : 0; };
+    __m256 valid = _mm256_castsi256_ps(_mm256_setr_epi32(on(0), on(1), on(2), on(3), on(4), on(5), on(6), on(7)));
+    const SmallObject& ob = small[k];
+    __m256 cov, t, s, hit;
+    if (ob.kind == SmallObject::Kind::kSphere) {
+      const __m256 r = set(ob.r);
+      const __m256 b = Dot8(dx, dy, dz, set(ob.c.x), set(ob.c.y), set(ob.c.z));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(b, zero, _CMP_NLE_UQ));
+      const __m256 perp2 = Max0(_mm256_sub_ps(set(ob.c2), _mm256_mul_ps(b, b)));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(perp2, set(ob.reach2), _CMP_NGE_UQ));
+      const __m256 perp = _mm256_sqrt_ps(perp2);
+      cov = Clamp8(_mm256_sub_ps(half, _mm256_mul_ps(_mm256_sub_ps(perp, r), set(ob.kappa))), zero, one);
+      const __m256 t2 = _mm256_sub_ps(b, _mm256_sqrt_ps(_mm256_sub_ps(set(ob.r * ob.r), perp2)));
+      hit = _mm256_and_ps(_mm256_cmp_ps(perp, r, _CMP_LT_OQ), _mm256_cmp_ps(t2, zero, _CMP_GT_OQ));
+      t = Sel8(hit, t2, b);
+      s = zero;
+    } else {
+      const Cylinder& c = ob.cyl;
+      const __m256 r = set(c.r), len = set(c.len), bu = set(c.bu);
+      const __m256 ux = set(c.u.x), uy = set(c.u.y), uz = set(c.u.z);
+      const __m256 bx = set(c.b.x), by = set(c.b.y), bz = set(c.b.z);
+      const __m256 du = Dot8(dx, dy, dz, ux, uy, uz);
+      const __m256 n2 = _mm256_sub_ps(one, _mm256_mul_ps(du, du));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(n2, set(1e-8f), _CMP_NLT_UQ));
+      const __m256 db = Dot8(dx, dy, dz, bx, by, bz);
+      const __m256 inv_n2 = _mm256_div_ps(one, n2);
+      const __m256 tc = _mm256_mul_ps(_mm256_sub_ps(db, _mm256_mul_ps(du, bu)), inv_n2);
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(tc, zero, _CMP_NLE_UQ));
+      const __m256 sc2 = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(db, du), bu), inv_n2);
+      const __m256 qx = _mm256_sub_ps(_mm256_mul_ps(dx, tc), _mm256_add_ps(bx, _mm256_mul_ps(ux, sc2)));
+      const __m256 qy = _mm256_sub_ps(_mm256_mul_ps(dy, tc), _mm256_add_ps(by, _mm256_mul_ps(uy, sc2)));
+      const __m256 qz = _mm256_sub_ps(_mm256_mul_ps(dz, tc), _mm256_add_ps(bz, _mm256_mul_ps(uz, sc2)));
+      const __m256 perp2 = Dot8(qx, qy, qz, qx, qy, qz);
+      const __m256 reach = _mm256_add_ps(r, _mm256_div_ps(tc, vfxp));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(perp2, _mm256_mul_ps(reach, reach), _CMP_NGE_UQ));
+      const __m256 perp = _mm256_sqrt_ps(perp2);
+      const __m256 inaxis = _mm256_and_ps(_mm256_cmp_ps(sc2, zero, _CMP_GE_OQ), _mm256_cmp_ps(sc2, len, _CMP_LE_OQ));
+      cov = _mm256_and_ps(inaxis, Clamp8(_mm256_sub_ps(half, _mm256_mul_ps(_mm256_sub_ps(perp, r), _mm256_div_ps(vfxp, tc))), zero, one));
+      s = Clamp8(sc2, zero, len);
+      const __m256 t2 = _mm256_sub_ps(tc, _mm256_sqrt_ps(_mm256_mul_ps(_mm256_sub_ps(set(c.r * c.r), perp2), inv_n2)));
+      const __m256 sh = _mm256_sub_ps(_mm256_mul_ps(t2, du), bu);
+      hit = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(perp, r, _CMP_LT_OQ), _mm256_cmp_ps(t2, zero, _CMP_GT_OQ)),
+                          _mm256_and_ps(_mm256_cmp_ps(sh, zero, _CMP_GE_OQ), _mm256_cmp_ps(sh, len, _CMP_LE_OQ)));
+      t = Sel8(hit, t2, tc);
+      s = Sel8(hit, sh, s);
+      // std::max(cov, 0.5f): (cov < 0.5) ? 0.5 : cov.
+      cov = Sel8(hit, Sel8(_mm256_cmp_ps(cov, half, _CMP_LT_OQ), half, cov), cov);
+    }
+    const __m256 found = _mm256_and_ps(valid, _mm256_or_ps(_mm256_cmp_ps(cov, zero, _CMP_GT_OQ), hit));
+    const __m256 take = _mm256_and_ps(found, _mm256_or_ps(_mm256_cmp_ps(have, zero, _CMP_EQ_OQ),
+                                                          _mm256_cmp_ps(t, fdepth, _CMP_LT_OQ)));
+    // (`have` is 0 or all-ones bits, a NaN as a float: EQ_OQ is true only for 0.)
+    fdepth = Sel8(take, t, fdepth);
+    ft = Sel8(take, t, ft);
+    fs = Sel8(take, s, fs);
+    fcov = Sel8(take, cov, fcov);
+    fhit = Sel8(take, hit, fhit);
+    fk = _mm256_castps_si256(Sel8(take, _mm256_castsi256_ps(_mm256_set1_epi32(k)), _mm256_castsi256_ps(fk)));
+    have = _mm256_or_ps(have, found);
+    nfound = _mm256_sub_epi32(nfound, _mm256_castps_si256(found));
+    nhit = _mm256_sub_epi32(nhit, _mm256_castps_si256(_mm256_and_ps(found, hit)));
+  }
+  _mm256_store_ps(sl->depth, fdepth);
+  _mm256_store_ps(sl->t, ft);
+  _mm256_store_ps(sl->s, fs);
+  _mm256_store_ps(sl->cov, fcov);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(sl->front), fk);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(sl->hit), _mm256_castps_si256(fhit));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(sl->nfound), nfound);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(sl->nhit), nhit);
+#undef set
+}
+
+// The transmittance table entry of each lane's distance (Trans), per channel.
+STEREODOCK_AVX2 inline void Trans8(const float* Tf, __m256 d, __m256i tlast, __m256* tb, __m256* tg, __m256* tr) {
+  const __m256i i = TransIndex8(d, _mm256_set1_ps(1.0f / kLutStep), tlast);
+  *tb = _mm256_i32gather_ps(Tf, i, 4);
+  *tg = _mm256_i32gather_ps(Tf + 1, i, 4);
+  *tr = _mm256_i32gather_ps(Tf + 2, i, 4);
+}
+// Impl::Beam of the directions (x, y, z).
+STEREODOCK_AVX2 inline __m256 Beam8(__m256 x, __m256 y, __m256 z, const V3& axis, float inv_se) {
+  const __m256 one = _mm256_set1_ps(1.f);
+  const __m256 ca = Dot8(x, y, z, _mm256_set1_ps(axis.x), _mm256_set1_ps(axis.y), _mm256_set1_ps(axis.z));
+  const __m256 g = _mm256_sub_ps(one, _mm256_mul_ps(_mm256_sub_ps(one, ca), _mm256_set1_ps(inv_se)));
+  return _mm256_and_ps(_mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_GT_OQ), _mm256_mul_ps(g, g));
+}
+// Impl::Phong.
+STEREODOCK_AVX2 inline __m256 Phong8(__m256 x, __m256 shin) {
+  return _mm256_div_ps(x, _mm256_add_ps(_mm256_sub_ps(shin, _mm256_mul_ps(shin, x)), x));
+}
+
+// ShadeC (ao 1, no hole shadow) and Water for the 8 lanes: ray d, distance t, normal n,
+// albedo and specular weight per lane. The operations and their order are ShadeC's and
+// Water's (no FMA): the same values.
+STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
+#define set _mm256_set1_ps
+  const CameraFrame& f = *k.f;
+  const __m256 zero = _mm256_setzero_ps(), one = set(1.f);
+  const __m256i tlast = _mm256_set1_epi32(f.T_last);
+  const float* Tf = &f.T[0].x;
+  const __m256 shin = set(k.shininess);
+  const __m256 dx = _mm256_load_ps(sl->dx), dy = _mm256_load_ps(sl->dy), dz = _mm256_load_ps(sl->dz);
+  const __m256 t = _mm256_load_ps(sl->t);
+  const __m256 nx = _mm256_load_ps(sl->nx), ny = _mm256_load_ps(sl->ny), nz = _mm256_load_ps(sl->nz);
+  const __m256 spec = _mm256_load_ps(sl->spec);
+  const __m256 px = _mm256_mul_ps(dx, t), py = _mm256_mul_ps(dy, t), pz = _mm256_mul_ps(dz, t);
+  const __m256 depth = Max0(_mm256_add_ps(set(f.o_W.z), Dot8(set(f.zrow.x), set(f.zrow.y), set(f.zrow.z), px, py, pz)));
+  __m256 tzb, tzg, tzr;
+  Trans8(Tf, depth, tlast, &tzb, &tzg, &tzr);
+  const float g = k.ground_fraction;
+  const __m256 hemi = _mm256_add_ps(set(g), _mm256_mul_ps(set(1.f - g), _mm256_add_ps(set(0.5f), _mm256_mul_ps(set(0.5f), Dot8(nx, ny, nz, set(f.up_C.x), set(f.up_C.y), set(f.up_C.z))))));
+  const __m256 ns = Max0(Dot8(nx, ny, nz, set(f.sky_C.x), set(f.sky_C.y), set(f.sky_C.z)));
+  const __m256 e_sky = _mm256_add_ps(_mm256_mul_ps(set(f.ambient), hemi), _mm256_mul_ps(set(f.sky), ns));
+  __m256 eb = _mm256_mul_ps(tzb, e_sky), eg = _mm256_mul_ps(tzg, e_sky), er = _mm256_mul_ps(tzr, e_sky);
+  __m256 sb = zero, sg = zero, sr = zero;
+  const __m256 has_spec = _mm256_cmp_ps(spec, zero, _CMP_GT_OQ);
+  {
+    const __m256 hx0 = _mm256_sub_ps(set(f.sky_C.x), dx), hy0 = _mm256_sub_ps(set(f.sky_C.y), dy),
+                 hz0 = _mm256_sub_ps(set(f.sky_C.z), dz);
+    const __m256 inv = _mm256_div_ps(one, _mm256_sqrt_ps(Dot8(hx0, hy0, hz0, hx0, hy0, hz0)));
+    const __m256 nh = Dot8(nx, ny, nz, _mm256_mul_ps(hx0, inv), _mm256_mul_ps(hy0, inv), _mm256_mul_ps(hz0, inv));
+    const __m256 m = _mm256_and_ps(_mm256_and_ps(has_spec, _mm256_cmp_ps(ns, zero, _CMP_GT_OQ)),
+                                   _mm256_cmp_ps(nh, zero, _CMP_GT_OQ));
+    const __m256 a = _mm256_mul_ps(_mm256_mul_ps(spec, set(f.sky)), Phong8(nh, shin));
+    sb = _mm256_and_ps(m, _mm256_mul_ps(tzb, a));
+    sg = _mm256_and_ps(m, _mm256_mul_ps(tzg, a));
+    sr = _mm256_and_ps(m, _mm256_mul_ps(tzr, a));
+  }
+  const __m256 lcb = set(f.led_col.x), lcg = set(f.led_col.y), lcr = set(f.led_col.z);
+  for (int i = 0; i < f.n_leds; ++i) {
+    const Led& led = f.led[i];
+    const __m256 vx = _mm256_sub_ps(set(led.pos_C.x), px), vy = _mm256_sub_ps(set(led.pos_C.y), py),
+                 vz = _mm256_sub_ps(set(led.pos_C.z), pz);
+    const __m256 d2 = Dot8(vx, vy, vz, vx, vy, vz);
+    const __m256 dist = _mm256_sqrt_ps(d2);
+    const __m256 inv = _mm256_div_ps(one, dist);
+    const __m256 lx = _mm256_mul_ps(vx, inv), ly = _mm256_mul_ps(vy, inv), lz = _mm256_mul_ps(vz, inv);
+    const __m256 ndl = Dot8(nx, ny, nz, lx, ly, lz);
+    const __m256 sign = set(-0.f);
+    const __m256 bm = Beam8(_mm256_xor_ps(lx, sign), _mm256_xor_ps(ly, sign), _mm256_xor_ps(lz, sign), led.axis_C,
+                            k.beam_inv_se);
+    const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(ndl, zero, _CMP_NLE_UQ), _mm256_cmp_ps(bm, zero, _CMP_NLE_UQ));
+    __m256 tb, tg, tr;
+    Trans8(Tf, dist, tlast, &tb, &tg, &tr);
+    const __m256 w = _mm256_div_ps(_mm256_mul_ps(set(f.led_power), bm), d2);
+    tb = _mm256_mul_ps(tb, w);
+    tg = _mm256_mul_ps(tg, w);
+    tr = _mm256_mul_ps(tr, w);
+    const __m256 cb = _mm256_mul_ps(lcb, tb), cg = _mm256_mul_ps(lcg, tg), cr = _mm256_mul_ps(lcr, tr);
+    eb = _mm256_add_ps(eb, _mm256_and_ps(ok, _mm256_mul_ps(cb, ndl)));
+    eg = _mm256_add_ps(eg, _mm256_and_ps(ok, _mm256_mul_ps(cg, ndl)));
+    er = _mm256_add_ps(er, _mm256_and_ps(ok, _mm256_mul_ps(cr, ndl)));
+    const __m256 hx0 = _mm256_sub_ps(lx, dx), hy0 = _mm256_sub_ps(ly, dy), hz0 = _mm256_sub_ps(lz, dz);
+    const __m256 hinv = _mm256_div_ps(one, _mm256_sqrt_ps(Dot8(hx0, hy0, hz0, hx0, hy0, hz0)));
+    const __m256 nh = Dot8(nx, ny, nz, _mm256_mul_ps(hx0, hinv), _mm256_mul_ps(hy0, hinv), _mm256_mul_ps(hz0, hinv));
+    const __m256 m = _mm256_and_ps(_mm256_and_ps(ok, has_spec), _mm256_cmp_ps(nh, zero, _CMP_GT_OQ));
+    const __m256 a = _mm256_mul_ps(spec, Phong8(nh, shin));
+    sb = _mm256_add_ps(sb, _mm256_and_ps(m, _mm256_mul_ps(cb, a)));
+    sg = _mm256_add_ps(sg, _mm256_and_ps(m, _mm256_mul_ps(cg, a)));
+    sr = _mm256_add_ps(sr, _mm256_and_ps(m, _mm256_mul_ps(cr, a)));
+  }
+  const __m256 v255 = set(255.f);
+  const __m256 Lb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ab), eb), sb), v255);
+  const __m256 Lg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ag), eg), sg), v255);
+  const __m256 Lr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ar), er), sr), v255);
+  // Water.
+  __m256 Bb = set(f.binf.x), Bg = set(f.binf.y), Br = set(f.binf.z);
+  if (f.led_veil > 0.f) {
+    __m256 b = zero;
+    for (int i = 0; i < f.n_leds; ++i) b = _mm256_add_ps(b, Beam8(dx, dy, dz, f.led[i].axis_C, k.beam_inv_se));
+    const __m256 v = _mm256_mul_ps(set(f.led_veil * 0.5f), b);
+    Bb = _mm256_add_ps(Bb, _mm256_mul_ps(lcb, v));
+    Bg = _mm256_add_ps(Bg, _mm256_mul_ps(lcg, v));
+    Br = _mm256_add_ps(Br, _mm256_mul_ps(lcr, v));
+  }
+  __m256 ttb, ttg, ttr;
+  Trans8(Tf, t, tlast, &ttb, &ttg, &ttr);
+  _mm256_store_ps(sl->cb, _mm256_add_ps(Bb, _mm256_mul_ps(_mm256_sub_ps(Lb, Bb), ttb)));
+  _mm256_store_ps(sl->cg, _mm256_add_ps(Bg, _mm256_mul_ps(_mm256_sub_ps(Lg, Bg), ttg)));
+  _mm256_store_ps(sl->cr, _mm256_add_ps(Br, _mm256_mul_ps(_mm256_sub_ps(Lr, Br), ttr)));
+#undef set
+}
+#undef STEREODOCK_AVX2
+#endif
+
+// Eight pixels of one row whose background is ray-cast at full resolution and that no small
+// object reaches: per lane the pixel ray and the boxes to test (bit 0 block, bit 1 plate;
+// -1: not in the batch); TraceBoxesAvx2 gives the nearest box (1 block, 2 plate, 0 none),
+// its entry t and face, and whether the ray enters the hole (then TraceBoxes decides).
+struct BoxLanes {
+  alignas(32) float dx[8], dy[8], dz[8], t[8];
+  alignas(32) std::int32_t bits[8], which[8], face[8], hole[8];
+};
+
+// The boxes of TraceBoxes in M, for TraceBoxesAvx2.
+struct BoxConsts {
+  M3 R_MC;
+  V3 o_M, block_lo, block_hi, plate_lo, plate_hi;
+  float hole_y, hole_z, hole_r;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define STEREODOCK_AVX2 __attribute__((target("avx2")))
+// std::min(a, b): (b < a) ? b : a;  std::max(a, b): (a < b) ? b : a.
+STEREODOCK_AVX2 inline __m256 Min8(__m256 a, __m256 b) { return Sel8(_mm256_cmp_ps(b, a, _CMP_LT_OQ), b, a); }
+STEREODOCK_AVX2 inline __m256 Max8(__m256 a, __m256 b) { return Sel8(_mm256_cmp_ps(a, b, _CMP_LT_OQ), b, a); }
+
+// internal::IntersectBox for 8 rays: entry t (kNoHit when missed) and face (as floats 0..5).
+STEREODOCK_AVX2 inline __m256 IntersectBox8(__m256 ox, __m256 oy, __m256 oz, __m256 ix, __m256 iy, __m256 iz,
+                                           const V3& lo, const V3& hi, __m256* face) {
+  const __m256 tx0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(lo.x), ox), ix);
+  const __m256 tx1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(hi.x), ox), ix);
+  const __m256 ty0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(lo.y), oy), iy);
+  const __m256 ty1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(hi.y), oy), iy);
+  const __m256 tz0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(lo.z), oz), iz);
+  const __m256 tz1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(hi.z), oz), iz);
+  const __m256 nx = Min8(tx0, tx1), fx = Max8(tx0, tx1);
+  const __m256 ny = Min8(ty0, ty1), fy = Max8(ty0, ty1);
+  const __m256 nz = Min8(tz0, tz1), fz = Max8(tz0, tz1);
+  const __m256 tin = Max8(nx, Max8(ny, nz));
+  const __m256 tout = Min8(fx, Min8(fy, fz));
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(tin, tout, _CMP_LE_OQ), _mm256_cmp_ps(tin, zero, _CMP_NLE_UQ));
+  const __m256 is_x = _mm256_cmp_ps(tin, nx, _CMP_EQ_OQ), is_y = _mm256_cmp_ps(tin, ny, _CMP_EQ_OQ);
+  const __m256 fxs = Sel8(_mm256_cmp_ps(ix, zero, _CMP_GT_OQ), zero, _mm256_set1_ps(1.f));
+  const __m256 fys = Sel8(_mm256_cmp_ps(iy, zero, _CMP_GT_OQ), _mm256_set1_ps(2.f), _mm256_set1_ps(3.f));
+  const __m256 fzs = Sel8(_mm256_cmp_ps(iz, zero, _CMP_GT_OQ), _mm256_set1_ps(4.f), _mm256_set1_ps(5.f));
+  *face = Sel8(is_x, fxs, Sel8(is_y, fys, fzs));
+  return Sel8(ok, tin, _mm256_set1_ps(kNoHit));
+}
+
+// TraceBoxes for the lanes of `bl` (same operations): the nearest box among each lane's bits.
+STEREODOCK_AVX2 void TraceBoxesAvx2(const BoxConsts& k, BoxLanes* bl) {
+#define set _mm256_set1_ps
+  const __m256 cx = _mm256_load_ps(bl->dx), cy = _mm256_load_ps(bl->dy), cz = _mm256_load_ps(bl->dz);
+  const M3& R = k.R_MC;
+  const __m256 dx = Dot8(set(R.r0.x), set(R.r0.y), set(R.r0.z), cx, cy, cz);
+  const __m256 dy = Dot8(set(R.r1.x), set(R.r1.y), set(R.r1.z), cx, cy, cz);
+  const __m256 dz = Dot8(set(R.r2.x), set(R.r2.y), set(R.r2.z), cx, cy, cz);
+  const __m256 one = set(1.f);
+  const __m256 ix = _mm256_div_ps(one, dx), iy = _mm256_div_ps(one, dy), iz = _mm256_div_ps(one, dz);
+  const __m256 ox = set(k.o_M.x), oy = set(k.o_M.y), oz = set(k.o_M.z);
+  const __m256i bits = _mm256_load_si256(reinterpret_cast<const __m256i*>(bl->bits));
+  const __m256i zi = _mm256_setzero_si256();
+  const __m256 want_block = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_and_si256(bits, _mm256_set1_epi32(1)), zi));
+  const __m256 want_plate = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_and_si256(bits, _mm256_set1_epi32(2)), zi));
+  __m256 fb, fp;
+  const __m256 tb = IntersectBox8(ox, oy, oz, ix, iy, iz, k.block_lo, k.block_hi, &fb);
+  const __m256 tp = IntersectBox8(ox, oy, oz, ix, iy, iz, k.plate_lo, k.plate_hi, &fp);
+  const __m256 nohit = set(kNoHit);
+  const __m256 use_b = _mm256_and_ps(want_block, _mm256_cmp_ps(tb, nohit, _CMP_LT_OQ));
+  const __m256 t1 = Sel8(use_b, tb, nohit);
+  // The hole: entering the block's face 0 within the hole's radius.
+  const __m256 qy = _mm256_sub_ps(_mm256_add_ps(oy, _mm256_mul_ps(dy, tb)), set(k.hole_y));
+  const __m256 qz = _mm256_sub_ps(_mm256_add_ps(oz, _mm256_mul_ps(dz, tb)), set(k.hole_z));
+  const __m256 in_hole = _mm256_and_ps(
+      _mm256_and_ps(use_b, _mm256_cmp_ps(fb, _mm256_setzero_ps(), _CMP_EQ_OQ)),
+      _mm256_cmp_ps(_mm256_add_ps(_mm256_mul_ps(qy, qy), _mm256_mul_ps(qz, qz)), set(k.hole_r * k.hole_r), _CMP_LT_OQ));
+  const __m256 use_p = _mm256_and_ps(want_plate, _mm256_cmp_ps(tp, t1, _CMP_LT_OQ));
+  const __m256 t = Sel8(use_p, tp, t1);
+  const __m256 face = Sel8(use_p, fp, fb);
+  const __m256i which = _mm256_castps_si256(Sel8(use_p, _mm256_castsi256_ps(_mm256_set1_epi32(2)),
+                                                 _mm256_and_ps(use_b, _mm256_castsi256_ps(_mm256_set1_epi32(1)))));
+  _mm256_store_ps(bl->t, t);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bl->face), _mm256_cvttps_epi32(face));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bl->which), which);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bl->hole), _mm256_castps_si256(in_hole));
+#undef set
+}
+#undef STEREODOCK_AVX2
+#endif
+
 struct SceneRenderer::Impl {
   geometry::StereoRig rig;
   world::World world;
   SceneRenderOptions o;
   int w = 0, h = 0, s = 4, lw = 0, lh = 0, tiles_x = 0, tiles_y = 0;
+  std::vector<int> tile_j0;  // reduced samples j in [tile_j0[tx], tile_j0[tx + 1]) lie in tile column tx
   std::vector<RayEntry> rays[2], low_rays[2];
   std::vector<float> low_soa[2][4];  // low_rays as structure of arrays: d.x, d.y, d.z, vig
   ViewCone cone[2];  // bounds of every pixel ray, for culling
@@ -550,6 +871,7 @@ struct SceneRenderer::Impl {
   std::vector<float> tex_inv, tex_maxu, tex_maxv;
   float beam_inv_se = 1.f;          // LED beam: f = max(0, 1 - (1 - cos a) · inv_se)²
   float shininess = 40.f;
+  bool force_sse2 = false;          // ForceSse2: no AVX2 kernels (the same images)
   BoxM block, plate;
   float hole_y = 0, hole_z = 0, hole_r = 0, hole_depth = 0, face_x = 0;
   V3 sphere_albedo[marker::MarkerModel::kMaxSpheres];
@@ -626,7 +948,7 @@ void SceneRenderer::Impl::PoolRow(const CameraFrame& f, const float* dxc, const 
   // four with SSE, the rest scalar.
   int j = 0;
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (HasAvx2()) {
+  if (HasAvx2() && !force_sse2) {
     const PoolArith pa{dxc, dyc, dzc, T, PZ, U, VV, FP, EL, DI, FA, R, ox, oy, oz, hx, hy, D,
                        lx, ly, lz, ax, ay, az, P, kb, fps};
     j = PoolArithAvx2(pa, n);
@@ -744,7 +1066,7 @@ void SceneRenderer::Impl::PoolRow(const CameraFrame& f, const float* dxc, const 
     const bool veil = f.led_veil > 0.f;
     j = 0;
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (HasAvx2()) {
+    if (HasAvx2() && !force_sse2) {
       for (auto* v : {&sc->r_w00, &sc->r_w10, &sc->r_w01, &sc->r_w11}) v->resize(n);
       for (auto* v : {&sc->r_p, &sc->r_q, &sc->r_iz, &sc->r_id, &sc->r_it}) v->resize(n);
       const PoolIndex pi{tex_off.data(), tex_stride3.data(), tex_inv.data(), tex_maxu.data(),
@@ -856,6 +1178,9 @@ SceneRenderer::Impl::Impl(const geometry::StereoRig& r, const world::World& wo,
   lh = (h + s - 1) / s;
   tiles_x = (w + kTile - 1) / kTile;
   tiles_y = (h + kTile - 1) / kTile;
+  tile_j0.assign(tiles_x + 1, lw);
+  for (int j = lw - 1; j >= 0; --j) tile_j0[std::min(w - 1, s * j + (s - 1) / 2) / kTile] = j;
+  for (int tx = tiles_x - 1; tx >= 0; --tx) tile_j0[tx] = std::min(tile_j0[tx], tile_j0[tx + 1]);
   STEREODOCK_CHECK(rig.camera(Side::kRight).width() == w && rig.camera(Side::kRight).height() == h);
 
   // Ray tables through the calibration (PixelRay inverts the distortion).
@@ -1602,6 +1927,10 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
 
 void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const FrameEffects& fe,
                                        Scratch* sc, cv::Mat* out, RenderStats* st) const {
+  const bool use_avx2 = HasAvx2() && !force_sse2;
+#if defined(__x86_64__) && defined(__GNUC__)
+  const ShadeConsts shade_k{&f, static_cast<float>(o.light.ground_fraction), beam_inv_se, shininess};
+#endif
   const internal::NoiseTexture::Offsets noff = noise.For(fe.noise_seed, cam);
   const bool noisy = noise.enabled();
   sc->noise_rows.resize(h);
@@ -1612,6 +1941,31 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   sc->low.resize(3 * static_cast<std::size_t>(lw) * lh + 1);  // + 1: PoolRow's 4-wide stores
   sc->low_id.resize(static_cast<std::size_t>(lw) * lh);
   const RayEntry* lr = low_rays[cam].data();
+  // Box samples outside the hole are shaded 8 at a time with AVX2 (ShadeAvx2: ShadeC's
+  // operations, spec 0 and ao 1 as for every box face, so the same values).
+  SmallLanes boxes;
+  int nbox = 0;
+  std::size_t box_k[8];
+  float box_vig[8];
+  auto flush_boxes = [&] {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (nbox == 0) return;
+    for (int i = nbox; i < 8; ++i) {
+      boxes.dx[i] = boxes.dx[0], boxes.dy[i] = boxes.dy[0], boxes.dz[i] = boxes.dz[0], boxes.t[i] = boxes.t[0];
+      boxes.nx[i] = boxes.nx[0], boxes.ny[i] = boxes.ny[0], boxes.nz[i] = boxes.nz[0];
+      boxes.ab[i] = boxes.ab[0], boxes.ag[i] = boxes.ag[0], boxes.ar[i] = boxes.ar[0], boxes.spec[i] = 0.f;
+    }
+    ShadeAvx2(shade_k, &boxes);
+    for (int i = 0; i < nbox; ++i) {
+      const V3 c = V3(boxes.cb[i], boxes.cg[i], boxes.cr[i]) * box_vig[i];
+      float* p = &sc->low[3 * box_k[i]];
+      p[0] = std::min(c.x, 255.f);
+      p[1] = std::min(c.y, 255.f);
+      p[2] = std::min(c.z, 255.f);
+    }
+    nbox = 0;
+#endif
+  };
   for (int i = 0; i < lh; ++i) {
     const std::size_t k0 = static_cast<std::size_t>(i) * lw;
     PoolRow(f, &low_soa[cam][0][k0], &low_soa[cam][1][k0], &low_soa[cam][2][k0], &low_soa[cam][3][k0], lw, sc,
@@ -1620,28 +1974,35 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     // Samples in tiles with boxes: the block and plate in front of the pool.
     const int ys = std::min(h - 1, s * i + (s - 1) / 2);
     const std::uint8_t* tb = &f.tile_big[static_cast<std::size_t>(ys / kTile) * tiles_x];
-    for (int j = 0; j < lw; ++j) {
-      const int xs = std::min(w - 1, s * j + (s - 1) / 2);
-      const unsigned bits = tb[xs / kTile];
-      if (!bits) {
-        // Skip to the first sample of the next tile.
-        const int next = (xs / kTile + 1) * kTile;  // first pixel of the next tile
-        j = std::max(j, (next - (s - 1) / 2 + s - 1) / s - 1);
-        continue;
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const unsigned bits = tb[tx];
+      if (!bits) continue;
+      for (int j = tile_j0[tx]; j < tile_j0[tx + 1]; ++j) {
+        const std::size_t k = k0 + j;
+        const RayEntry& r = lr[k];
+        BoxHit bh;
+        TraceBoxes(f, r.d, bits, &bh);
+        if (!(bh.t < kNoHit)) continue;
+        sc->low_id[k] = bh.id;
+        if (use_avx2 && !bh.in_hole) {
+          boxes.dx[nbox] = r.d.x, boxes.dy[nbox] = r.d.y, boxes.dz[nbox] = r.d.z, boxes.t[nbox] = bh.t;
+          boxes.nx[nbox] = bh.n_C.x, boxes.ny[nbox] = bh.n_C.y, boxes.nz[nbox] = bh.n_C.z;
+          boxes.ab[nbox] = bh.albedo.x, boxes.ag[nbox] = bh.albedo.y, boxes.ar[nbox] = bh.albedo.z;
+          boxes.spec[nbox] = 0.f;
+          box_k[nbox] = k;
+          box_vig[nbox] = r.vig;
+          if (++nbox == 8) flush_boxes();
+          continue;
+        }
+        V3 c = ShadeBox(f, r.d, bh) * r.vig;
+        float* p = &sc->low[3 * k];
+        p[0] = std::min(c.x, 255.f);
+        p[1] = std::min(c.y, 255.f);
+        p[2] = std::min(c.z, 255.f);
       }
-      const std::size_t k = k0 + j;
-      const RayEntry& r = lr[k];
-      BoxHit bh;
-      TraceBoxes(f, r.d, bits, &bh);
-      if (!(bh.t < kNoHit)) continue;
-      V3 c = ShadeBox(f, r.d, bh) * r.vig;
-      float* p = &sc->low[3 * k];
-      p[0] = std::min(c.x, 255.f);
-      p[1] = std::min(c.y, 255.f);
-      p[2] = std::min(c.z, 255.f);
-      sc->low_id[k] = bh.id;
     }
   }
+  flush_boxes();
   if (st) st->background_samples += static_cast<long>(lw) * lh;
 
   // 2. Cells whose samples disagree on the object: ray-cast at full resolution.
@@ -1731,7 +2092,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     const std::int16_t w1 = vw1[y], w0 = static_cast<std::int16_t>(16 - w1);
     const std::int8_t* nz = noisy ? noise_row(y) : kZeros;
     std::uint8_t* dst = out->ptr<std::uint8_t>(y);
-    const int b = VerticalRow(h0, h1, w0, w1, nz, dst, rowb);
+    const int b = VerticalRow(use_avx2, h0, h1, w0, w1, nz, dst, rowb);
     for (int k = b; k < rowb; ++k) {
       const int v = (h0[k] * w0 + h1[k] * w1 + nz[k] * 64 + 32) >> 6;
       dst[k] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
@@ -1742,8 +2103,6 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   const std::size_t npx = static_cast<std::size_t>(w) * h;
   if (sc->need.size() != npx) sc->need.assign(npx, 0);
   sc->id.resize(npx);
-  sc->anchor.resize(npx);
-  sc->anchor_k.resize(npx);
   sc->span0.assign(h, w);
   sc->span1.assign(h, 0);
   auto mark_rect = [&](int x0, int y0, int x1, int y1, std::uint8_t bit) {
@@ -1936,34 +2295,9 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     p[1] = Sat8(c.y + (nz ? nz[1] : 0));
     p[2] = Sat8(c.z + (nz ? nz[2] : 0));
   };
-  // The mean of the anchors (interior pixels on the even grid) around (x, y) if they all
-  // show the object `k` (index, `same_object`) or objects with the id `id`.
-  auto anchor_mean = [&](int x, int y, bool same_object, int k, std::uint8_t id, V3* mean) {
-    int ax[4], ay[4], na = 0;
-    if (x & 1) {
-      if (y & 1) {
-        const int xs2[4] = {x - 1, x + 1, x - 1, x + 1}, ys2[4] = {y - 1, y - 1, y + 1, y + 1};
-        for (int q = 0; q < 4; ++q) ax[na] = xs2[q], ay[na++] = ys2[q];
-      } else {
-        ax[0] = x - 1, ay[0] = y, ax[1] = x + 1, ay[1] = y, na = 2;
-      }
-    } else {
-      ax[0] = x, ay[0] = y - 1, ax[1] = x, ay[1] = y + 1, na = 2;
-    }
-    V3 c(0, 0, 0);
-    for (int q = 0; q < na; ++q) {
-      if (ax[q] < 0 || ay[q] < 0 || ax[q] >= w || ay[q] >= h) return false;
-      const std::size_t j = static_cast<std::size_t>(ay[q]) * w + ax[q];
-      if (!(sc->need[j] & kAnchor) || (same_object ? sc->anchor_k[j] != k : sc->id[j] != id)) return false;
-      c += sc->anchor[j];
-    }
-    *mean = c * (1.0f / na);
-    return true;
-  };
   // One marked pixel: the small objects along its ray (`mask`), composited over the
-  // background. Interior pixels on the even grid are kept as anchors for the second sweep;
-  // with `from_anchors`, interior pixels off it take the mean of their anchors.
-  auto cast = [&](int x, int y, bool full, std::uint64_t mask, bool from_anchors) {
+  // background.
+  auto cast = [&](int x, int y, bool full, std::uint64_t mask) {
     std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
     const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
     SmallSample qs[8];
@@ -1996,16 +2330,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (full) write(x, y, bg);
       return;
     }
-    const bool interior = q.hit && q.cov >= 1.f;
-    std::uint8_t& nb = sc->need[static_cast<std::size_t>(y) * w + x];
-    nb |= kHasSmall;
-    V3 mean;
-    if (interior && from_anchors && ((x | y) & 1) && anchor_mean(x, y, false, q.k, f.small[q.k].id, &mean)) {
-      ids[x] = f.small[q.k].id;
-      nb |= kDeferred;
-      write(x, y, mean);
-      return;
-    }
+    sc->need[static_cast<std::size_t>(y) * w + x] |= kHasSmall;
     const V3 cf = shade_small(re.d, q) * re.vig;
     V3 c = cf;
     if (q.cov < 1.f) {
@@ -2019,58 +2344,206 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     } else {
       ids[x] = f.small[q.k].id;
     }
-    if (interior && !((x | y) & 1)) {
-      nb |= kAnchor;
-      sc->anchor[static_cast<std::size_t>(y) * w + x] = c;
-      sc->anchor_k[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(q.k);
-    }
     write(x, y, c);
   };
-  // First sweep: every marked pixel except those off the even grid that may see a small
-  // object; these wait for the anchors around them.
+  // `cast` for the lanes of `sl` (pixels x0.., row y; mask 0: not in the batch) that see
+  // small objects over the interpolated background only, with the query and the shading
+  // 8 lanes at a time; lanes where a box may be in front, where a second small object
+  // shows beside the front one, or with more than 8 objects go through `cast` itself.
+  auto small_lanes = [&](int x0, int y, SmallLanes* sl) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
+    for (int i = 0; i < 8; ++i) {
+      const RayEntry& re = rr[std::min(x0 + i, w - 1)];  // lanes past the row's end: unused
+      sl->dx[i] = re.d.x;
+      sl->dy[i] = re.d.y;
+      sl->dz[i] = re.d.z;
+    }
+    SmallQueryAvx2(f.small.data(), fxp, sl);
+    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    unsigned shade = 0;
+    int first = -1;
+    for (int i = 0; i < 8; ++i) {
+      if (!sl->mask[i]) continue;
+      const int x = x0 + i;
+      if (sl->nfound[i] == 0) {
+        ids[x] = lid(cy[y], cx[x]);
+        continue;
+      }
+      const SmallObject& ob = f.small[sl->front[i]];
+      const std::uint8_t bid = lid(cy[y], cx[x]);
+      const unsigned bid_bit = bid == kIdPool ? 0u : (bid >= kIdPlate ? 2u : 1u);
+      const bool hit = sl->hit[i] != 0;
+      if (sl->nfound[i] > 8 || (sl->cov[i] < 1.f && sl->nhit[i] > (hit ? 1 : 0))) {
+        cast(x, y, false, sl->mask[i]);
+        continue;
+      }
+      const V3 d(sl->dx[i], sl->dy[i], sl->dz[i]);
+      if (bid_bit & ob.occluders) {  // `background`'s depth test: a box in front?
+        BoxHit bh;
+        TraceBoxes(f, d, bid_bit, &bh);
+        if (bh.t < sl->depth[i]) {
+          ids[x] = bid;
+          continue;
+        }
+      }
+      // shade_small's normal.
+      const V3 p = d * sl->t[i];
+      const bool sphere = ob.kind == SmallObject::Kind::kSphere;
+      V3 n;
+      if (hit) {
+        n = sphere ? (p - ob.c) * (1.0f / ob.r) : internal::CylinderNormal(p, ob.cyl, sl->s[i]);
+        if (Dot(n, d) > 0.f) n = -n;
+      } else {
+        n = Normalized(p - (sphere ? ob.c : ob.cyl.b + ob.cyl.u * sl->s[i]));
+      }
+      sl->nx[i] = n.x;
+      sl->ny[i] = n.y;
+      sl->nz[i] = n.z;
+      sl->ab[i] = ob.albedo.x;
+      sl->ag[i] = ob.albedo.y;
+      sl->ar[i] = ob.albedo.z;
+      sl->spec[i] = ob.spec;
+      shade |= 1u << i;
+      if (first < 0) first = i;
+    }
+    if (!shade) return;
+    for (int i = 0; i < 8; ++i) {
+      if (shade & (1u << i)) continue;  // unused lanes: a copy of a used one
+      sl->dx[i] = sl->dx[first], sl->dy[i] = sl->dy[first], sl->dz[i] = sl->dz[first], sl->t[i] = sl->t[first];
+      sl->nx[i] = sl->nx[first], sl->ny[i] = sl->ny[first], sl->nz[i] = sl->nz[first];
+      sl->ab[i] = sl->ab[first], sl->ag[i] = sl->ag[first], sl->ar[i] = sl->ar[first], sl->spec[i] = sl->spec[first];
+    }
+    ShadeAvx2(shade_k, sl);
+    for (unsigned m = shade; m; m &= m - 1) {
+      const int i = __builtin_ctz(m);
+      const int x = x0 + i;
+      const SmallObject& ob = f.small[sl->front[i]];
+      const V3 cf = V3(sl->cb[i], sl->cg[i], sl->cr[i]) * rr[x].vig;
+      V3 c = cf;
+      if (sl->cov[i] < 1.f) {
+        const V3 behind = BackgroundAt(*sc, float(x), float(y));
+        c = behind + (cf - behind) * sl->cov[i];
+        ids[x] = sl->cov[i] >= 0.5f ? ob.id : lid(cy[y], cx[x]);
+      } else {
+        ids[x] = ob.id;
+      }
+      sc->need[static_cast<std::size_t>(y) * w + x] |= kHasSmall;
+      write(x, y, c);
+    }
+#else
+    for (int i = 0; i < 8; ++i)
+      if (sl->mask[i]) cast(x0 + i, y, false, sl->mask[i]);
+#endif
+  };
+  // `cast` of full-resolution background pixels that no small object reaches (lanes of `bl`
+  // with bits >= 0), their boxes traced 8 at a time; rays into the hole go through `cast`.
+  BoxLanes full_lanes;
+  const std::size_t xw_ext = static_cast<std::size_t>(lw) + 2;
+  V3 face_n[6];
+  for (int k = 0; k < 6; ++k) face_n[k] = f.R_CM * internal::BoxFaceNormal(k);
+#if defined(__x86_64__) && defined(__GNUC__)
+  const BoxConsts trace_k{f.R_MC, f.o_M, block.lo, block.hi, plate.lo, plate.hi, hole_y, hole_z, hole_r};
+#endif
+  auto full_box_lanes = [&](int x0, int y, BoxLanes* bl) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
+    for (int i = 0; i < 8; ++i) {
+      const RayEntry& re = rr[std::min(x0 + i, w - 1)];
+      bl->dx[i] = re.d.x;
+      bl->dy[i] = re.d.y;
+      bl->dz[i] = re.d.z;
+    }
+    TraceBoxesAvx2(trace_k, bl);
+    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    for (int i = 0; i < 8; ++i) {
+      if (bl->bits[i] < 0) continue;
+      const int x = x0 + i;
+      if (bl->hole[i]) {
+        cast(x, y, true, 0);
+        continue;
+      }
+      BoxHit bh;
+      if (bl->which[i]) {
+        const bool is_block = bl->which[i] == 1;
+        bh.t = bl->t[i];
+        bh.n_C = face_n[bl->face[i]];
+        bh.albedo = is_block ? block.albedo : plate.albedo;
+        bh.id = static_cast<std::uint8_t>((is_block ? kIdBlock : kIdPlate) + bl->face[i]);
+        bh.ao = 1.f;
+        bh.in_hole = false;
+      }
+      const RayEntry& re = rr[x];
+      write(x, y, same_id_colour(bh, re.d, re.vig, float(x), float(y)));
+      ids[x] = bh.t < kNoHit ? bh.id : std::uint8_t{kIdPool};
+    }
+#else
+    for (int i = 0; i < 8; ++i)
+      if (bl->bits[i] >= 0) cast(x0 + i, y, true, 0);
+#endif
+  };
+  // Every marked pixel, row by row (full_px stays row-major). With AVX2, the pixels of an
+  // 8-pixel group that need only small objects over the interpolated background go through
+  // SmallLanesAvx2 together (the same operations as `cast`, so the same values); the
+  // others, and the lanes it hands back, through `cast`.
   long detail = 0;
-  sc->deferred_px.clear();
   sc->full_px.clear();
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
     const std::uint64_t* brow = &sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x];
     const std::uint64_t rmask = f.row_small[y];
-    for (int x = sc->span0[y]; x < sc->span1[y]; ++x) {
-      if (!n[x]) {
-        // Skip runs of unmarked pixels 8 at a time.
+    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    const int x_end = sc->span1[y];
+    for (int x0 = sc->span0[y] & ~7; x0 < x_end; x0 += 8) {
+      const int lanes = std::min(8, x_end - x0);
+      if (lanes == 8) {
         std::uint64_t eight;
-        while (x + 8 <= sc->span1[y] && (std::memcpy(&eight, n + x, 8), eight == 0)) x += 8;
-        if (x >= sc->span1[y] || !n[x]) continue;
+        std::memcpy(&eight, n + x0, 8);
+        if (eight == 0) continue;
       }
-      ++detail;
-      const bool full = (n[x] & kNeedFull) != 0;
-      if (full) sc->full_px.push_back(y * w + x);
-      const std::uint64_t mask = brow[x / kBlock] & rmask & f.col_small[x];
-      if (mask && ((x | y) & 1)) {
-        sc->deferred_px.push_back(y * w + x);
+      SmallLanes sl;
+      int nvec = 0, nfull = 0;
+      for (int i = 0; i < lanes; ++i) {
+        const int x = x0 + i;
+        sl.mask[i] = 0;
+        full_lanes.bits[i] = -1;
+        if (!n[x]) continue;
+        ++detail;
+        const bool full = (n[x] & kNeedFull) != 0;
+        const std::uint64_t mask = brow[x / kBlock] & rmask & f.col_small[x];
+        if (full) {
+          sc->full_px.push_back(y * w + x);
+          if (mask || !use_avx2) {
+            cast(x, y, true, mask);
+            continue;
+          }
+          // `background`'s boxes: those that the cell's samples saw.
+          const std::uint8_t* e0 = &sc->ext_id[static_cast<std::size_t>(cy[y] + 1) * xw_ext + (cx[x] + 1)];
+          unsigned bits = 0;
+          for (const std::uint8_t id : {e0[0], e0[1], e0[xw_ext], e0[xw_ext + 1]})
+            bits |= id == kIdPool ? 0u : (id >= kIdPlate ? 2u : 1u);
+          full_lanes.bits[i] = static_cast<std::int32_t>(bits);
+          ++nfull;
+        } else if (!mask) {
+          ids[x] = lid(cy[y], cx[x]);
+        } else {
+          sl.mask[i] = mask;
+          ++nvec;
+        }
+      }
+      if (nfull) {
+        for (int i = lanes; i < 8; ++i) full_lanes.bits[i] = -1;
+        full_box_lanes(x0, y, &full_lanes);
+      }
+      if (!nvec) continue;
+      for (int i = lanes; i < 8; ++i) sl.mask[i] = 0;
+      if (!use_avx2 || nvec < 2) {
+        for (int i = 0; i < 8; ++i)
+          if (sl.mask[i]) cast(x0 + i, y, false, sl.mask[i]);
         continue;
       }
-      cast(x, y, full, mask, false);
+      small_lanes(x0, y, &sl);
     }
-  }
-  // Second sweep: a deferred pixel that only one small object may reach, and whose anchors
-  // (the even-grid pixels around it) are all inside that object, takes their mean without
-  // a ray: the object is convex (a sphere or a capped cylinder), so the pixel is inside it
-  // too. The others are ray-cast, and take the mean of their anchors when they turn out to
-  // be inside an object that the anchors show as well.
-  for (const std::int32_t px : sc->deferred_px) {
-    const int y = px / w, x = px - y * w;
-    const std::uint64_t mask =
-        sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x + x / kBlock] & f.row_small[y] & f.col_small[x];
-    const int k = __builtin_ctzll(mask);
-    V3 mean;
-    if ((mask & (mask - 1)) == 0 && anchor_mean(x, y, true, k, 0, &mean)) {
-      sc->id[px] = f.small[k].id;
-      sc->need[px] |= kHasSmall | kDeferred;
-      write(x, y, mean);
-      continue;
-    }
-    cast(x, y, (sc->need[px] & kNeedFull) != 0, mask, true);
   }
   if (st) st->detail_pixels += detail;
 
@@ -2157,9 +2630,18 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
           ++cnt;
         }
         cv::Vec3b blended = own;
-        if (cnt > 0)
+        // (7 cnt own + 3 acc + 5 cnt) / (10 cnt), with constant divisors.
+        auto blend = [&](auto div) {
           for (int c = 0; c < 3; ++c)
-            blended[c] = static_cast<std::uint8_t>((7 * cnt * own[c] + 3 * acc[c] + 5 * cnt) / (10 * cnt));
+            blended[c] = static_cast<std::uint8_t>((7 * cnt * own[c] + 3 * acc[c] + 5 * cnt) / div);
+        };
+        switch (cnt) {
+          case 1: blend(10); break;
+          case 2: blend(20); break;
+          case 3: blend(30); break;
+          case 4: blend(40); break;
+          default: break;
+        }
         sc->edge_col[e] = blended;
       }
       for (std::size_t e = 0; e < sc->edge_px.size(); ++e)
@@ -2276,6 +2758,8 @@ SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
 SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
 
 const SceneRenderOptions& SceneRenderer::options() const { return impl_->o; }
+void SceneRenderer::ForceSse2(bool on) { impl_->force_sse2 = on; }
+bool SceneRenderer::UsesAvx2() const { return HasAvx2() && !impl_->force_sse2; }
 const world::World& SceneRenderer::world() const { return impl_->world; }
 const geometry::StereoRig& SceneRenderer::rig() const { return impl_->rig; }
 

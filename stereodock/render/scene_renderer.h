@@ -167,6 +167,13 @@ class SceneRenderer {
   /// The vehicle pose in W that puts the marker at H_T_M: W_T_M · H_T_M⁻¹.
   geometry::Isometry3 VehiclePoseFor(const geometry::Isometry3& H_T_M) const;
 
+  /// With `on`, Render takes the SSE2/scalar code even on a CPU with AVX2, as on one without
+  /// (for the tests and benchmarks that compare the two: the images are the same). Not
+  /// thread-safe against a concurrent Render.
+  void ForceSse2(bool on);
+  /// Whether Render takes the AVX2 kernels: the CPU has AVX2 and ForceSse2 is off.
+  bool UsesAvx2() const;
+
   const SceneRenderOptions& options() const;
   const world::World& world() const;
   const geometry::StereoRig& rig() const;

@@ -476,6 +476,56 @@ TEST(SceneRendererTest, RenderIntoReusesBuffersAndMatchesRender) {
   EXPECT_GT(st.detail_pixels, 0);
 }
 
+// The AVX2 kernels (the 8-wide small-object query and shading, the box samples, the boxes
+// of full-resolution background pixels, the pool rows and the output rows) do the scalar and
+// SSE2 code's operations in the same order: the images are the same byte for byte, over
+// random marker poses from docked to far, with turbidity, bubbles, occluders (one of them
+// coloured), a light step and another noise seed, and with LEDs off. (Where the CPU has no
+// AVX2 both renders take the same path and the test checks nothing new.)
+TEST(SceneRendererTest, Avx2KernelsGiveTheSameImagesAsTheSse2Code) {
+  const Scene s;
+  SceneRenderer avx2(s.rig, s.world, SceneRenderOptions{});
+  SceneRenderer sse2(s.rig, s.world, SceneRenderOptions{});
+  sse2.ForceSse2(true);
+  EXPECT_FALSE(sse2.UsesAvx2());
+  SceneRenderOptions dark;
+  dark.light.leds_on = false;
+  SceneRenderer avx2_dark(s.rig, s.world, dark), sse2_dark(s.rig, s.world, dark);
+  sse2_dark.ForceSse2(true);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long pixels = 0, small = 0;
+  for (int k = 0; k < 12; ++k) {
+    const Isometry3 H_T_M =
+        MarkerPose(0.35 + 0.4 * (k / 11.0) + 0.03 * u(rng), 0.08 * u(rng), -0.067 + 0.05 * u(rng), 0.25 * u(rng));
+    const Isometry3 W_T_H = avx2.VehiclePoseFor(H_T_M);
+    FrameEffects fx;
+    fx.noise_seed = static_cast<std::uint64_t>(k);
+    if (k % 3 == 1) {
+      fx.turbidity = 0.6;
+      for (int b = 0; b < 6; ++b)
+        fx.bubbles.push_back({Vec3(0.12 + 0.03 * b, -0.1 + 0.04 * b, 0.08), 0.003});
+    }
+    if (k % 3 == 2) {
+      fx.light_gain = 0.7;
+      fx.occluders.push_back({W_T_H * Vec3(0.45, 0.03, -0.05), 0.02, {0.3, 0.3, 0.3}});
+      fx.occluders.push_back({W_T_H * Vec3(0.62, -0.08, -0.02), 0.03, {0.1, 0.2, 0.8}});
+    }
+    RenderStats st;
+    const StereoImages a = avx2.Render(W_T_H, fx, &st);
+    const StereoImages b = sse2.Render(W_T_H, fx);
+    const StereoImages c = avx2_dark.Render(W_T_H, fx);
+    const StereoImages d = sse2_dark.Render(W_T_H, fx);
+    for (int cam = 0; cam < 2; ++cam) {
+      EXPECT_EQ(cv::norm(a.image[cam], b.image[cam], cv::NORM_INF), 0.0) << "pose " << k << " camera " << cam;
+      EXPECT_EQ(cv::norm(c.image[cam], d.image[cam], cv::NORM_INF), 0.0) << "LEDs off, pose " << k << " camera " << cam;
+    }
+    pixels += 2L * a.image[0].total();
+    small += st.detail_pixels;
+  }
+  EXPECT_GT(small, pixels / 50);  // the full-resolution pass was exercised
+}
+
 // Same frame effects, same image, whatever was rendered before (with bubbles too): the
 // simulator's reproducibility rests on it.
 TEST(SceneRendererTest, BubbleFramesAreReproducibleWhateverCameBefore) {

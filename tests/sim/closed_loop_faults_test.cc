@@ -173,17 +173,19 @@ TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingToward
   EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
 }
 
-// A yaw push twice the paper's (30° in 1 s) while regulating, the estimator without its
-// motion prediction: its tracking falls behind the image motion and the marker is lost at a
-// bearing of ~3°, mid-view. Lost while the vehicle turned, it is searched by yawing back and
-// found within 2 s of the search; with the turn not searched (search_turning_deg_s: 0) it goes
-// to back-off and is not seen again. With the prediction (the default) the marker is followed
-// until it leaves the estimator's yaw range near the edge of the view, and the bearing alone
-// finds it again. 14 s of each.
+// A yaw push of 40° in 1 s (2.7 times the paper's rate) while regulating, the estimator
+// without its motion prediction: its tracking falls behind the image motion and the marker is
+// lost at a bearing of ~2°, mid-view. Lost while the vehicle turned, it is searched by yawing
+// back and found within 2 s of the search; with the turn not searched (search_turning_deg_s:
+// 0) it goes to back-off and is not seen again. With the prediction (the default) the marker
+// is followed until it leaves the estimator's yaw range near the edge of the view (-24°), and
+// the bearing alone finds it again. 14 s of each. (Before the renderer shaded every pixel of
+// the small objects, docs/rendering.md, a 30° push did this; in the new images the 30° push
+// is followed to -18° without the prediction, and the bearing rule finds it.)
 TEST(ClosedLoopFaultTest, MarkerLostMidViewByAYawPushIsFoundByYawingBack) {
   if (testing::Sanitized()) GTEST_SKIP() << "three 14 s closed-loop runs: Release only";
   Scenario s = Load("regulate-push-yaw");
-  s.disturbances.pushes = {PushParams::Yaw(5.0, 30.0 * M_PI / 180.0, 1.0)};
+  s.disturbances.pushes = {PushParams::Yaw(5.0, 40.0 * M_PI / 180.0, 1.0)};
   s.duration_s = 14.0;
   s.docking.search_turning_rad_s = 0.0;
   const RunResult predicted = RunScenario(s);
@@ -221,8 +223,9 @@ TEST(ClosedLoopFaultTest, MarkerLostMidViewByAYawPushIsFoundByYawingBack) {
 }
 
 // A marker turned one way and off to the other side: under a 0.05 m/s side current with the
-// approach hold and the pd sway law (seed 14, as scripts/compare-search.sh's hold-pd runs),
-// the marker drifts out of view at -30° while turned -13°; yawing towards its bearing found it
+// approach hold and the pd sway law (seed 27; seeds 15, 17, 20, 24, 27 and 30 of 1-30 do the
+// same, seed 14 did before the renderer shaded every pixel of the small objects), the marker
+// drifts out of view at -29° while turned -13°; yawing towards its bearing found it
 // at the estimator's ±17° edge with the vehicle still turning, lost it within 0.1 s, and the
 // next yaw search spun the vehicle away (the run aborted). Facing it while swaying finds it
 // turned by little, and the run goes on to dock. 22 s of each.
@@ -233,7 +236,7 @@ TEST(ClosedLoopFaultTest, MarkerTurnedAndOffToTheOtherSideIsFoundFacingIt) {
   s.controller.sway_law = control::SwayLaw::kPd;
   s.docking.approach_hold = true;
   s.docking.approach_hold_fitness = 0.2;
-  s.seed = 14;
+  s.seed = 27;
   s.duration_s = 22.0;
   const RunResult r = RunScenario(s);
   const double search_at = r.When("transition", "to face it");
