@@ -17,7 +17,7 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__AVX2__)
+#if defined(__AVX2__) || (defined(__x86_64__) && defined(__GNUC__))
 #include <immintrin.h>
 #elif defined(__SSE2__)
 #include <emmintrin.h>
@@ -77,6 +77,44 @@ struct LocalMap {
   int x0, y0;
 };
 
+#if !(defined(__AVX2__) && defined(__FMA__)) && defined(__x86_64__) && defined(__GNUC__)
+// Pass 1 of SumSection with AVX2 where the CPU has it (chosen at run time, no FMA): the SSE2
+// loop's operations 8 points at a time, so the same offsets and masks.
+bool HasAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+template <bool kClip>
+__attribute__((target("avx2"))) void OffsetsAvx2(const LocalMap& m, const float* u, const float* v, int count,
+                                                 int step, int base, int x_lo, int x_hi, int y_lo, int y_hi,
+                                                 std::int32_t* offset, std::int32_t* keep) {
+  const __m256 ox = _mm256_set1_ps(m.ox), oy = _mm256_set1_ps(m.oy);
+  const __m256 m00 = _mm256_set1_ps(m.m00), m01 = _mm256_set1_ps(m.m01);
+  const __m256 m10 = _mm256_set1_ps(m.m10), m11 = _mm256_set1_ps(m.m11);
+  const __m256i weights = _mm256_set1_epi32(1 | (step << 16));
+  const __m256i vbase = _mm256_set1_epi32(base);
+  const __m256i xlo = _mm256_set1_epi32(x_lo - 1), xhi = _mm256_set1_epi32(x_hi);
+  const __m256i ylo = _mm256_set1_epi32(y_lo - 1), yhi = _mm256_set1_epi32(y_hi);
+  const __m256i byte = _mm256_set1_epi32(0xFF);
+  for (int j = 0; j < count; j += 8) {
+    const __m256 uj = _mm256_loadu_ps(u + j), vj = _mm256_loadu_ps(v + j);
+    const __m256 x = _mm256_add_ps(ox, _mm256_add_ps(_mm256_mul_ps(m00, uj), _mm256_mul_ps(m01, vj)));
+    const __m256 y = _mm256_add_ps(oy, _mm256_add_ps(_mm256_mul_ps(m10, uj), _mm256_mul_ps(m11, vj)));
+    const __m256i ix = _mm256_cvttps_epi32(x), iy = _mm256_cvttps_epi32(y);
+    __m256i off = _mm256_add_epi32(_mm256_madd_epi16(_mm256_or_si256(ix, _mm256_slli_epi32(iy, 16)), weights), vbase);
+    if constexpr (kClip) {
+      const __m256i on = _mm256_and_si256(_mm256_and_si256(_mm256_cmpgt_epi32(ix, xlo), _mm256_cmpgt_epi32(xhi, ix)),
+                                          _mm256_and_si256(_mm256_cmpgt_epi32(iy, ylo), _mm256_cmpgt_epi32(yhi, iy)));
+      off = _mm256_and_si256(off, on);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(keep + j), _mm256_and_si256(on, byte));
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(offset + j), off);
+  }
+}
+#define STEREODOCK_FITNESS_AVX2_DISPATCH 1
+#endif
+
 // Sum over points [0, n) of code[pixel] & mask, for one pattern section (pu, pv padded to a
 // multiple of 8). With kClip, points whose pixel is off the raster add nothing.
 template <bool kClip>
@@ -122,30 +160,37 @@ std::uint32_t SumSection(const LocalMap& m, const float* pu, const float* pv, in
       _mm256_store_si256(reinterpret_cast<__m256i*>(offset + j), off);
     }
 #elif defined(__SSE2__)
-    const __m128 ox = _mm_set1_ps(m.ox), oy = _mm_set1_ps(m.oy);
-    const __m128 m00 = _mm_set1_ps(m.m00), m01 = _mm_set1_ps(m.m01);
-    const __m128 m10 = _mm_set1_ps(m.m10), m11 = _mm_set1_ps(m.m11);
-    // pmaddwd on (ix | iy << 16) with weights (1 | step << 16) gives ix + iy * step.
-    const __m128i weights = _mm_set1_epi32(1 | (step << 16));
-    const __m128i vbase = _mm_set1_epi32(base);
-    const __m128i xlo = _mm_set1_epi32(x_lo - 1), xhi = _mm_set1_epi32(x_hi);
-    const __m128i ylo = _mm_set1_epi32(y_lo - 1), yhi = _mm_set1_epi32(y_hi);
-    const __m128i byte = _mm_set1_epi32(0xFF);
-    for (int j = 0; j < count; j += 4) {
-      const __m128 uj = _mm_loadu_ps(u + j), vj = _mm_loadu_ps(v + j);
-      const __m128 x = _mm_add_ps(ox, _mm_add_ps(_mm_mul_ps(m00, uj), _mm_mul_ps(m01, vj)));
-      const __m128 y = _mm_add_ps(oy, _mm_add_ps(_mm_mul_ps(m10, uj), _mm_mul_ps(m11, vj)));
-      const __m128i ix = _mm_cvttps_epi32(x), iy = _mm_cvttps_epi32(y);
-      __m128i off =
-          _mm_add_epi32(_mm_madd_epi16(_mm_or_si128(ix, _mm_slli_epi32(iy, 16)), weights), vbase);
-      if constexpr (kClip) {
-        const __m128i on = _mm_and_si128(
-            _mm_and_si128(_mm_cmpgt_epi32(ix, xlo), _mm_cmpgt_epi32(xhi, ix)),
-            _mm_and_si128(_mm_cmpgt_epi32(iy, ylo), _mm_cmpgt_epi32(yhi, iy)));
-        off = _mm_and_si128(off, on);  // off-raster points read byte 0, then get masked
-        _mm_store_si128(reinterpret_cast<__m128i*>(keep + j), _mm_and_si128(on, byte));
+#if defined(STEREODOCK_FITNESS_AVX2_DISPATCH)
+    if (HasAvx2()) {  // (pu, pv are padded to a multiple of 8 points)
+      OffsetsAvx2<kClip>(m, u, v, count, step, base, x_lo, x_hi, y_lo, y_hi, offset, keep);
+    } else
+#endif
+    {
+      const __m128 ox = _mm_set1_ps(m.ox), oy = _mm_set1_ps(m.oy);
+      const __m128 m00 = _mm_set1_ps(m.m00), m01 = _mm_set1_ps(m.m01);
+      const __m128 m10 = _mm_set1_ps(m.m10), m11 = _mm_set1_ps(m.m11);
+      // pmaddwd on (ix | iy << 16) with weights (1 | step << 16) gives ix + iy * step.
+      const __m128i weights = _mm_set1_epi32(1 | (step << 16));
+      const __m128i vbase = _mm_set1_epi32(base);
+      const __m128i xlo = _mm_set1_epi32(x_lo - 1), xhi = _mm_set1_epi32(x_hi);
+      const __m128i ylo = _mm_set1_epi32(y_lo - 1), yhi = _mm_set1_epi32(y_hi);
+      const __m128i byte = _mm_set1_epi32(0xFF);
+      for (int j = 0; j < count; j += 4) {
+        const __m128 uj = _mm_loadu_ps(u + j), vj = _mm_loadu_ps(v + j);
+        const __m128 x = _mm_add_ps(ox, _mm_add_ps(_mm_mul_ps(m00, uj), _mm_mul_ps(m01, vj)));
+        const __m128 y = _mm_add_ps(oy, _mm_add_ps(_mm_mul_ps(m10, uj), _mm_mul_ps(m11, vj)));
+        const __m128i ix = _mm_cvttps_epi32(x), iy = _mm_cvttps_epi32(y);
+        __m128i off =
+            _mm_add_epi32(_mm_madd_epi16(_mm_or_si128(ix, _mm_slli_epi32(iy, 16)), weights), vbase);
+        if constexpr (kClip) {
+          const __m128i on = _mm_and_si128(
+              _mm_and_si128(_mm_cmpgt_epi32(ix, xlo), _mm_cmpgt_epi32(xhi, ix)),
+              _mm_and_si128(_mm_cmpgt_epi32(iy, ylo), _mm_cmpgt_epi32(yhi, iy)));
+          off = _mm_and_si128(off, on);  // off-raster points read byte 0, then get masked
+          _mm_store_si128(reinterpret_cast<__m128i*>(keep + j), _mm_and_si128(on, byte));
+        }
+        _mm_store_si128(reinterpret_cast<__m128i*>(offset + j), off);
       }
-      _mm_store_si128(reinterpret_cast<__m128i*>(offset + j), off);
     }
 #else
     for (int j = 0; j < count; ++j) {
