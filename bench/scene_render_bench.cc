@@ -1,6 +1,7 @@
 // BM_SceneRender: one 640x480 stereo pair of the pool scene (render/scene_renderer.h) on one
 // core, at the servoing (marker 0.6 m ahead) and docked (0.35 m) set points; variants with
-// turbidity and bubbles, and the renderer's construction. Figures in docs/rendering.md.
+// the AVX2 kernels off (SSE2 baseline), with turbidity and bubbles, and the renderer's
+// construction. Figures in docs/rendering.md.
 #include <benchmark/benchmark.h>
 
 #include "stereodock/render/scene_renderer.h"
@@ -23,8 +24,18 @@ const render::SceneRenderer& Renderer() {
   return r;
 }
 
-void Run(benchmark::State& state, const render::FrameEffects& base) {
-  const render::SceneRenderer& r = Renderer();
+// The same renderer with its AVX2 kernels off (the SSE2/scalar code; the same images).
+const render::SceneRenderer& RendererSse2() {
+  static const render::SceneRenderer r = [] {
+    render::SceneRenderer x(geometry::StereoRig::Default(), world::DefaultWorld(), render::SceneRenderOptions{});
+    x.ForceSse2(true);
+    return x;
+  }();
+  return r;
+}
+
+void Run(benchmark::State& state, const render::FrameEffects& base,
+         const render::SceneRenderer& r = Renderer()) {
   const Isometry3 W_T_H = r.VehiclePoseFor(SetPoint(static_cast<int>(state.range(0))));
   render::StereoImages out;
   render::FrameEffects fx = base;
@@ -45,6 +56,10 @@ void Run(benchmark::State& state, const render::FrameEffects& base) {
 
 void BM_SceneRender(benchmark::State& state) { Run(state, {}); }
 BENCHMARK(BM_SceneRender)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Baseline in the same run: the SSE2 path (what a CPU without AVX2 renders).
+void BM_SceneRenderSse2(benchmark::State& state) { Run(state, {}, RendererSse2()); }
+BENCHMARK(BM_SceneRenderSse2)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_SceneRenderTurbidBubbles(benchmark::State& state) {
   render::FrameEffects fx;
