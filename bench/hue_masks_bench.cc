@@ -1,6 +1,7 @@
 // BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms; with the
-// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones; the *Sse2 variants
-// force the SSE2 path, as on a CPU without AVX2), and
+// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones; the *Avx2 variants
+// force at most the AVX2 path, as on a CPU without AVX-512, the *Sse2 ones the SSE2 path, as
+// on a CPU without AVX2), and
 // the original cv::cvtColor(BGR2HSV_FULL) + table loop as the machine-independent baseline.
 #include <benchmark/benchmark.h>
 
@@ -11,12 +12,14 @@
 namespace stereodock::bench {
 namespace {
 
-// `sse2`: the SSE2 path forced (as on a CPU without AVX2), for the AVX2/SSE2 ratio in one
-// process; otherwise the path Compute chooses (AVX2 where the CPU has it).
-void HueMasks(benchmark::State& state, bool sse2) {
+// The path forced: 2 SSE2 (as on a CPU without AVX2), 1 at most AVX2 (without AVX-512), for
+// the ratios in one process; 0 the path Compute chooses (the best the CPU has).
+enum Path { kBest = 0, kAvx2 = 1, kSse2 = 2 };
+void HueMasks(benchmark::State& state, int path) {
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker);
-  masker.ForceSse2(sse2);
+  masker.ForceSse2(path == kSse2);
+  masker.ForceAvx2(path == kAvx2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     for (int c = 0; c < 2; ++c) masker.Compute(s.images.image[c], &codes.code[c]);
@@ -25,18 +28,22 @@ void HueMasks(benchmark::State& state, bool sse2) {
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
   state.counters["avx2"] = masker.UsesAvx2();
+  state.counters["avx512"] = masker.UsesAvx512();
 }
-void BM_HueMasks(benchmark::State& state) { HueMasks(state, false); }
+void BM_HueMasks(benchmark::State& state) { HueMasks(state, kBest); }
 BENCHMARK(BM_HueMasks)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksSse2(benchmark::State& state) { HueMasks(state, true); }
+void BM_HueMasksAvx2(benchmark::State& state) { HueMasks(state, kAvx2); }
+BENCHMARK(BM_HueMasksAvx2)->Unit(benchmark::kMicrosecond);
+void BM_HueMasksSse2(benchmark::State& state) { HueMasks(state, kSse2); }
 BENCHMARK(BM_HueMasksSse2)->Unit(benchmark::kMicrosecond);
 
 // The RM-GA's masks (docs/colour.md): statistics of the pair, white balance and adapted
 // gates, then both code images, per stereo pair.
-void HueMasksAdaptive(benchmark::State& state, bool sse2) {
+void HueMasksAdaptive(benchmark::State& state, int path) {
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker, vision::MaskOptions{});
-  masker.ForceSse2(sse2);
+  masker.ForceSse2(path == kSse2);
+  masker.ForceAvx2(path == kAvx2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     masker.ComputeStereo(s.images.image[0], s.images.image[1], &codes);
@@ -45,10 +52,13 @@ void HueMasksAdaptive(benchmark::State& state, bool sse2) {
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
   state.counters["avx2"] = masker.UsesAvx2();
+  state.counters["avx512"] = masker.UsesAvx512();
 }
-void BM_HueMasksAdaptive(benchmark::State& state) { HueMasksAdaptive(state, false); }
+void BM_HueMasksAdaptive(benchmark::State& state) { HueMasksAdaptive(state, kBest); }
 BENCHMARK(BM_HueMasksAdaptive)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksAdaptiveSse2(benchmark::State& state) { HueMasksAdaptive(state, true); }
+void BM_HueMasksAdaptiveAvx2(benchmark::State& state) { HueMasksAdaptive(state, kAvx2); }
+BENCHMARK(BM_HueMasksAdaptiveAvx2)->Unit(benchmark::kMicrosecond);
+void BM_HueMasksAdaptiveSse2(benchmark::State& state) { HueMasksAdaptive(state, kSse2); }
 BENCHMARK(BM_HueMasksAdaptiveSse2)->Unit(benchmark::kMicrosecond);
 
 // The implementation before docs/benchmarks.md's changes: a full HSV image, then a table.

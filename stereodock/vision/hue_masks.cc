@@ -691,6 +691,213 @@ STEREODOCK_AVX2 int CodeRowAvx2(const std::uint8_t* src, std::uint8_t* dst, int 
   return x;
 }
 #undef STEREODOCK_AVX2
+
+// The AVX-512 path (AVX512F/BW/DQ, chosen at run time like the AVX2 one): Code16's operations
+// on 64 pixels, 16 in each 128-bit lane. AVX-512's unpack, pack, pshufb and pmaddwd work
+// within lanes as AVX2's do, and its compares give mask registers, which are turned back into
+// all-ones/zero bytes (vpmovm2*) so that every step is the AVX2 step's: the same codes.
+#define STEREODOCK_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq")))
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), a self-initialised variable
+// that -Wuninitialized reports where they are inlined (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+bool HasAvx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq");
+  return yes;
+}
+
+struct ArcConstants512 {
+  __m512i lo, len_minus_1, bits;
+};
+
+struct GateConstants512 {  // GateConstants, in all four lanes
+  __m512i gain_b, gain_g, gain_r, v_min, line, line_grey, grey_bits;
+  __m512 s_threshold;
+};
+
+// A 128-bit constant in all four lanes. (Through memory: GCC 12's _mm512_broadcast_i32x4
+// trips -Wuninitialized in its own header.)
+STEREODOCK_AVX512 inline __m512i Lanes4(__m128i x) {
+  alignas(64) __m128i t[4] = {x, x, x, x};
+  return _mm512_load_si512(t);
+}
+
+// kDeinterleave's masks in all four lanes.
+struct DeinterleaveMasks512 {
+  alignas(64) std::int8_t m[3][3][64];
+};
+constexpr DeinterleaveMasks512 MakeDeinterleaveMasks512() {
+  DeinterleaveMasks512 t{};
+  for (int p = 0; p < 3; ++p)
+    for (int s = 0; s < 3; ++s)
+      for (int i = 0; i < 64; ++i) t.m[p][s][i] = kDeinterleave.m[p][s][i % 16];
+  return t;
+}
+constexpr DeinterleaveMasks512 kDeinterleave512 = MakeDeinterleaveMasks512();
+
+STEREODOCK_AVX512 void BroadcastConstants512(const ArcConstants* arcs, int num_arcs, const GateConstants& k,
+                                             ArcConstants512* arcs512, GateConstants512* k512) {
+  for (int a = 0; a < num_arcs; ++a) {
+    arcs512[a].lo = Lanes4(arcs[a].lo);
+    arcs512[a].len_minus_1 = Lanes4(arcs[a].len_minus_1);
+    arcs512[a].bits = Lanes4(arcs[a].bits);
+  }
+  k512->gain_b = Lanes4(k.gain_b);
+  k512->gain_g = Lanes4(k.gain_g);
+  k512->gain_r = Lanes4(k.gain_r);
+  k512->v_min = Lanes4(k.v_min);
+  k512->line = Lanes4(k.line);
+  k512->line_grey = Lanes4(k.line_grey);
+  k512->grey_bits = Lanes4(k.grey_bits);
+  k512->s_threshold = _mm512_castsi512_ps(Lanes4(_mm_castps_si128(k.s_threshold)));
+}
+
+STEREODOCK_AVX512 inline __m512i Plane64(__m512i a, __m512i b, __m512i c, int p) {
+  const std::int8_t(*m)[64] = kDeinterleave512.m[p];
+  const __m512i from_a = _mm512_shuffle_epi8(a, _mm512_load_si512(m[0]));
+  const __m512i from_b = _mm512_shuffle_epi8(b, _mm512_load_si512(m[1]));
+  const __m512i from_c = _mm512_shuffle_epi8(c, _mm512_load_si512(m[2]));
+  return _mm512_or_si512(_mm512_or_si512(from_a, from_b), from_c);
+}
+
+// 16 bytes from each of p, p + 48, p + 96, p + 144 (one per lane).
+STEREODOCK_AVX512 inline __m512i Load4x16(const std::uint8_t* p) {
+  auto at = [](const std::uint8_t* q) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(q)); };
+  __m512i v = _mm512_castsi128_si512(at(p));
+  v = _mm512_inserti32x4(v, at(p + 48), 1);
+  v = _mm512_inserti32x4(v, at(p + 96), 2);
+  return _mm512_inserti32x4(v, at(p + 144), 3);
+}
+
+STEREODOCK_AVX512 inline __m512 FromBits16(__m512i bits, float offset) {
+  return _mm512_sub_ps(_mm512_castsi512_ps(bits), _mm512_set1_ps(8388608.0f + offset));
+}
+
+STEREODOCK_AVX512 inline __m512 RoundToInteger16(__m512 x) {
+  const __m512 m = _mm512_set1_ps(8388608.0f);
+  return _mm512_sub_ps(_mm512_add_ps(x, m), m);
+}
+
+// HueEighth on 16 pixels.
+template <int kGate>
+STEREODOCK_AVX512 inline void HueSixteenth(__m512i h_bits, __m512i d1_bits, __m512i d_bits, __m512i v1_bits,
+                                           __m512 s_threshold, __m512i* hue, __m512i* s_ok) {
+  const __m512 hdiv =
+      RoundToInteger16(_mm512_div_ps(_mm512_set1_ps(1048576.0f / 6.0f), FromBits16(d1_bits, 0.0f)));
+  const __m512 q = _mm512_add_ps(_mm512_mul_ps(FromBits16(h_bits, 1024.0f), hdiv),
+                                 _mm512_set1_ps(2048.0f + 1048576.0f + 8388608.0f));
+  *hue = _mm512_and_si512(_mm512_srli_epi32(_mm512_castps_si512(q), 12), _mm512_set1_epi32(255));
+  if constexpr (kGate == kGateFloat) {
+    const __m512 sdiv =
+        RoundToInteger16(_mm512_div_ps(_mm512_set1_ps(1044480.0f), FromBits16(v1_bits, 0.0f)));
+    *s_ok = _mm512_movm_epi32(
+        _mm512_cmp_ps_mask(_mm512_mul_ps(FromBits16(d_bits, 0.0f), sdiv), s_threshold, _CMP_GE_OQ));
+  }
+}
+
+STEREODOCK_AVX512 inline __m512i Balance64(__m512i x, __m512i gain) {
+  const __m512i zero = _mm512_setzero_si512(), half = _mm512_set1_epi16(64);
+  const __m512i lo =
+      _mm512_srli_epi16(_mm512_add_epi16(_mm512_mullo_epi16(_mm512_unpacklo_epi8(x, zero), gain), half), 7);
+  const __m512i hi =
+      _mm512_srli_epi16(_mm512_add_epi16(_mm512_mullo_epi16(_mm512_unpackhi_epi8(x, zero), gain), half), 7);
+  return _mm512_packus_epi16(lo, hi);
+}
+
+STEREODOCK_AVX512 inline __m512i Widen16x(__m512i x, int half) {
+  const __m512i zero = _mm512_setzero_si512();
+  return half ? _mm512_unpackhi_epi8(x, zero) : _mm512_unpacklo_epi8(x, zero);
+}
+STEREODOCK_AVX512 inline __m512i WidenMask16x(__m512i m, int half) {
+  return half ? _mm512_unpackhi_epi8(m, m) : _mm512_unpacklo_epi8(m, m);
+}
+STEREODOCK_AVX512 inline __m512i Bits32x(__m512i x, int q) {
+  const __m512i magic = _mm512_set1_epi16(0x4B00);
+  return q ? _mm512_unpackhi_epi16(x, magic) : _mm512_unpacklo_epi16(x, magic);
+}
+STEREODOCK_AVX512 inline __m512i Line16x(__m512i v16, __m512i line) {
+  const __m512i c256 = _mm512_set1_epi16(256);
+  return _mm512_packs_epi32(_mm512_srai_epi32(_mm512_madd_epi16(_mm512_unpacklo_epi16(v16, c256), line), 15),
+                            _mm512_srai_epi32(_mm512_madd_epi16(_mm512_unpackhi_epi16(v16, c256), line), 15));
+}
+STEREODOCK_AVX512 inline __m512i Eq8(__m512i a, __m512i b) { return _mm512_movm_epi8(_mm512_cmpeq_epi8_mask(a, b)); }
+STEREODOCK_AVX512 inline __m512i Gt16(__m512i a, __m512i b) { return _mm512_movm_epi16(_mm512_cmpgt_epi16_mask(a, b)); }
+
+// Code32 on 64 pixels (192 bytes at `src`) into `dst`.
+template <int kGate, bool kBalance>
+__attribute__((target("avx512f,avx512bw,avx512dq"), always_inline)) inline void Code64(
+    const std::uint8_t* src, std::uint8_t* dst, const ArcConstants512* arcs, int num_arcs, const GateConstants512& k) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i one = _mm512_set1_epi8(1);
+  const __m512i p0 = Load4x16(src), p1 = Load4x16(src + 16), p2 = Load4x16(src + 32);
+  __m512i b = Plane64(p0, p1, p2, 0), g = Plane64(p0, p1, p2, 1), r = Plane64(p0, p1, p2, 2);
+  if constexpr (kBalance) {
+    b = Balance64(b, k.gain_b);
+    g = Balance64(g, k.gain_g);
+    r = Balance64(r, k.gain_r);
+  }
+  const __m512i v = _mm512_max_epu8(_mm512_max_epu8(b, g), r);
+  const __m512i d = _mm512_sub_epi8(v, _mm512_min_epu8(_mm512_min_epu8(b, g), r));
+  const __m512i d1 = _mm512_max_epu8(d, one);
+  __m512i gate = Eq8(_mm512_max_epu8(v, k.v_min), v);
+  const __m512i max_is_r = Eq8(v, r), max_is_g = Eq8(v, g);
+  __m512i hue16[2], s_ok16[2], s_fail16[2], s_fail_grey16[2];
+  for (int half = 0; half < 2; ++half) {
+    const __m512i b16 = Widen16x(b, half), g16 = Widen16x(g, half), r16 = Widen16x(r, half),
+                  d16 = Widen16x(d, half);
+    const __m512i is_r = WidenMask16x(max_is_r, half), is_g = WidenMask16x(max_is_g, half);
+    const __m512i h_r = _mm512_sub_epi16(g16, b16);
+    const __m512i h_g = _mm512_add_epi16(_mm512_sub_epi16(b16, r16), _mm512_slli_epi16(d16, 1));
+    const __m512i h_b = _mm512_add_epi16(_mm512_sub_epi16(r16, g16), _mm512_slli_epi16(d16, 2));
+    const __m512i h_gb = _mm512_or_si512(_mm512_and_si512(is_g, h_g), _mm512_andnot_si512(is_g, h_b));
+    const __m512i h_raw = _mm512_add_epi16(
+        _mm512_or_si512(_mm512_and_si512(is_r, h_r), _mm512_andnot_si512(is_r, h_gb)), _mm512_set1_epi16(1024));
+    const __m512i d1_16 = Widen16x(d1, half);
+    if constexpr (kGate == kGateLinear) {
+      const __m512i v16 = Widen16x(v, half);
+      s_fail16[half] = Gt16(Line16x(v16, k.line), d16);
+      if constexpr (kBalance) s_fail_grey16[half] = Gt16(Line16x(v16, k.line_grey), d16);
+    }
+    const __m512i v1_16 = kGate == kGateFloat ? Widen16x(_mm512_max_epu8(v, one), half) : zero;
+    __m512i hue32[2], s_ok32[2] = {zero, zero};
+    for (int q = 0; q < 2; ++q) {
+      HueSixteenth<kGate>(Bits32x(h_raw, q), Bits32x(d1_16, q), kGate == kGateFloat ? Bits32x(d16, q) : zero,
+                          kGate == kGateFloat ? Bits32x(v1_16, q) : zero, k.s_threshold, &hue32[q], &s_ok32[q]);
+    }
+    hue16[half] = _mm512_packs_epi32(hue32[0], hue32[1]);
+    if constexpr (kGate == kGateFloat) s_ok16[half] = _mm512_packs_epi32(s_ok32[0], s_ok32[1]);
+  }
+  const __m512i hue = _mm512_packus_epi16(hue16[0], hue16[1]);
+  if constexpr (kGate == kGateFloat) gate = _mm512_and_si512(gate, _mm512_packs_epi16(s_ok16[0], s_ok16[1]));
+  if constexpr (kBalance) {
+    const __m512i pass = _mm512_andnot_si512(_mm512_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+    const __m512i pass_grey = _mm512_andnot_si512(_mm512_packs_epi16(s_fail_grey16[0], s_fail_grey16[1]), gate);
+    gate = _mm512_or_si512(_mm512_andnot_si512(k.grey_bits, pass), _mm512_and_si512(k.grey_bits, pass_grey));
+  } else if constexpr (kGate == kGateLinear) {
+    gate = _mm512_andnot_si512(_mm512_packs_epi16(s_fail16[0], s_fail16[1]), gate);
+  }
+  __m512i code = zero;
+  for (int a = 0; a < num_arcs; ++a) {
+    const __m512i rel = _mm512_sub_epi8(hue, arcs[a].lo);
+    const __m512i in = Eq8(_mm512_min_epu8(rel, arcs[a].len_minus_1), rel);
+    code = _mm512_or_si512(code, _mm512_and_si512(in, arcs[a].bits));
+  }
+  _mm512_storeu_si512(reinterpret_cast<void*>(dst), _mm512_and_si512(code, gate));
+}
+
+// Codes of the first n / 64 * 64 pixels of a row; returns how many.
+template <int kGate, bool kBalance>
+STEREODOCK_AVX512 int CodeRowAvx512(const std::uint8_t* src, std::uint8_t* dst, int n, const ArcConstants512* arcs,
+                                    int num_arcs, const GateConstants512& k) {
+  int x = 0;
+  for (; x + 64 <= n; x += 64) Code64<kGate, kBalance>(src + 3 * x, dst + x, arcs, num_arcs, k);
+  return x;
+}
+#pragma GCC diagnostic pop
+#undef STEREODOCK_AVX512
 #endif  // __x86_64__ && __GNUC__
 
 // Everything Compute's SIMD rows need.
@@ -702,16 +909,21 @@ struct SimdConstants {
   bool avx2;
   const ArcConstants256* arcs256;
   const GateConstants256* k256;
+  bool avx512;
+  const ArcConstants512* arcs512;
+  const GateConstants512* k512;
 #endif
 };
 
-// Codes of the first n / 16 * 16 pixels of a row: 32 at a time with AVX2 when chosen, then
-// 16 at a time with SSE2. Returns how many; the caller does the rest in scalar code.
+// Codes of the first n / 16 * 16 pixels of a row: 64 at a time with AVX-512 and 32 at a
+// time with AVX2 when chosen, then 16 at a time with SSE2. Returns how many; the caller does
+// the rest in scalar code.
 template <int kGate, bool kBalance>
 int CodeRowSimd(const std::uint8_t* src, std::uint8_t* dst, int n, const SimdConstants& c) {
   int x = 0;
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (c.avx2) x = CodeRowAvx2<kGate, kBalance>(src, dst, n, c.arcs256, c.num_arcs, *c.k256);
+  if (c.avx512) x = CodeRowAvx512<kGate, kBalance>(src, dst, n, c.arcs512, c.num_arcs, *c.k512);
+  if (c.avx2) x += CodeRowAvx2<kGate, kBalance>(src + 3 * x, dst + x, n - x, c.arcs256, c.num_arcs, *c.k256);
 #endif
   for (; x + 16 <= n; x += 16) Code16<kGate, kBalance>(src + 3 * x, dst + x, c.arcs, c.num_arcs, c.k);
   return x;
@@ -723,6 +935,14 @@ int CodeRowSimd(const std::uint8_t* src, std::uint8_t* dst, int n, const SimdCon
 bool HueMasker::UsesAvx2() const {
 #if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
   return !force_sse2_ && HasAvx2();
+#else
+  return false;
+#endif
+}
+
+bool HueMasker::UsesAvx512() const {
+#if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
+  return UsesAvx2() && !force_avx2_ && HasAvx512();
 #else
   return false;
 #endif
@@ -761,6 +981,12 @@ void HueMasker::Compute(const cv::Mat& bgr, CodeImage* codes) {
     if (c.avx2) BroadcastConstants(arcs, num_arcs_, k, arcs256, &k256);
     c.arcs256 = arcs256;
     c.k256 = &k256;
+    ArcConstants512 arcs512[kMaxArcs];
+    GateConstants512 k512;
+    c.avx512 = UsesAvx512();
+    if (c.avx512) BroadcastConstants512(arcs, num_arcs_, k, arcs512, &k512);
+    c.arcs512 = arcs512;
+    c.k512 = &k512;
 #endif
     for (int y = 0; y < bgr.rows; ++y) {
       const std::uint8_t* src = bgr.ptr<std::uint8_t>(y);

@@ -96,6 +96,12 @@ class HueMasker {
   void ForceSse2(bool on) { force_sse2_ = on; }
   /// Whether Compute takes the AVX2 path: the CPU has AVX2 and ForceSse2 is off.
   bool UsesAvx2() const;
+  /// With `on`, Compute takes the AVX2 path even on a CPU with AVX-512 (tests and
+  /// benchmarks; the codes are the same).
+  void ForceAvx2(bool on) { force_avx2_ = on; }
+  /// Whether Compute takes the AVX-512 path (64 pixels a step, AVX512F/BW/DQ): UsesAvx2, the
+  /// CPU has AVX-512 and ForceAvx2 is off.
+  bool UsesAvx512() const;
 
   const MaskOptions& options() const { return options_; }
   const FrameGates& gates() const { return gates_; }
@@ -141,6 +147,7 @@ class HueMasker {
   GateS gate_s_ = GateS::kFloat;
   std::int16_t gate_a_ = 0, gate_b_ = 0;
   bool force_sse2_ = false;
+  bool force_avx2_ = false;
 };
 
 /// Binary 0/255 mask of sphere `index` from a code image (for display and tests).

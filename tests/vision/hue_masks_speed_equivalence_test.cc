@@ -84,12 +84,20 @@ std::vector<marker::MarkerModel> Markers() {
   return out;
 }
 
-// (row width, SSE2 forced): the width decides which pixels take which path, SSE2 forced
-// the path of CPUs without AVX2.
-class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<std::tuple<int, bool>> {
+// Which SIMD path a test forces: the best the CPU has (AVX-512 where it has it), at most
+// AVX2 (the path of CPUs without AVX-512), or SSE2 (CPUs without AVX2).
+enum class Simd { kAuto, kAvx2, kSse2 };
+
+void Force(HueMasker* masker, Simd simd) {
+  masker->ForceSse2(simd == Simd::kSse2);
+  masker->ForceAvx2(simd == Simd::kAvx2);
+}
+
+// (row width, path): the width decides which pixels take which path.
+class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<std::tuple<int, Simd>> {
  protected:
   int Width() const { return std::get<0>(GetParam()); }
-  bool Sse2() const { return std::get<1>(GetParam()); }
+  Simd Path() const { return std::get<1>(GetParam()); }
 };
 
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
@@ -98,7 +106,7 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);
   for (const marker::MarkerModel& m : Markers()) {
     HueMasker masker(m);
-    masker.ForceSse2(Sse2());
+    Force(&masker, Path());
     cv::Mat codes;
     masker.Compute(bgr, &codes);
     const cv::Mat expected = ExpectedCodes(masker, hsv);
@@ -106,7 +114,7 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
     const int mismatches = cv::countNonZero(codes != expected);
     EXPECT_EQ(mismatches, 0) << "s_min " << int(masker.saturation_min_u8()) << " v_min "
                              << int(masker.value_min_u8()) << " spheres " << m.size() << " AVX2 "
-                             << masker.UsesAvx2();
+                             << masker.UsesAvx2() << " AVX-512 " << masker.UsesAvx512();
   }
 }
 
@@ -145,7 +153,7 @@ cv::Mat ExpectedAdaptedCodes(const HueMasker& masker, const cv::Mat& bgr) {
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
   const cv::Mat bgr = AllColours(Width());
   HueMasker masker(marker::MarkerModel::Default());
-  masker.ForceSse2(Sse2());
+  Force(&masker, Path());
   // Gains below, at and above 1 (up to the largest, 255/128), shallow and steep lines, one
   // or two grey spheres.
   std::vector<FrameGates> settings(3);
@@ -173,7 +181,7 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
     const cv::Mat expected = ExpectedAdaptedCodes(masker, bgr);
     EXPECT_EQ(cv::countNonZero(codes != expected), 0)
         << "gains " << g.gain_q7[0] << "," << g.gain_q7[1] << "," << g.gain_q7[2] << " slope " << g.saturation_slope
-        << " AVX2 " << masker.UsesAvx2();
+        << " AVX2 " << masker.UsesAvx2() << " AVX-512 " << masker.UsesAvx512();
   }
   // UseFixedGates restores the fixed contract exactly.
   masker.UseFixedGates();
@@ -184,19 +192,21 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
 }
 
 // "4093Sse2" etc. (Appending: GCC 12 warns falsely, -Wrestrict, on "W" + std::to_string.)
-std::string ParamName(const ::testing::TestParamInfo<std::tuple<int, bool>>& param_info) {
+std::string ParamName(const ::testing::TestParamInfo<std::tuple<int, Simd>>& param_info) {
   std::string name = std::to_string(std::get<0>(param_info.param));
-  name += std::get<1>(param_info.param) ? "Sse2" : "Auto";
+  const Simd simd = std::get<1>(param_info.param);
+  name += simd == Simd::kSse2 ? "Sse2" : (simd == Simd::kAvx2 ? "Avx2" : "Auto");
   return name;
 }
 
-// 4096: every pixel through the 32-wide AVX2 path (or, SSE2 forced, the 16-wide one); 15:
-// every pixel through the scalar path; 4093: all three, 4064 + 16 + 13 pixels per row (SSE2
-// forced: 4080 + 13).
+// 4096: every pixel through the 64-wide AVX-512 path (at most AVX2: the 32-wide one; SSE2
+// forced: the 16-wide one); 15: every pixel through the scalar path; 4093: all of them, 4032 +
+// 32 + 16 + 13 pixels per row (AVX2: 4064 + 16 + 13; SSE2: 4080 + 13).
 INSTANTIATE_TEST_SUITE_P(Widths, HueMasksSpeedEquivalenceTest,
-                         ::testing::Values(std::make_tuple(4096, false), std::make_tuple(4096, true),
-                                           std::make_tuple(15, false), std::make_tuple(4093, false),
-                                           std::make_tuple(4093, true)),
+                         ::testing::Values(std::make_tuple(4096, Simd::kAuto), std::make_tuple(4096, Simd::kAvx2),
+                                           std::make_tuple(4096, Simd::kSse2), std::make_tuple(15, Simd::kAuto),
+                                           std::make_tuple(4093, Simd::kAuto), std::make_tuple(4093, Simd::kAvx2),
+                                           std::make_tuple(4093, Simd::kSse2)),
                          ParamName);
 
 TEST(HueMasksSpeedTest, ChoosesAvx2WhereTheCpuHasItUnlessForcedOff) {
@@ -204,16 +214,25 @@ TEST(HueMasksSpeedTest, ChoosesAvx2WhereTheCpuHasItUnlessForcedOff) {
 #if defined(__x86_64__) && defined(__GNUC__)
   EXPECT_EQ(masker.UsesAvx2(), __builtin_cpu_supports("avx2") != 0);
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+  EXPECT_EQ(masker.UsesAvx512(), __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
+                                     __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq"));
+#endif
+  masker.ForceAvx2(true);
+  EXPECT_FALSE(masker.UsesAvx512());
+  EXPECT_EQ(masker.UsesAvx2(), HueMasker(marker::MarkerModel::Default()).UsesAvx2());
+  masker.ForceAvx2(false);
   masker.ForceSse2(true);
   EXPECT_FALSE(masker.UsesAvx2());
+  EXPECT_FALSE(masker.UsesAvx512());
 }
 
-// The AVX2 and SSE2 paths give the same codes on random images of every width 1..100
-// (every split into 32-, 16-pixel and scalar parts), in views at odd offsets, with the
-// fixed gates of several markers and with random adapted gates.
+// The AVX-512, AVX2 and SSE2 paths give the same codes on random images of every width
+// 1..200 (every split into 64-, 32-, 16-pixel and scalar parts), in views at odd offsets,
+// with the fixed gates of several markers and with random adapted gates.
 TEST(HueMasksSpeedTest, Avx2AndSse2PathsAgreeOnEveryWidth) {
   std::mt19937 rng(12345);
-  cv::Mat big(9, 3 + 100 + 5, CV_8UC3);
+  cv::Mat big(9, 3 + 200 + 5, CV_8UC3);
   cv::randu(big, 0, 256);
   std::vector<HueMasker> maskers;
   for (const marker::MarkerModel& m : Markers()) maskers.emplace_back(m);
@@ -230,14 +249,18 @@ TEST(HueMasksSpeedTest, Avx2AndSse2PathsAgreeOnEveryWidth) {
     maskers.push_back(adapted);
   }
   for (HueMasker& masker : maskers) {
-    for (int width = 1; width <= 100; ++width) {
+    for (int width = 1; width <= 200; ++width) {
       const cv::Mat view = big(cv::Rect(3, 1, width, 7));
-      cv::Mat auto_codes, sse2_codes;
-      masker.ForceSse2(false);
+      cv::Mat auto_codes, avx2_codes, sse2_codes;
+      Force(&masker, Simd::kAuto);
       masker.Compute(view, &auto_codes);
-      masker.ForceSse2(true);
+      Force(&masker, Simd::kAvx2);
+      masker.Compute(view, &avx2_codes);
+      Force(&masker, Simd::kSse2);
       masker.Compute(view, &sse2_codes);
       ASSERT_EQ(cv::countNonZero(auto_codes != sse2_codes), 0)
+          << "width " << width << " adapted " << masker.gates().adapted;
+      ASSERT_EQ(cv::countNonZero(avx2_codes != sse2_codes), 0)
           << "width " << width << " adapted " << masker.gates().adapted;
     }
   }
