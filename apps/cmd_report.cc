@@ -485,7 +485,13 @@ int RunReport(const ReportArgs& a) {
      << "- **Gains and the sway on-level are ours.** The paper gives no gains. Its on/off sway law (eq. 2) is kept, but "
         "its full 0 V / 5 V (4.9 N) levels limit-cycle beyond ±20 mm in simulation; the on-level is 0.8 V past "
         "neutral before dead-band compensation (≈ 1.8 N). The retries after leaving the tolerance, visible as "
-        "several docking attempts, come from that limit cycle.\n"
+        "several docking attempts, come from that limit cycle.";
+  if (reg.max[1] > 0.020)
+    md << " Even so, the cycle in y reaches " << F(1000 * reg.max[1]) << " mm at its peak while regulating (RMS "
+       << F(1000 * reg.rms[1]) << " mm): " << F(1000 * (reg.max[1] - 0.020)) << " mm past the paper's ±20 mm. "
+       << "The damped sway law (`controller.sway_law: pd`, docs/control.md) holds it within 10 mm; the default "
+          "stays the paper's law.";
+  md << "\n"
      << "- **The refinement is beyond the paper.** It turns the GA's few-millimetre estimate into a sub-millimetre one; "
         "the paper's GA alone is reported in the full-search comparison and in docs/benchmarks.md.\n"
      << "- **Docking starts only once |e_x| ≤ 30 mm too** (the paper checks y and z only), so that the x_d ramp does not start "

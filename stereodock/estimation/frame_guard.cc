@@ -6,8 +6,46 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace stereodock::estimation {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+namespace {
+
+bool HasAvx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq");
+  return yes;
+}
+
+// Digest8U's 64-byte steps of one row with AVX-512 (chosen at run time): the eight FNV lanes
+// in one register (vpmullq is the same 64-bit multiply, low half), the byte sum with vpsadbw.
+// Returns how many bytes it took; h and total are updated as the scalar steps would.
+#pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f,avx512bw,avx512dq"))) std::size_t DigestRowAvx512(
+    const unsigned char* p, std::size_t row_bytes, std::uint64_t prime, std::uint64_t* h, std::uint64_t* total) {
+  __m512i hv = _mm512_loadu_si512(h);
+  const __m512i vp = _mm512_set1_epi64(static_cast<long long>(prime));
+  __m512i sum = _mm512_setzero_si512();
+  std::size_t i = 0;
+  for (; i + 64 <= row_bytes; i += 64) {
+    const __m512i w = _mm512_loadu_si512(p + i);
+    hv = _mm512_mullo_epi64(_mm512_xor_si512(hv, w), vp);
+    sum = _mm512_add_epi64(sum, _mm512_sad_epu8(w, _mm512_setzero_si512()));
+  }
+  _mm512_storeu_si512(h, hv);
+  *total += static_cast<std::uint64_t>(_mm512_reduce_add_epi64(sum));
+  return i;
+}
+#pragma GCC diagnostic pop
+
+}  // namespace
+#endif
 
 const char* FrameCheckName(FrameCheck c) {
   switch (c) {
@@ -47,6 +85,9 @@ FrameGuard::Digest FrameGuard::Digest8U(const cv::Mat& image) {
   for (int y = 0; y < image.rows; ++y) {
     const unsigned char* p = image.ptr<unsigned char>(y);
     std::size_t i = 0;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (HasAvx512()) i = DigestRowAvx512(p, row_bytes, kPrime, h, &total);
+#endif
 #if defined(__SSE2__)
     __m128i sum = _mm_setzero_si128();
 #endif

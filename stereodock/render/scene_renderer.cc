@@ -326,6 +326,41 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const std::int16_t* h0, cons
 }
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__)
+bool HasAvx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+  return yes;
+}
+
+// VerticalRowAvx2 64 bytes at a time (AVX512BW, chosen at run time): the same integer steps.
+#pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f,avx512bw"))) int VerticalRowAvx512(const std::int16_t* h0, const std::int16_t* h1,
+                                                                std::int16_t w0, std::int16_t w1,
+                                                                const std::int8_t* nz, std::uint8_t* dst, int n) {
+  const __m512i vw0 = _mm512_set1_epi16(w0), vw1 = _mm512_set1_epi16(w1), round = _mm512_set1_epi16(32);
+  const __m512i order = _mm512_setr_epi64(0, 2, 4, 6, 1, 3, 5, 7);
+  int b = 0;
+  for (; b + 64 <= n; b += 64) {
+    const __m512i a0 = _mm512_loadu_si512(h0 + b), a1 = _mm512_loadu_si512(h0 + b + 32);
+    const __m512i c0 = _mm512_loadu_si512(h1 + b), c1 = _mm512_loadu_si512(h1 + b + 32);
+    const __m512i n0 = _mm512_slli_epi16(
+        _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(nz + b))), 6);
+    const __m512i n1 = _mm512_slli_epi16(
+        _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(nz + b + 32))), 6);
+    __m512i v0 = _mm512_add_epi16(_mm512_mullo_epi16(a0, vw0), _mm512_mullo_epi16(c0, vw1));
+    __m512i v1 = _mm512_add_epi16(_mm512_mullo_epi16(a1, vw0), _mm512_mullo_epi16(c1, vw1));
+    v0 = _mm512_srai_epi16(_mm512_add_epi16(_mm512_add_epi16(v0, n0), round), 6);
+    v1 = _mm512_srai_epi16(_mm512_add_epi16(_mm512_add_epi16(v1, n1), round), 6);
+    // packus works within 128-bit lanes: restore the order.
+    _mm512_storeu_si512(dst + b, _mm512_permutexvar_epi64(order, _mm512_packus_epi16(v0, v1)));
+  }
+  return b;
+}
+#pragma GCC diagnostic pop
+#endif
+
 int VerticalRowSse2(const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,
                     const std::int8_t* nz, std::uint8_t* dst, int n) {
   int b = 0;
@@ -364,7 +399,10 @@ bool HasAvx2() {
 int VerticalRow(bool avx2, const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,
                 const std::int8_t* nz, std::uint8_t* dst, int n) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (avx2) return VerticalRowAvx2(h0, h1, w0, w1, nz, dst, n);
+  if (avx2) {
+    const int b = HasAvx512() ? VerticalRowAvx512(h0, h1, w0, w1, nz, dst, n) : 0;
+    return b + VerticalRowAvx2(h0 + b, h1 + b, w0, w1, nz + b, dst + b, n - b);
+  }
 #endif
   return VerticalRowSse2(h0, h1, w0, w1, nz, dst, n);
 }

@@ -54,6 +54,50 @@ TEST(FrameGuardTest, HashSeesASinglePixelChange) {
   EXPECT_NE(FrameGuard::Hash(a), FrameGuard::Hash(b));
 }
 
+// The digest is one function of the bytes whatever path computes it (AVX-512 where the CPU
+// has it, SSE2/scalar otherwise): FNV-1a in eight interleaved 64-bit lanes over each row's
+// 64-byte blocks, the row's tail into lane 0, the lanes folded at the end; the mean the byte
+// mean. Written out plainly here and compared on widths with and without a tail and on a view.
+std::uint64_t PlainDigest(const cv::Mat& m, double* mean) {
+  constexpr std::uint64_t kPrime = 1099511628211ull;
+  std::uint64_t h[8], total = 0;
+  for (int k = 0; k < 8; ++k) h[k] = 1469598103934665603ull + 0x9e3779b97f4a7c15ull * k;
+  const std::size_t row_bytes = m.cols * m.elemSize();
+  for (int y = 0; y < m.rows; ++y) {
+    const unsigned char* p = m.ptr<unsigned char>(y);
+    std::size_t i = 0;
+    for (; i + 64 <= row_bytes; i += 64)
+      for (int k = 0; k < 8; ++k) {
+        std::uint64_t w = 0;
+        for (int b = 7; b >= 0; --b) w = (w << 8) | p[i + 8 * k + b];  // little-endian word
+        h[k] = (h[k] ^ w) * kPrime;
+      }
+    for (; i < row_bytes; ++i) h[0] = (h[0] ^ p[i]) * kPrime;
+    for (std::size_t j = 0; j < row_bytes; ++j) total += p[j];
+  }
+  std::uint64_t d = h[0];
+  for (int k = 1; k < 8; ++k) d = (d ^ h[k]) * kPrime;
+  *mean = static_cast<double>(total) / (static_cast<double>(row_bytes) * m.rows);
+  return d;
+}
+
+TEST(FrameGuardTest, DigestIsThePlainEightLaneFnvOnEveryPath) {
+  for (const int width : {640, 641, 21, 7}) {
+    cv::Mat a(13, width, CV_8UC3);
+    cv::RNG(width + 1).fill(a, cv::RNG::UNIFORM, 0, 256);
+    double mean = 0.0;
+    const std::uint64_t want = PlainDigest(a, &mean);
+    const FrameGuard::Digest got = FrameGuard::Digest8U(a);
+    EXPECT_EQ(got.hash, want) << width;
+    EXPECT_NEAR(got.mean, mean, 1e-9) << width;
+  }
+  cv::Mat big(20, 300, CV_8UC3);
+  cv::RNG(9).fill(big, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat view = big(cv::Rect(5, 3, 251, 11));
+  double mean = 0.0;
+  EXPECT_EQ(FrameGuard::Digest8U(view).hash, PlainDigest(view, &mean));
+}
+
 TEST(FrameGuardTest, HashSeesAnySinglePixelChange) {
   // Property over random positions, channels and bits, in widths with and without a tail
   // after the 32-byte blocks.
