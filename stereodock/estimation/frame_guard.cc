@@ -26,7 +26,9 @@ bool HasAvx512() {
 // Returns how many bytes it took; h and total are updated as the scalar steps would.
 #pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 __attribute__((target("avx512f,avx512bw,avx512dq"))) std::size_t DigestRowAvx512(
     const unsigned char* p, std::size_t row_bytes, std::uint64_t prime, std::uint64_t* h, std::uint64_t* total) {
   __m512i hv = _mm512_loadu_si512(h);

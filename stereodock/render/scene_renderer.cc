@@ -335,7 +335,9 @@ bool HasAvx512() {
 // VerticalRowAvx2 64 bytes at a time (AVX512BW, chosen at run time): the same integer steps.
 #pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 __attribute__((target("avx512f,avx512bw"))) int VerticalRowAvx512(const std::int16_t* h0, const std::int16_t* h1,
                                                                 std::int16_t w0, std::int16_t w1,
                                                                 const std::int8_t* nz, std::uint8_t* dst, int n) {

@@ -701,7 +701,9 @@ STEREODOCK_AVX2 int CodeRowAvx2(const std::uint8_t* src, std::uint8_t* dst, int 
 // that -Wuninitialized reports where they are inlined (GCC bug 105593, fixed in GCC 13).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 bool HasAvx512() {
   static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
