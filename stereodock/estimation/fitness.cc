@@ -24,6 +24,7 @@
 #endif
 
 #include "stereodock/common/check.h"
+#include "stereodock/common/cpu_features.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 
 namespace stereodock::estimation {
@@ -80,10 +81,7 @@ struct LocalMap {
 #if !(defined(__AVX2__) && defined(__FMA__)) && defined(__x86_64__) && defined(__GNUC__)
 // Pass 1 of SumSection with AVX2 where the CPU has it (chosen at run time, no FMA): the SSE2
 // loop's operations 8 points at a time, so the same offsets and masks.
-bool HasAvx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-}
+bool HasAvx2() { return stereodock::internal::CpuHasAvx2(); }
 
 template <bool kClip>
 __attribute__((target("avx2"))) void OffsetsAvx2(const LocalMap& m, const float* u, const float* v, int count,

@@ -10,16 +10,12 @@
 #include <immintrin.h>
 #endif
 
+#include "stereodock/common/cpu_features.h"
+
 namespace stereodock::estimation {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 namespace {
-
-bool HasAvx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512dq");
-  return yes;
-}
 
 // Digest8U's 64-byte steps of one row with AVX-512 (chosen at run time): the eight FNV lanes
 // in one register (vpmullq is the same 64-bit multiply, low half), the byte sum with vpsadbw.
@@ -88,7 +84,7 @@ FrameGuard::Digest FrameGuard::Digest8U(const cv::Mat& image) {
     const unsigned char* p = image.ptr<unsigned char>(y);
     std::size_t i = 0;
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (HasAvx512()) i = DigestRowAvx512(p, row_bytes, kPrime, h, &total);
+    if (stereodock::internal::CpuHasAvx512()) i = DigestRowAvx512(p, row_bytes, kPrime, h, &total);
 #endif
 #if defined(__SSE2__)
     __m128i sum = _mm_setzero_si128();

@@ -16,6 +16,7 @@
 #endif
 
 #include "stereodock/common/check.h"
+#include "stereodock/common/cpu_features.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 #include "stereodock/render/pool_textures.h"
 #include "stereodock/render/render_math.h"
@@ -327,11 +328,6 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const std::int16_t* h0, cons
 #endif
 
 #if defined(__x86_64__) && defined(__GNUC__)
-bool HasAvx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
-  return yes;
-}
-
 // VerticalRowAvx2 64 bytes at a time (AVX512BW, chosen at run time): the same integer steps.
 #pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -389,14 +385,8 @@ int VerticalRowSse2(const std::int16_t* h0, const std::int16_t* h1, std::int16_t
   return b;
 }
 
-bool HasAvx2() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-#else
-  return false;
-#endif
-}
+bool HasAvx2() { return stereodock::internal::CpuHasAvx2(); }
+bool HasAvx512() { return stereodock::internal::CpuHasAvx512(); }
 
 int VerticalRow(bool avx2, const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,
                 const std::int8_t* nz, std::uint8_t* dst, int n) {
@@ -697,6 +687,19 @@ STEREODOCK_AVX2 inline __m256 Phong8(__m256 x, __m256 shin) {
   return _mm256_div_ps(x, _mm256_add_ps(_mm256_sub_ps(shin, _mm256_mul_ps(shin, x)), x));
 }
 
+// Water's B (backscatter plus the LEDs' veil) along 8 camera rays (dx, dy, dz).
+STEREODOCK_AVX2 inline void WaterVeil8(const CameraFrame& f, __m256 dx, __m256 dy, __m256 dz, float beam_inv_se,
+                                       __m256* Bb, __m256* Bg, __m256* Br) {
+  *Bb = _mm256_set1_ps(f.binf.x), *Bg = _mm256_set1_ps(f.binf.y), *Br = _mm256_set1_ps(f.binf.z);
+  if (!(f.led_veil > 0.f)) return;
+  __m256 b = _mm256_setzero_ps();
+  for (int i = 0; i < f.n_leds; ++i) b = _mm256_add_ps(b, Beam8(dx, dy, dz, f.led[i].axis_C, beam_inv_se));
+  const __m256 v = _mm256_mul_ps(_mm256_set1_ps(f.led_veil * 0.5f), b);
+  *Bb = _mm256_add_ps(*Bb, _mm256_mul_ps(_mm256_set1_ps(f.led_col.x), v));
+  *Bg = _mm256_add_ps(*Bg, _mm256_mul_ps(_mm256_set1_ps(f.led_col.y), v));
+  *Br = _mm256_add_ps(*Br, _mm256_mul_ps(_mm256_set1_ps(f.led_col.z), v));
+}
+
 // ShadeC (ao 1, no hole shadow) and Water for the 8 lanes: ray d, distance t, normal n,
 // albedo and specular weight per lane. The operations and their order are ShadeC's and
 // Water's (no FMA): the same values.
@@ -772,15 +775,8 @@ STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
   const __m256 Lg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ag), eg), sg), v255);
   const __m256 Lr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ar), er), sr), v255);
   // Water.
-  __m256 Bb = set(f.binf.x), Bg = set(f.binf.y), Br = set(f.binf.z);
-  if (f.led_veil > 0.f) {
-    __m256 b = zero;
-    for (int i = 0; i < f.n_leds; ++i) b = _mm256_add_ps(b, Beam8(dx, dy, dz, f.led[i].axis_C, k.beam_inv_se));
-    const __m256 v = _mm256_mul_ps(set(f.led_veil * 0.5f), b);
-    Bb = _mm256_add_ps(Bb, _mm256_mul_ps(lcb, v));
-    Bg = _mm256_add_ps(Bg, _mm256_mul_ps(lcg, v));
-    Br = _mm256_add_ps(Br, _mm256_mul_ps(lcr, v));
-  }
+  __m256 Bb, Bg, Br;
+  WaterVeil8(f, dx, dy, dz, k.beam_inv_se, &Bb, &Bg, &Br);
   __m256 ttb, ttg, ttr;
   Trans8(Tf, t, tlast, &ttb, &ttg, &ttr);
   _mm256_store_ps(sl->cb, _mm256_add_ps(Bb, _mm256_mul_ps(_mm256_sub_ps(Lb, Bb), ttb)));
@@ -1045,15 +1041,8 @@ STEREODOCK_AVX2 void SurfaceShadeAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
   const __m256 Lr = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(s->ar), er), v255);
   // Water (the same B for both legs: it depends on the camera ray only).
   const __m256 cx = _mm256_load_ps(s->cx), cy = _mm256_load_ps(s->cy), cz = _mm256_load_ps(s->cz);
-  __m256 Bb = set(f.binf.x), Bg = set(f.binf.y), Br = set(f.binf.z);
-  if (f.led_veil > 0.f) {
-    __m256 b = zero;
-    for (int i = 0; i < f.n_leds; ++i) b = _mm256_add_ps(b, Beam8(cx, cy, cz, f.led[i].axis_C, k.beam_inv_se));
-    const __m256 v = _mm256_mul_ps(set(f.led_veil * 0.5f), b);
-    Bb = _mm256_add_ps(Bb, _mm256_mul_ps(lcb, v));
-    Bg = _mm256_add_ps(Bg, _mm256_mul_ps(lcg, v));
-    Br = _mm256_add_ps(Br, _mm256_mul_ps(lcr, v));
-  }
+  __m256 Bb, Bg, Br;
+  WaterVeil8(f, cx, cy, cz, k.beam_inv_se, &Bb, &Bg, &Br);
   __m256 ttb, ttg, ttr;
   Trans8(Tf, _mm256_load_ps(s->t2), tlast, &ttb, &ttg, &ttr);
   const __m256 fb = _mm256_add_ps(Bb, _mm256_mul_ps(_mm256_sub_ps(Lb, Bb), ttb));

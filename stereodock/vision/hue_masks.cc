@@ -52,6 +52,7 @@
 #endif
 
 #include "stereodock/common/check.h"
+#include "stereodock/common/cpu_features.h"
 
 namespace stereodock::vision {
 
@@ -501,10 +502,7 @@ inline void Code16(const std::uint8_t* src, std::uint8_t* dst, const ArcConstant
 // (fewer instructions; the same planes). Chosen at run time (HasAvx2), as in the renderer.
 #define STEREODOCK_AVX2 __attribute__((target("avx2")))
 
-bool HasAvx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-}
+bool HasAvx2() { return stereodock::internal::CpuHasAvx2(); }
 
 struct ArcConstants256 {
   __m256i lo, len_minus_1, bits;
@@ -705,11 +703,7 @@ STEREODOCK_AVX2 int CodeRowAvx2(const std::uint8_t* src, std::uint8_t* dst, int 
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-bool HasAvx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512dq");
-  return yes;
-}
+bool HasAvx512() { return stereodock::internal::CpuHasAvx512(); }
 
 struct ArcConstants512 {
   __m512i lo, len_minus_1, bits;
