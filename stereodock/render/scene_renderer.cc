@@ -557,6 +557,14 @@ struct SmallLanes {
   alignas(32) std::int32_t front[8], hit[8], nfound[8], nhit[8];
   alignas(32) float nx[8], ny[8], nz[8], ab[8], ag[8], ar[8], spec[8];  // shading inputs
   alignas(32) float cb[8], cg[8], cr[8];                                 // ShadeC's colour
+
+  // ShadeAvx2's inputs of lane `from` into lane `to` (an unused lane: its colour is ignored,
+  // the copy only keeps the lane's arithmetic finite).
+  void CopyShadeInputs(int to, int from) {
+    dx[to] = dx[from], dy[to] = dy[from], dz[to] = dz[from], t[to] = t[from];
+    nx[to] = nx[from], ny[to] = ny[from], nz[to] = nz[from];
+    ab[to] = ab[from], ag[to] = ag[from], ar[to] = ar[from], spec[to] = spec[from];
+  }
 };
 
 // The frame's constants that ShadeC reads.
@@ -1765,7 +1773,7 @@ void SceneRenderer::Impl::TracePoolRays(const CameraFrame& f, const float* dxc, 
   const SurfaceConsts k{&f,
                         V3(static_cast<float>(0.5 * world.pool.length_m), static_cast<float>(0.5 * world.pool.width_m), 0.f),
                         static_cast<float>(world.pool.depth_m), beam_inv_se};
-  for (; i0 + 8 <= n || (i0 < n && n - i0 >= 2); i0 += 8) {
+  for (; n - i0 >= 2; i0 += 8) {  // batches of 8, the last of at least 2
     const int lanes = std::min(8, n - i0);
     SurfaceLanes s;
     for (int i = 0; i < 8; ++i) {
@@ -2242,11 +2250,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   auto flush_boxes = [&] {
 #if defined(__x86_64__) && defined(__GNUC__)
     if (nbox == 0) return;
-    for (int i = nbox; i < 8; ++i) {
-      boxes.dx[i] = boxes.dx[0], boxes.dy[i] = boxes.dy[0], boxes.dz[i] = boxes.dz[0], boxes.t[i] = boxes.t[0];
-      boxes.nx[i] = boxes.nx[0], boxes.ny[i] = boxes.ny[0], boxes.nz[i] = boxes.nz[0];
-      boxes.ab[i] = boxes.ab[0], boxes.ag[i] = boxes.ag[0], boxes.ar[i] = boxes.ar[0], boxes.spec[i] = 0.f;
-    }
+    for (int i = nbox; i < 8; ++i) boxes.CopyShadeInputs(i, 0);
     ShadeAvx2(shade_k, &boxes);
     for (int i = 0; i < nbox; ++i) {
       const V3 c = V3(boxes.cb[i], boxes.cg[i], boxes.cr[i]) * box_vig[i];
@@ -2638,6 +2642,14 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     }
     write(x, y, c);
   };
+  // The rays of pixels x0 .. x0 + 7 of a row (`rr`) into lane arrays; lanes past the row's
+  // end get its last ray (unused).
+  auto lane_rays = [&](const RayEntry* rr, int x0, float* dx, float* dy, float* dz) {
+    for (int i = 0; i < 8; ++i) {
+      const RayEntry& re = rr[std::min(x0 + i, w - 1)];
+      dx[i] = re.d.x, dy[i] = re.d.y, dz[i] = re.d.z;
+    }
+  };
   // `cast` for the lanes of `sl` (pixels x0.., row y; mask 0: not in the batch) that see
   // small objects over the interpolated background only, with the query and the shading
   // 8 lanes at a time; lanes where a box may be in front, where a second small object
@@ -2645,12 +2657,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   auto small_lanes = [&](int x0, int y, SmallLanes* sl) {
 #if defined(__x86_64__) && defined(__GNUC__)
     const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
-    for (int i = 0; i < 8; ++i) {
-      const RayEntry& re = rr[std::min(x0 + i, w - 1)];  // lanes past the row's end: unused
-      sl->dx[i] = re.d.x;
-      sl->dy[i] = re.d.y;
-      sl->dz[i] = re.d.z;
-    }
+    lane_rays(rr, x0, sl->dx, sl->dy, sl->dz);
     SmallQueryAvx2(f.small.data(), fxp, sl);
     std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
     unsigned shade = 0;
@@ -2700,12 +2707,8 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (first < 0) first = i;
     }
     if (!shade) return;
-    for (int i = 0; i < 8; ++i) {
-      if (shade & (1u << i)) continue;  // unused lanes: a copy of a used one
-      sl->dx[i] = sl->dx[first], sl->dy[i] = sl->dy[first], sl->dz[i] = sl->dz[first], sl->t[i] = sl->t[first];
-      sl->nx[i] = sl->nx[first], sl->ny[i] = sl->ny[first], sl->nz[i] = sl->nz[first];
-      sl->ab[i] = sl->ab[first], sl->ag[i] = sl->ag[first], sl->ar[i] = sl->ar[first], sl->spec[i] = sl->spec[first];
-    }
+    for (int i = 0; i < 8; ++i)
+      if (!(shade & (1u << i))) sl->CopyShadeInputs(i, first);
     ShadeAvx2(shade_k, sl);
     for (unsigned m = shade; m; m &= m - 1) {
       const int i = __builtin_ctz(m);
@@ -2740,12 +2743,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   auto full_box_lanes = [&](int x0, int y, BoxLanes* bl) {
 #if defined(__x86_64__) && defined(__GNUC__)
     const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
-    for (int i = 0; i < 8; ++i) {
-      const RayEntry& re = rr[std::min(x0 + i, w - 1)];
-      bl->dx[i] = re.d.x;
-      bl->dy[i] = re.d.y;
-      bl->dz[i] = re.d.z;
-    }
+    lane_rays(rr, x0, bl->dx, bl->dy, bl->dz);
     TraceBoxesAvx2(trace_k, bl);
     std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
     for (int i = 0; i < 8; ++i) {
