@@ -76,6 +76,8 @@ bool MaskOptions::IsValid(std::string* why) const {
   if (!(noise_factor >= 0.0 && noise_factor <= 20.0)) return fail("noise_factor must be in 0..20");
   if (!(min_chroma_dn >= 0.0 && min_chroma_dn <= 128.0)) return fail("min_chroma_dn must be in 0..128");
   if (!(value_fraction >= 0.0 && value_fraction <= 1.0)) return fail("value_fraction must be in 0..1");
+  if (!(grey_surface_area_fraction >= 0.0 && grey_surface_area_fraction <= 1.0))
+    return fail("grey_surface_area_fraction must be in 0..1");
   return true;
 }
 
@@ -246,6 +248,41 @@ void HueMasker::Adapt(const cv::Mat* images, int count) {
   g.chroma_floor_dn = std::min(255.0, std::max(options_.min_chroma_dn, options_.noise_factor * g.noise_sigma_dn));
   g.value_min = std::min<int>(fixed_v_min_, static_cast<int>(std::lround(options_.value_fraction *
                                                                          HistogramQuantile(vhist, total, 0.5))));
+  // A neutral grey surface with no water in front of it (a backing plate, the station, an
+  // occluder) takes the balance's full tint: saturation grey_saturation at the grey hue. The
+  // lenient line above lets it through the grey-hue windows; if the samples show more such
+  // grey-explainable pixels than the marker's spheres could cover, they are a surface, and
+  // those windows take the line of a neutral grey: d >= grey_saturation V + beta.
+  if (g.grey_bits != 0 && options_.grey_surface_area_fraction < 1.0) {
+    const double strict = std::min({std::max(options_.min_saturation, grey_saturation), cap, 0.99});
+    if (strict > g.grey_slope) {
+      const int a_lenient = static_cast<int>(std::lround(32768.0 * g.grey_slope));
+      const int a_strict = static_cast<int>(std::lround(32768.0 * strict));
+      const int b = static_cast<int>(std::lround(128.0 * g.chroma_floor_dn));
+      long grey_like = 0;
+      for (int k = 0; k < count; ++k) {
+        const cv::Mat& im = images[k];
+        for (int y = step / 2; y < im.rows; y += step) {
+          const std::uint8_t* p = im.ptr<std::uint8_t>(y);
+          for (int x = step / 2; x < im.cols; x += step) {
+            const int bb = Balance(p[3 * x], g.gain_q7[0]), gg = Balance(p[3 * x + 1], g.gain_q7[1]),
+                      rr = Balance(p[3 * x + 2], g.gain_q7[2]);
+            const int v = std::max({bb, gg, rr}), d = v - std::min({bb, gg, rr});
+            if (v < g.value_min || d == 0) continue;
+            if (d < ((a_lenient * v + 256 * b) >> 15) || d >= ((a_strict * v + 256 * b) >> 15)) continue;
+            const int h_raw = v == rr ? gg - bb : v == gg ? bb - rr + 2 * d : rr - gg + 4 * d;
+            const int h = ((h_raw * hdiv_[d] + (1 << 11)) >> 12) & 255;
+            grey_like += (hue_lut_[h] & g.grey_bits) != 0;
+          }
+        }
+      }
+      g.grey_like_fraction = static_cast<double>(grey_like) / total;
+      if (g.grey_like_fraction > options_.grey_surface_area_fraction) {
+        g.grey_slope = strict;
+        g.grey_surface = true;
+      }
+    }
+  }
   UseGates(g);
 }
 

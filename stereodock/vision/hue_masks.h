@@ -50,6 +50,11 @@ struct MaskOptions {
   double min_chroma_dn = 6.0;       ///< beta never below this, DN
   /// The value gate becomes min(marker value_min, value_fraction × median V of the samples).
   double value_fraction = 0.25;
+  /// A grey surface is taken to be in view (and the grey-hue windows get the line of a neutral
+  /// grey, alpha = that grey's saturation) when more than this fraction of the samples is
+  /// explainable as one: in a grey-hue window, passing the lenient line but not the neutral
+  /// grey's. The largest image area the marker's spheres in those windows can cover (1: never).
+  double grey_surface_area_fraction = 0.02;
 
   bool IsValid(std::string* why) const;
 };
@@ -66,6 +71,8 @@ struct FrameGates {
   double chroma_floor_dn = 0.0;        ///< beta (adapted gates)
   double noise_sigma_dn = 0.0;         ///< estimated sensor noise σ (adapted gates)
   int value_min = 0;                   ///< 8-bit V gate
+  double grey_like_fraction = 0.0;     ///< samples explainable as a neutral grey surface
+  bool grey_surface = false;           ///< grey_like_fraction above the option: grey_slope strict
 };
 
 /// Builds colour-code images. Hue is quantised to 256 bins over 360° (1.41° per bin, from

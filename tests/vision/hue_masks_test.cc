@@ -5,6 +5,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 namespace stereodock::vision {
 namespace {
@@ -151,6 +152,62 @@ TEST(HueMasksTest, AdaptWhiteBalancesTheWaterAndKeepsFaintSpheres) {
   cv::Mat again;
   masker.Compute(im, &again);
   EXPECT_EQ(cv::countNonZero(again), 0);
+}
+
+// A neutral grey surface with no water in front (a backing plate, docs/colour.md "Grey
+// surfaces") takes the balance's full tint. Over many seeded scenes (water colour, plate grey
+// level and size, sphere colour and size, noise): a plate larger than the area bound stays out
+// of every mask while a red sphere on it stays in; with the rule off the plate turns red, and
+// a plate smaller than the bound leaves the lenient line in force.
+TEST(HueMasksTest, AGreySurfaceLargerThanASphereIsNotTakenForTheGreyHueColour) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int plates_red_without_rule = 0;
+  const int scenes = 60;
+  for (int k = 0; k < scenes; ++k) {
+    // Pale cyan pool water, as in clear water with tiles behind.
+    const double wb = 160 + 40 * u(rng), wg = wb - 5 - 10 * u(rng), wr = wb - 30 - 20 * u(rng);
+    cv::Mat im(240, 320, CV_8UC3, cv::Scalar(wb, wg, wr));
+    const int grey = static_cast<int>(70 + 90 * u(rng));
+    const int pw = static_cast<int>(120 + 80 * u(rng)), ph = static_cast<int>(90 + 60 * u(rng));
+    const cv::Rect plate(20, 20, pw, ph);
+    im(plate).setTo(cv::Scalar(grey, grey, grey));
+    const int r = static_cast<int>(5 + 10 * u(rng));
+    const cv::Point centre(20 + pw / 2, 20 + ph / 2);
+    const double v = 150 + 80 * u(rng), sat = 0.5 + 0.4 * u(rng);
+    cv::circle(im, centre, r, cv::Scalar(v * (1 - sat), v * (1 - sat), v), cv::FILLED);
+    cv::Mat noise(im.size(), CV_16SC3);
+    cv::randn(noise, 0, 2.0 * u(rng));
+    cv::Mat im16;
+    im.convertTo(im16, CV_16SC3);
+    im16 += noise;
+    im16.convertTo(im, CV_8UC3);
+    auto red_on_plate = [&](const StereoCodes& codes) {
+      cv::Mat m = SphereMask(codes.code[0], 0)(plate).clone();
+      cv::circle(m, centre - plate.tl(), r + 3, cv::Scalar(0), cv::FILLED);
+      return cv::countNonZero(m) / static_cast<double>(plate.area());
+    };
+    MaskOptions o;
+    HueMasker masker(marker::MarkerModel::Default(), o);
+    StereoCodes codes;
+    masker.ComputeStereo(im, im, &codes);
+    ASSERT_EQ(masker.gates().grey_bits, 0b001) << k;
+    EXPECT_TRUE(masker.gates().grey_surface) << k;
+    EXPECT_LT(red_on_plate(codes), 0.01) << "scene " << k << " grey " << grey;
+    EXPECT_EQ(codes.code[0].at<std::uint8_t>(centre), 0b001) << k;
+    o.grey_surface_area_fraction = 1.0;  // the rule off: the lenient line alone
+    HueMasker lenient(marker::MarkerModel::Default(), o);
+    lenient.ComputeStereo(im, im, &codes);
+    EXPECT_FALSE(lenient.gates().grey_surface);
+    plates_red_without_rule += red_on_plate(codes) > 0.5;
+    o.grey_surface_area_fraction = 1.5 * plate.area() / static_cast<double>(im.total());
+    HueMasker small_plate(marker::MarkerModel::Default(), o);
+    small_plate.ComputeStereo(im, im, &codes);
+    EXPECT_FALSE(small_plate.gates().grey_surface) << k;
+    EXPECT_NEAR(small_plate.gates().grey_like_fraction, masker.gates().grey_like_fraction, 1e-12);
+  }
+  // What the rule is for: without it most of these plates turn red.
+  EXPECT_GT(plates_red_without_rule, scenes / 2);
 }
 
 TEST(HueMasksTest, AdaptIsANoOpWithFixedMasks) {
