@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
 # Installs everything stereodock needs to build, test and plot, from Debian 12 packages only.
 # Safe to run twice: apt-get skips what is already installed. Run as root (or with sudo).
+# Usage: scripts/install-deps.sh [--test-data]
+#   --test-data  also the packages that only tests read (scripts/run-tests.sh, and so CI,
+#                passes it): opencv-doc, for OpenCV's stereo chessboard photographs in
+#                /usr/share/doc/opencv-doc/examples/data (tests/apps/cli_calibrate_photos_test.cc,
+#                docs/cameras.md). A 96 MB download (104 MB with libjs-mathjax, fonts-mathjax,
+#                libjs-jquery) and 320 MB installed for 0.7 MB of photographs: not needed to build
+#                or run stereodock, so not installed without the flag; the test skips without it.
 set -euo pipefail
 
 packages=(
@@ -13,6 +20,12 @@ packages=(
   python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev libomp-dev
 )
+test_data_packages=(opencv-doc)
+case "${1:-}" in
+  --test-data) packages+=("${test_data_packages[@]}") ;;
+  "") ;;
+  *) echo "usage: $0 [--test-data]" >&2; exit 2 ;;
+esac
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
@@ -26,9 +39,16 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps.sh: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The photographs themselves: an image whose dpkg excludes /usr/share/doc (path-exclude in
+# /etc/dpkg/dpkg.cfg.d/) installs opencv-doc without them, and the test would skip, not run.
+photo=/usr/share/doc/opencv-doc/examples/data/left01.jpg
+if [ "${1:-}" = --test-data ] && [ ! -f "$photo" ]; then
+  echo "install-deps.sh: opencv-doc is installed but $photo is not there (dpkg path-exclude?)" >&2
+  exit 1
+fi

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config="${1:-release}"
-scripts/install-deps.sh
+scripts/install-deps.sh --test-data   # with opencv-doc's photographs for the calibrate test
 scripts/build.sh "$config"
 if [ "$config" = asan ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
