@@ -42,6 +42,8 @@ struct Figures {
   double rms_px = 0.0;
   cv::Mat K1, D1, K2, D2, R, T;
   double worst_corner_px = 0.0;  ///< largest corner residual of the two single-camera calibrations
+  double smallest_square_px = 0.0;  ///< shortest distance between neighbouring corners in any photograph
+  std::string smallest_square_in;   ///< ... in this one
 };
 
 /// The settings of one run of OpenCV's plain pipeline; the calibration flags are always
@@ -67,6 +69,17 @@ PlainSettings OpenCvSample() {
           cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01), cv::TermCriteria()};
 }
 
+/// The shortest distance between neighbouring corners of a 9 x 6 board's corners.
+double SmallestSquarePx(const std::vector<cv::Point2f>& c) {
+  double d = 1e9;
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 9; ++k) {
+      if (k < 8) d = std::min(d, static_cast<double>(cv::norm(c[r * 9 + k] - c[r * 9 + k + 1])));
+      if (r < 5) d = std::min(d, static_cast<double>(cv::norm(c[r * 9 + k] - c[(r + 1) * 9 + k])));
+    }
+  return d;
+}
+
 struct Photos {
   std::vector<std::string> left, right;  ///< paths, pair k in both
 };
@@ -90,6 +103,8 @@ Figures PlainPipeline(const Photos& photos, const PlainSettings& s) {
   const cv::Size pattern(9, 6), half(s.subpix_half_window_px, s.subpix_half_window_px);
   std::vector<std::vector<cv::Point2f>> left, right;
   cv::Size size;
+  Figures f;
+  f.smallest_square_px = 1e9;
   for (std::size_t k = 0; k < photos.left.size(); ++k) {
     const cv::Mat l = cv::imread(photos.left[k], cv::IMREAD_GRAYSCALE), r = cv::imread(photos.right[k], cv::IMREAD_GRAYSCALE);
     std::vector<cv::Point2f> cl, cr;
@@ -100,13 +115,17 @@ Figures PlainPipeline(const Photos& photos, const PlainSettings& s) {
     left.push_back(cl);
     right.push_back(cr);
     size = l.size();
+    for (const auto& [corners, path] : {std::pair{&cl, &photos.left[k]}, {&cr, &photos.right[k]}})
+      if (const double d = SmallestSquarePx(*corners); d < f.smallest_square_px) {
+        f.smallest_square_px = d;
+        f.smallest_square_in = fs::path(*path).filename().string();
+      }
   }
   std::vector<cv::Point3f> board;
   for (int r = 0; r < pattern.height; ++r)
     for (int c = 0; c < pattern.width; ++c)
       board.emplace_back(static_cast<float>(c * kSquareM), static_cast<float>(r * kSquareM), 0.f);
   const std::vector<std::vector<cv::Point3f>> obj(left.size(), board);
-  Figures f;
   f.pairs_found = static_cast<int>(left.size());
   if (f.pairs_found < 3) return f;
   const bool defaults = s.calibrate.type == 0;
@@ -214,9 +233,15 @@ TEST_F(CliCalibratePhotos, AgreesWithOpenCvsPlainPipelineOnOpenCvsStereoPhotogra
 
   const Figures same = PlainPipeline(photos_, Stereodock());
   const Figures sample = PlainPipeline(photos_, OpenCvSample());
+  PlainSettings wide = Stereodock();
+  wide.subpix_half_window_px = OpenCvSample().subpix_half_window_px;
+  const Figures window11 = PlainPipeline(photos_, wide);
   Print("stereodock calibrate", ours);
   Print("plain, our settings", same);
   Print("plain, OpenCV sample", sample);
+  Print("plain, ours, 11 px", window11);
+  std::printf("smallest square in the photographs: %.1f px (%s)\n", same.smallest_square_px,
+              same.smallest_square_in.c_str());
 
   // 1. The same settings: the CLI (JPEG sequences through io::StereoSource, BGR to grey, the
   // file) changes nothing: the figures agree to relative 1e-6 (bit for bit at this commit;
@@ -232,13 +257,19 @@ TEST_F(CliCalibratePhotos, AgreesWithOpenCvsPlainPipelineOnOpenCvsStereoPhotogra
   // 2. OpenCV's sample settings: the same boards, the same rig within 1 % in focal length and
   // baseline (0.43-0.51 % and 0.32 % at this commit) and 2 px in principal point (up to
   // 1.1 px), because its 23 x 23 px sub-pixel window is wider than the smallest squares in
-  // these photographs (21 px across in left02/right02): it takes in the neighbouring corners
+  // these photographs (20.8 px in right02.jpg): it takes in the neighbouring corners
   // and pulls some corners off by pixels, which our 11 x 11 px window does not (worst corner
-  // residuals 4.8 px against 0.56 px), so its RMS is twice ours.
+  // residuals 4.8 px against 0.56 px), so its RMS is twice ours. The window is the whole
+  // difference: ours with the sample's window gives the sample's rig (within 1e-4; 1e-5 now).
   EXPECT_EQ(ours.pairs_found, sample.pairs_found);
   EXPECT_EQ(ours.pairs_found, static_cast<int>(photos_.left.size()));  // every pair shows the whole board
+  EXPECT_LT(same.smallest_square_px, 2 * OpenCvSample().subpix_half_window_px + 1);
+  EXPECT_GT(same.smallest_square_px, 2 * Stereodock().subpix_half_window_px + 1);
   EXPECT_LT(same.worst_corner_px, 1.0);
   EXPECT_GT(sample.worst_corner_px, 2.0);
+  EXPECT_LT(rel(window11.K1.reshape(1, 1), sample.K1.reshape(1, 1)), 1e-4);
+  EXPECT_LT(rel(window11.K2.reshape(1, 1), sample.K2.reshape(1, 1)), 1e-4);
+  EXPECT_LT(rel(window11.T.reshape(1, 1), sample.T.reshape(1, 1)), 1e-4);
   EXPECT_LT(ours.rms_px, 0.3);
   EXPECT_GT(sample.rms_px, 1.5 * ours.rms_px);
   for (const auto& [a, b] : {std::pair{ours.K1, sample.K1}, {ours.K2, sample.K2}}) {
@@ -253,6 +284,7 @@ TEST_F(CliCalibratePhotos, AgreesWithOpenCvsPlainPipelineOnOpenCvsStereoPhotogra
 TEST_F(CliCalibratePhotos, OpenCvsOwnNumberingEndsTheSequenceAtTheMissingPair10) {
   // What a user who points --left at OpenCV's names gets: the sequence ends where neither
   // image exists, so pairs 01-09 only (docs/cameras.md says to renumber).
+  if (fs::exists(PhotoDir() + "/left10.jpg")) GTEST_SKIP() << "this copy of the photographs has a pair 10";
   const CliResult r = RunCli({"calibrate", "--left", PhotoDir() + "/left%02d.jpg", "--right",
                               PhotoDir() + "/right%02d.jpg", "--first-index", "1", "--board", "9x6", "--out",
                               dir_ + "/rig9.yaml"});
