@@ -244,9 +244,9 @@ TEST_F(CliCalibratePhotos, AgreesWithOpenCvsPlainPipelineOnOpenCvsStereoPhotogra
               same.smallest_square_in.c_str());
 
   // 1. The same settings: the CLI (JPEG sequences through io::StereoSource, BGR to grey, the
-  // file) changes nothing: the figures agree to relative 1e-6 (bit for bit at this commit;
-  // a 6 px half window instead of 5 moves K by 3e-4, cornerSubPix stopping at (30, 0.01)
-  // instead of (50, 1e-3) by 3e-6 to 9e-6).
+  // file) changes nothing: the figures agree to relative 1e-6 (bit for bit when written; then
+  // a 6 px half window instead of 5 moved K by 3e-4, cornerSubPix stopping at (30, 0.01)
+  // instead of (50, 1e-3) by 3e-6 to 9e-6, so 1e-6 catches a change of settings).
   EXPECT_EQ(ours.pairs_found, same.pairs_found);
   EXPECT_NEAR(ours.rms_px, same.rms_px, 0.0005);  // printed with 3 decimals
   auto rel = [](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF) / cv::norm(b, cv::NORM_INF); };
@@ -260,13 +260,17 @@ TEST_F(CliCalibratePhotos, AgreesWithOpenCvsPlainPipelineOnOpenCvsStereoPhotogra
   // these photographs (20.8 px in right02.jpg): it takes in the neighbouring corners
   // and pulls some corners off by pixels, which our 11 x 11 px window does not (worst corner
   // residuals 4.8 px against 0.56 px), so its RMS is twice ours. The window is the whole
-  // difference: ours with the sample's window gives the sample's rig (within 1e-4; 1e-5 now).
+  // difference: ours with the sample's window gives the sample's rig (within 1e-4; 1e-5 now:
+  // our other settings, FAST_CHECK and the iteration criteria, hardly matter).
   EXPECT_EQ(ours.pairs_found, sample.pairs_found);
   EXPECT_EQ(ours.pairs_found, static_cast<int>(photos_.left.size()));  // every pair shows the whole board
   EXPECT_LT(same.smallest_square_px, 2 * OpenCvSample().subpix_half_window_px + 1);
   EXPECT_GT(same.smallest_square_px, 2 * Stereodock().subpix_half_window_px + 1);
   EXPECT_LT(same.worst_corner_px, 1.0);
   EXPECT_GT(sample.worst_corner_px, 2.0);
+  std::printf("ours with the 11 px window against the sample: relative difference K1 %.1e, K2 %.1e, T %.1e\n",
+              rel(window11.K1.reshape(1, 1), sample.K1.reshape(1, 1)), rel(window11.K2.reshape(1, 1), sample.K2.reshape(1, 1)),
+              rel(window11.T.reshape(1, 1), sample.T.reshape(1, 1)));
   EXPECT_LT(rel(window11.K1.reshape(1, 1), sample.K1.reshape(1, 1)), 1e-4);
   EXPECT_LT(rel(window11.K2.reshape(1, 1), sample.K2.reshape(1, 1)), 1e-4);
   EXPECT_LT(rel(window11.T.reshape(1, 1), sample.T.reshape(1, 1)), 1e-4);
