@@ -225,7 +225,8 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
         out.refined = true;
         out.spheres_used = r.spheres_used;
         if (r.partial())
-          out.message = "partial pose: " + marker_.spheres[r.missing].name + " not used";
+          out.message = "partial pose: " + marker_.spheres[r.missing].name +
+                        (r.turn_from_missing ? " turned by its visible edges" : " not used");
         // Carry the refined pose into the next frame's population.
         const auto x = options_.space.FromPose(r.H_T_M);
         ga_.Inject(x, f);

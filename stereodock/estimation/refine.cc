@@ -2,6 +2,7 @@
 #include "stereodock/estimation/refine.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -47,6 +48,11 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("partial_max_rms_frac must be in [0, 1)");
   if (!(partial_max_tilt_deg > 0.0 && partial_max_tilt_deg <= 180.0))
     return fail("partial_max_tilt_deg must be in (0, 180]");
+  if (!(partial_turn_max_deg > 0.0 && partial_turn_max_deg <= 90.0))
+    return fail("partial_turn_max_deg must be in (0, 90]");
+  if (partial_turn_min_edges < 3) return fail("partial_turn_min_edges must be at least 3");
+  if (!(partial_turn_max_outside_fraction >= 0.0 && partial_turn_max_outside_fraction <= 1.0))
+    return fail("partial_turn_max_outside_fraction must be in [0, 1]");
   if (partial_roll != PartialRoll::kLevel && partial_roll != PartialRoll::kInitial)
     return fail("partial_roll must be level or initial");
   return true;
@@ -417,6 +423,162 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
 
 }  // namespace
 
+namespace {
+
+// The pose T turned by `phi_rad` about the axis through `pivot_H` along `axis_H` (unit).
+Isometry3 TurnAbout(const Isometry3& T, const Vec3& pivot_H, const Vec3& axis_H, double phi_rad) {
+  const geometry::Mat3 R = Eigen::AngleAxisd(phi_rad, axis_H).toRotationMatrix();
+  return geometry::MakeIsometry(R, pivot_H - R * pivot_H) * T;
+}
+
+// The left-out sphere's pixels near where its turned silhouettes can fall, as unit rays in
+// each camera: all of them, and those on the mask's boundary (a 4-neighbour without the bit).
+struct VisiblePart {
+  std::array<std::vector<Vec3>, 2> rays_C, boundary_C;
+};
+
+VisiblePart CollectVisiblePart(const geometry::StereoRig& rig, const vision::StereoCodes& codes,
+                               int index, double radius_m, const std::vector<Vec3>& centres_H) {
+  VisiblePart part;
+  const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
+  for (int c = 0; c < 2; ++c) {
+    const Side side = geometry::kSides[c];
+    const auto& cam = rig.camera(side);
+    const cv::Mat& code = codes.code[c];
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const Vec3& c_H : centres_H) {
+      const Vec3 c_C = rig.C_T_H(side) * c_H;
+      if (!(c_C.z() > radius_m)) continue;
+      const auto q = cam.Project(c_C);
+      if (!q) continue;
+      const double reach = 1.5 * cam.intrinsics().fx * radius_m / c_C.z() + 2.0;
+      x0 = std::min(x0, q->x() - reach);
+      x1 = std::max(x1, q->x() + reach);
+      y0 = std::min(y0, q->y() - reach);
+      y1 = std::max(y1, q->y() + reach);
+    }
+    const int xa = std::max(0, static_cast<int>(std::floor(x0))), xb = std::min(code.cols - 1, static_cast<int>(std::ceil(x1)));
+    const int ya = std::max(0, static_cast<int>(std::floor(y0))), yb = std::min(code.rows - 1, static_cast<int>(std::ceil(y1)));
+    for (int y = ya; y <= yb; ++y) {
+      const std::uint8_t* row = code.ptr<std::uint8_t>(y);
+      for (int x = xa; x <= xb; ++x) {
+        if (!(row[x] & bit)) continue;
+        const Vec3 ray = cam.PixelRay(Vec2(x, y));
+        part.rays_C[c].push_back(ray);
+        const bool inner = x > 0 && y > 0 && x + 1 < code.cols && y + 1 < code.rows && (row[x - 1] & bit) &&
+                           (row[x + 1] & bit) && (code.ptr<std::uint8_t>(y - 1)[x] & bit) &&
+                           (code.ptr<std::uint8_t>(y + 1)[x] & bit);
+        if (!inner) part.boundary_C[c].push_back(ray);
+      }
+    }
+  }
+  return part;
+}
+
+// Completes a two-sphere pose `T` (spheres a, b fitted, `missing` left out) with the turn
+// about the pair's axis that the missing sphere's visible part shows: a sphere hidden in
+// one image and partly visible in the other, or partly in both. The turn phi moves the
+// missing sphere on a circle about the axis at a known depth and image size. Its visible
+// pixels must all lie inside its silhouette, and the real part of its outline (where it
+// meets the background, not an occluder) must run along the silhouette's edge:
+//  1. coarse: over turns in 0.25 degree steps, the turn whose silhouette contains the
+//     visible pixels (at most a few outside) and runs along the most boundary pixels;
+//  2. fine: sub-pixel edges along the normals of that silhouette; the edge rays on its
+//     tangent cone (within huber_px) fit phi by least squares, twice.
+// Returns the turn, or empty when the sphere shows too little of its outline.
+std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
+                                            const vision::StereoCodes& codes, const Isometry3& T,
+                                            const Vec3& pivot_H, const Vec3& axis_H, int missing,
+                                            const RefineOptions& options) {
+  const geometry::StereoRig& rig = fitness.rig();
+  const marker::MarkerModel& marker = fitness.marker();
+  const double r = marker.spheres[missing].radius_m;
+  const Vec3 m_M = marker.spheres[missing].center_M;
+  const double max_rad = options.partial_turn_max_deg * M_PI / 180.0;
+  auto centre_at = [&](double phi) { return Vec3(TurnAbout(T, pivot_H, axis_H, phi) * m_M); };
+  // Signed distance (px) of a ray from the tangent cone of the sphere at c_H: > 0 outside.
+  auto residual_px = [&](int c, const Vec3& ray_C, const Vec3& c_H) {
+    const Side side = geometry::kSides[c];
+    return rig.camera(side).intrinsics().fx *
+           geometry::SilhouetteAngularResidual(ray_C, rig.C_T_H(side) * c_H, r);
+  };
+  std::vector<Vec3> swept;
+  for (double phi = -max_rad; phi <= max_rad + 1e-9; phi += max_rad / 8) swept.push_back(centre_at(phi));
+  const VisiblePart part = CollectVisiblePart(rig, codes, missing, r, swept);
+  // 1. Coarse.
+  const double coarse_step = 0.25 * M_PI / 180.0;
+  const int coarse_n = static_cast<int>(std::floor(max_rad / coarse_step));
+  int best_support = -1, best_lo = 0, best_hi = 0;
+  for (int k = -coarse_n; k <= coarse_n; ++k) {
+    const Vec3 c_H = centre_at(k * coarse_step);
+    int outside = 0, pixels = 0, support = 0;
+    for (int c = 0; c < 2; ++c) {
+      pixels += static_cast<int>(part.rays_C[c].size());
+      for (const Vec3& ray : part.rays_C[c]) outside += residual_px(c, ray, c_H) > 1.0;
+      // A boundary pixel's centre lies about half a pixel inside the true outline.
+      for (const Vec3& ray : part.boundary_C[c]) support += std::abs(residual_px(c, ray, c_H) + 0.5) <= 1.0;
+    }
+    if (outside > std::max(3, pixels / 30)) continue;
+    if (support > best_support) {
+      best_support = support;
+      best_lo = best_hi = k;
+    } else if (support == best_support && k == best_hi + 1) {
+      best_hi = k;
+    }
+  }
+  if (best_support < options.partial_turn_min_edges) return std::nullopt;
+  double phi = 0.5 * (best_lo + best_hi) * coarse_step;
+  // 2. Fine.
+  int on_cone = 0, outside = 0, total = 0;
+  for (int it = 0; it < 2; ++it) {
+    std::vector<std::pair<int, Vec3>> arc;  // (camera, ray) of the edges on the cone
+    const Vec3 c_H = centre_at(phi);
+    outside = total = 0;
+    for (int c = 0; c < 2; ++c) {
+      const Side side = geometry::kSides[c];
+      const auto& cam = rig.camera(side);
+      const Vec3 c_C = rig.C_T_H(side) * c_H;
+      if (!(c_C.z() > r)) return std::nullopt;
+      const double window = std::max(options.window_min_px, 0.25 * cam.intrinsics().fx * r / c_C.z());
+      for (const Vec2& q : FindSilhouetteEdges(cam, codes.code[c], missing, c_C, r, window, options)) {
+        const Vec3 ray = cam.PixelRay(q);
+        const double e = residual_px(c, ray, c_H);
+        ++total;
+        outside += e > options.huber_px;
+        if (std::abs(e) <= options.huber_px) arc.emplace_back(c, ray);
+      }
+    }
+    on_cone = static_cast<int>(arc.size());
+    if (on_cone < options.partial_turn_min_edges) return std::nullopt;
+    auto sq = [&](double turn) {
+      const Vec3 c_t = centre_at(turn);
+      double sum = 0.0;
+      for (const auto& [c, ray] : arc) {
+        const double e = residual_px(c, ray, c_t);
+        sum += e * e;
+      }
+      return sum;
+    };
+    const double step = 0.01 * M_PI / 180.0, span = 1.0 * M_PI / 180.0;
+    double best = phi, best_sq = sq(phi);
+    for (double d = -span; d <= span + 1e-12; d += step) {
+      const double t = std::clamp(phi + d, -max_rad, max_rad);
+      const double v = sq(t);
+      if (v < best_sq) {
+        best_sq = v;
+        best = t;
+      }
+    }
+    const double l0 = sq(best - step), l2 = sq(best + step), den = l0 - 2.0 * best_sq + l2;
+    phi = best + (den > 0.0 ? std::clamp(0.5 * step * (l0 - l2) / den, -step, step) : 0.0);
+  }
+  // Edges well outside the turned silhouette contradict it.
+  if (outside > total * options.partial_turn_max_outside_fraction) return std::nullopt;
+  return phi;
+}
+
+}  // namespace
+
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const Isometry3& initial_H_T_M, const RefineOptions& options,
                         bool yaw_only) {
@@ -549,6 +711,16 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     return out;
   }
   out.H_T_M = best_T;
+  if (n - 1 == 2 && !yaw_only && options.partial_turn_from_missing) {
+    const int a = best_missing == 0 ? 1 : 0, b = best_missing == 2 ? 1 : 2;
+    const Vec3 pivot = 0.5 * (out.centers_H[a] + out.centers_H[b]);
+    const Vec3 axis = (out.centers_H[b] - out.centers_H[a]).normalized();
+    const auto phi = TurnFromMissingSphere(fitness, codes, best_T, pivot, axis, best_missing, options);
+    if (phi) {
+      out.H_T_M = TurnAbout(best_T, pivot, axis, *phi);
+      out.turn_from_missing = true;
+    }
+  }
   out.missing = best_missing;
   out.spheres_used = all & ~(1u << best_missing);
   out.fit_rms_m = fit_rms(best_T, out.spheres_used);

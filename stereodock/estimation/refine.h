@@ -65,6 +65,16 @@ struct RefineOptions {
                                    ///< within this of the model axis's on a level marker
                                    ///< (roll = pitch = 0), deg
   PartialRoll partial_roll = PartialRoll::kLevel;  ///< turn about the two centres' axis
+  /// Two-sphere pose: take the turn about the pair's axis from the left-out sphere's visible
+  /// edges where it shows enough of its silhouette (hidden in one image, partly visible in
+  /// the other), instead of the prior alone (docs/occlusion.md "The turn from a partly
+  /// visible sphere").
+  bool partial_turn_from_missing = true;
+  double partial_turn_max_deg = 40.0;     ///< turns searched: +-this from the prior, deg
+  int partial_turn_min_edges = 12;        ///< boundary pixels along, and sub-pixel edges on, the
+                                          ///< turned sphere's silhouette (each camera summed)
+  double partial_turn_max_outside_fraction = 0.2;  ///< edges farther than huber_px outside the
+                                          ///< turned silhouette: at most this fraction
 
   bool IsValid(std::string* why) const;
 };
@@ -84,6 +94,7 @@ struct RefineResult {
   double fit_rms_m = 0.0;                  ///< RMS of the rigid fit of the centres, m
   std::uint32_t spheres_used = 0;          ///< bit i: sphere i's centre entered the pose
   int missing = -1;                        ///< partial pose: the sphere left out, else -1
+  bool turn_from_missing = false;          ///< two-sphere pose turned by the left-out sphere's edges
   bool partial() const { return missing >= 0; }
 };
 

@@ -172,6 +172,61 @@ TEST(OcclusionTest, OneSphereMostlyHiddenKeepsMillimetres) {
   }
 }
 
+// A sphere hidden wholly from the left camera and partly visible in the right (the occluder
+// on the left eye's line of sight, 8 cm in front of it): the two-sphere pose takes its turn
+// about the pair's axis from the right camera's edges of that sphere instead of the level
+// prior alone. Marker roll and pitch up to 6 degrees, so the prior is wrong by that much.
+TEST(OcclusionTest, ASphereHiddenInOneImageTurnsThePoseByWhatTheOtherShows) {
+  const Pool pool;
+  report::SweepConfig c;
+  c.poses = testing::Scaled(18, 6);
+  c.seed = 41;
+  c.roll_pitch_abs_deg = 6.0;
+  const auto poses = report::SweepPoses(c, pool.rig, pool.world);
+  EstimatorOptions prior_only;
+  prior_only.refine.partial_turn_from_missing = false;
+  std::vector<double> err_turned, err_prior, rot_turned, rot_prior;
+  int turned = 0, cases = 0, detected_turned = 0, detected_prior = 0;
+  for (int k = 0; k < static_cast<int>(poses.size()); ++k) {
+    const int hidden = k % 3;
+    const Isometry3 W_T_H = pool.renderer.VehiclePoseFor(poses[k]);
+    const auto& sp = pool.world.marker.spheres[static_cast<std::size_t>(hidden)];
+    const Vec3 centre_W = pool.world.station.W_T_M * sp.center_M;
+    const auto eyes = pool.EyesW(W_T_H);
+    const render::Occluder occ = render::OccluderForFraction(
+        centre_W, sp.radius_m, {eyes[0]}, 1.0, pool.world.station.W_T_M.linear() * sp.center_M, 0.08);
+    const double right_hidden = render::HiddenFraction(eyes[1], centre_W, sp.radius_m, occ.center_W, occ.radius_m);
+    if (right_hidden < 0.2 || right_hidden > 0.85) continue;  // the right camera must show a part
+    ++cases;
+    render::FrameEffects fx;
+    fx.noise_seed = 700 + k;
+    fx.occluders = {occ};
+    const render::StereoImages im = pool.renderer.Render(W_T_H, fx);
+    const FrameEstimate a = pool.Run(im, 300 + k);
+    const FrameEstimate b = pool.Run(im, 300 + k, prior_only);
+    detected_turned += a.detected;
+    detected_prior += b.detected;
+    if (!(a.detected && b.detected)) continue;
+    turned += a.message.find("turned") != std::string::npos;
+    err_turned.push_back(1e3 * testing::PositionError(a.H_T_M, poses[k]));
+    err_prior.push_back(1e3 * testing::PositionError(b.H_T_M, poses[k]));
+    rot_turned.push_back(testing::RotationError(a.H_T_M, poses[k]) * 180.0 / M_PI);
+    rot_prior.push_back(testing::RotationError(b.H_T_M, poses[k]) * 180.0 / M_PI);
+  }
+  ASSERT_GE(cases, c.poses / 3);
+  const double med_t = testing::Quantile(err_turned, 0.5), med_p = testing::Quantile(err_prior, 0.5);
+  std::printf("hidden in one image (%d cases, %d and %d detected, %d turned): position median %.2f mm "
+              "(prior alone %.2f), max %.2f (%.2f); rotation median %.2f deg (%.2f)\n",
+              cases, detected_turned, detected_prior, turned, med_t, med_p, testing::Quantile(err_turned, 1.0), testing::Quantile(err_prior, 1.0),
+              testing::Quantile(rot_turned, 0.5), testing::Quantile(rot_prior, 0.5));
+  EXPECT_GE(detected_turned, detected_prior);
+  EXPECT_GE(detected_turned, (4 * cases) / 5);
+  EXPECT_GE(turned, (3 * detected_turned) / 4);
+  EXPECT_LT(med_t, 0.6 * med_p);
+  EXPECT_LT(testing::Quantile(rot_turned, 0.5), 0.6 * testing::Quantile(rot_prior, 0.5));
+  EXPECT_LT(testing::Quantile(err_turned, 1.0), 5.0);
+}
+
 TEST(OcclusionTest, OptionsAreValidated) {
   EstimatorOptions o;
   std::string why;
@@ -183,6 +238,16 @@ TEST(OcclusionTest, OptionsAreValidated) {
   EXPECT_FALSE(o.IsValid(&why));
   o = EstimatorOptions{};
   o.refine.partial_pair_tol_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = EstimatorOptions{};
+  o.refine.partial_turn_max_deg = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("partial_turn_max_deg"), std::string::npos) << why;
+  o = EstimatorOptions{};
+  o.refine.partial_turn_min_edges = 2;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = EstimatorOptions{};
+  o.refine.partial_turn_max_outside_fraction = 1.5;
   EXPECT_FALSE(o.IsValid(&why));
 }
 
