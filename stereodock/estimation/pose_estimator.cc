@@ -200,8 +200,9 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   if (options_.refine_enabled &&
       ga.best_fitness >= std::min(options_.refine_min_fitness, options_.detection_threshold)) {
     const bool yaw_only = options_.space.dof == SearchDof::kFour;
+    const std::array<cv::Mat, 2> bgr{left_bgr, right_bgr};
     const RefineResult r =
-        RefinePose(fitness_, codes_, out.ga_H_T_M, options_.refine, yaw_only);
+        RefinePose(fitness_, codes_, out.ga_H_T_M, options_.refine, yaw_only, &bgr);
     if (r.ok && options_.space.Contains(r.H_T_M)) {
       const double f = fitness_.Evaluate(codes_, r.H_T_M);
       // Accept unless the refined pose explains the images clearly worse than the GA's;

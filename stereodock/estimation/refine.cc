@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -48,6 +49,11 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("partial_max_rms_frac must be in [0, 1)");
   if (!(partial_max_tilt_deg > 0.0 && partial_max_tilt_deg <= 180.0))
     return fail("partial_max_tilt_deg must be in (0, 180]");
+  if (!(colour_edge_window_fraction > 0.0)) return fail("colour_edge_window_fraction must be positive");
+  if (!(colour_edge_min_px >= 0.5 && colour_edge_max_px >= colour_edge_min_px))
+    return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
+  if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
+  if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
   if (!(partial_turn_max_deg > 0.0 && partial_turn_max_deg <= 90.0))
     return fail("partial_turn_max_deg must be in (0, 90]");
   if (partial_turn_min_edges < 3) return fail("partial_turn_min_edges must be at least 3");
@@ -165,10 +171,76 @@ struct SphereFit {
 
 }  // namespace
 
+namespace {
+
+// Bilinear BGR sample (DN) at a pixel position, clamped to the raster.
+Eigen::Vector3d SampleBgr(const cv::Mat& bgr, const Vec2& p) {
+  const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
+  const double ax = p.x() - x0, ay = p.y() - y0;
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  for (int dy = 0; dy < 2; ++dy) {
+    const std::uint8_t* row = bgr.ptr<std::uint8_t>(std::clamp(y0 + dy, 0, bgr.rows - 1));
+    for (int dx = 0; dx < 2; ++dx) {
+      const std::uint8_t* px = row + 3 * std::clamp(x0 + dx, 0, bgr.cols - 1);
+      out += ((dx ? ax : 1.0 - ax) * (dy ? ay : 1.0 - ay)) * Eigen::Vector3d(px[0], px[1], px[2]);
+    }
+  }
+  return out;
+}
+
+// Per-channel median of samples [from, to).
+Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int to) {
+  Eigen::Vector3d m;
+  std::vector<double> v(static_cast<std::size_t>(to - from));
+  for (int ch = 0; ch < 3; ++ch) {
+    for (int j = from; j < to; ++j) v[static_cast<std::size_t>(j - from)] = c[static_cast<std::size_t>(j)][ch];
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    m[ch] = v[v.size() / 2];
+  }
+  return m;
+}
+
+// Moves an edge point found on the binary mask to where the colour profile across it is
+// half-way between the sphere's colour just inside and the background's just outside (the
+// "two-plateau" edge; for a blend of the two that is half the pixel covered, whatever the
+// two colours are). The mask's own edge sits where the blend first passes the colour gates,
+// a few per cent of coverage, and so moves with the sphere's shading at its rim, which
+// differs between the two viewpoints (docs/fitness.md §4). Profile: `half_px` inside to
+// `half_px` outside along the outward `dir`, every 0.25 px; plateaus are the medians of its
+// outer quarters. Empty (keep the mask's point) for a low contrast, an ambiguous profile (not
+// exactly one crossing) or a shift beyond colour_edge_max_shift_px.
+std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
+                                      double half_px, const RefineOptions& options) {
+  constexpr double kStep = 0.25;
+  const int n = static_cast<int>(std::lround(2.0 * half_px / kStep)) + 1;
+  std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) c[static_cast<std::size_t>(j)] = SampleBgr(bgr, edge + (-half_px + j * kStep) * dir);
+  const int k = std::max(2, n / 4);
+  const Eigen::Vector3d inside = MedianBgr(c, 0, k), outside = MedianBgr(c, n - k, n);
+  const Eigen::Vector3d d = inside - outside;
+  if (d.norm() < options.colour_edge_min_contrast_dn) return std::nullopt;
+  const double inv = 1.0 / d.squaredNorm();
+  int crossings = 0;
+  double shift = 0.0;
+  double f0 = (c[0] - outside).dot(d) * inv;
+  for (int j = 0; j + 1 < n; ++j) {
+    const double f1 = (c[static_cast<std::size_t>(j + 1)] - outside).dot(d) * inv;
+    if ((f0 >= 0.5) != (f1 >= 0.5)) {
+      if (++crossings > 1) return std::nullopt;
+      shift = -half_px + (j + (f0 - 0.5) / (f0 - f1)) * kStep;
+    }
+    f0 = f1;
+  }
+  if (crossings != 1 || std::abs(shift) > options.colour_edge_max_shift_px) return std::nullopt;
+  return shift;
+}
+
+}  // namespace
+
 std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                       const cv::Mat& code, int index, const Vec3& center_C,
                                       double radius_m, double half_window_px,
-                                      const RefineOptions& options) {
+                                      const RefineOptions& options, const cv::Mat* bgr) {
   std::vector<Vec2> edges;
   const auto e = geometry::SphereSilhouette(center_C, radius_m);
   if (!e) return edges;
@@ -176,6 +248,13 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
   const Vec2 u = e->major_dir, v(-u.y(), u.x());
   const int steps = static_cast<int>(std::ceil(half_window_px / options.profile_step_px));
   const double step = options.profile_step_px;
+  // Colour profiles (when an image is given): half-width from the sphere's image radius.
+  const bool colour = options.colour_edges && bgr != nullptr && !bgr->empty() && bgr->type() == CV_8UC3 &&
+                      bgr->cols == code.cols && bgr->rows == code.rows;
+  const double colour_half_px =
+      colour ? std::clamp(options.colour_edge_window_fraction * camera.intrinsics().fx * e->semi_minor,
+                          options.colour_edge_min_px, options.colour_edge_max_px)
+             : 0.0;
   // Profile samples j = 0 .. 2·steps at q0 + (j - steps)·step·dir, computed lazily (NaN:
   // not yet sampled).
   std::vector<double> prof(2 * steps + 1);
@@ -227,7 +306,12 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
       if (left >= 0) consider(left);
       if (right + 1 <= 2 * steps) consider(right);
     }
-    if (best_abs < 1e29) edges.push_back(q0 + best_s * dir);
+    if (best_abs >= 1e29) continue;
+    Vec2 edge = q0 + best_s * dir;
+    if (colour_half_px > 0.0) {
+      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options)) edge += *shift * dir;
+    }
+    edges.push_back(edge);
   }
   return edges;
 }
@@ -358,7 +442,8 @@ bool WithinCorrection(const Vec3& from, const Vec3& to, double max_m) {
 
 // Edge search and robust tangent-cone fit of sphere `i`, starting at `start_H`.
 std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
-                                            const vision::StereoCodes& codes, int i,
+                                            const vision::StereoCodes& codes,
+                                            const std::array<cv::Mat, 2>* images, int i,
                                             double radius_m, const Vec3& start_H,
                                             const RefineOptions& options) {
   Eigen::VectorXd p(options.fit_radius ? 4 : 3);
@@ -380,7 +465,8 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
       if (!(c_C.z() > r_now)) return std::nullopt;
       const double r_px = cam.intrinsics().fx * r_now / c_C.z();
       const double window = std::max(options.window_min_px, window_scale * r_px);
-      const auto edges = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options);
+      const auto edges = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
+                                             images ? &(*images)[c] : nullptr);
       if (static_cast<int>(edges.size()) < options.min_edges_per_camera) return std::nullopt;
       coverage = std::min(coverage, static_cast<double>(edges.size()) / options.profile_directions);
       for (const Vec2& q : edges) rays.push_back({c, cam.PixelRay(q)});
@@ -487,7 +573,8 @@ VisiblePart CollectVisiblePart(const geometry::StereoRig& rig, const vision::Ste
 //     tangent cone (within huber_px) fit phi by least squares, twice.
 // Returns the turn, or empty when the sphere shows too little of its outline.
 std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
-                                            const vision::StereoCodes& codes, const Isometry3& T,
+                                            const vision::StereoCodes& codes,
+                                            const std::array<cv::Mat, 2>* images, const Isometry3& T,
                                             const Vec3& pivot_H, const Vec3& axis_H, int missing,
                                             const RefineOptions& options) {
   const geometry::StereoRig& rig = fitness.rig();
@@ -540,7 +627,8 @@ std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
       const Vec3 c_C = rig.C_T_H(side) * c_H;
       if (!(c_C.z() > r)) return std::nullopt;
       const double window = std::max(options.window_min_px, 0.25 * cam.intrinsics().fx * r / c_C.z());
-      for (const Vec2& q : FindSilhouetteEdges(cam, codes.code[c], missing, c_C, r, window, options)) {
+      for (const Vec2& q : FindSilhouetteEdges(cam, codes.code[c], missing, c_C, r, window, options,
+                                               images ? &(*images)[c] : nullptr)) {
         const Vec3 ray = cam.PixelRay(q);
         const double e = residual_px(c, ray, c_H);
         ++total;
@@ -581,7 +669,7 @@ std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
 
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const Isometry3& initial_H_T_M, const RefineOptions& options,
-                        bool yaw_only) {
+                        bool yaw_only, const std::array<cv::Mat, 2>* images) {
   const geometry::StereoRig& rig = fitness.rig();
   const marker::MarkerModel& marker = fitness.marker();
   RefineResult out;
@@ -607,11 +695,11 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     // A sphere that already scores well is fitted from the GA's prediction; otherwise,
     // or when that fit fails, it is first acquired by its own local search.
     if (fitness.SphereFitness(codes, i, predicted_H) >= options.acquire_below)
-      fit = FitSphereEdges(rig, codes, i, r, predicted_H, options);
+      fit = FitSphereEdges(rig, codes, images, i, r, predicted_H, options);
     if (!fit) {
       out.acquired[i] = true;
       const Vec3 acquired_H = AcquireSphere(fitness, codes, i, predicted_H, options);
-      fit = FitSphereEdges(rig, codes, i, r, acquired_H, options);
+      fit = FitSphereEdges(rig, codes, images, i, r, acquired_H, options);
     }
     if (!fit) continue;
     out.rms_px[i] = fit->rms_px;
@@ -637,23 +725,8 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     }
     return k ? std::sqrt(sq / k) : 0.0;
   };
-  if (good == n) {
-    out.H_T_M = FitMarkerPose(marker, out.centers_H, yaw_only);
-    out.fit_rms_m = fit_rms(out.H_T_M, all);
-    if (out.fit_rms_m <= options.max_fit_rms_m) {
-      out.spheres_used = all;
-      out.ok = true;
-      return out;
-    }
-    out.why_failed = "refined centres do not fit the marker geometry";
-  } else {
-    out.why_failed = "a sphere could not be localised";
-  }
-  if (!options.partial_pose || good < n - 1) return out;
-
-  // All spheres but one: the one not localised, or, when all were, each in turn (the
-  // one whose centre does not fit the others). A used sphere must be clearly seen.
-  // The sphere's image radius, the larger of the two cameras' (px).
+  // A sphere the partial pose may rest on must be clearly seen. Its image radius is the
+  // larger of the two cameras' (px).
   auto radius_px = [&](int i) {
     double r_px = 0.0;
     for (const geometry::Side s : {geometry::Side::kLeft, geometry::Side::kRight}) {
@@ -666,22 +739,18 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     return out.sphere_ok[i] && out.coverage[i] >= options.partial_min_coverage &&
            out.rms_px[i] <= std::max(options.partial_max_rms_px, options.partial_max_rms_frac * radius_px(i));
   };
-  int best_missing = -1;
-  double best_err = 0.0;
-  Isometry3 best_T = Isometry3::Identity();
-  for (int m = 0; m < n; ++m) {
-    if (good < n && out.sphere_ok[m]) continue;  // the one not localised is left out
+  // The pose from all spheres but `m`, and its error measure (pair distance error, or
+  // subset fit RMS), when the others are strong and consistent with the marker.
+  auto partial_for = [&](int m) -> std::optional<std::pair<Isometry3, double>> {
     const std::uint32_t used = all & ~(1u << m);
-    bool usable = true;
-    for (int i = 0; i < n; ++i) usable &= i == m || strong(i);
-    if (!usable) continue;
+    for (int i = 0; i < n; ++i)
+      if (i != m && !strong(i)) return std::nullopt;
     double err = 0.0;
-    Isometry3 T = Isometry3::Identity();
     if (n - 1 == 2) {
       const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
       const double model = (marker.spheres[a].center_M - marker.spheres[b].center_M).norm();
       err = std::abs((out.centers_H[a] - out.centers_H[b]).norm() - model);
-      if (err > options.partial_pair_tol_m) continue;
+      if (err > options.partial_pair_tol_m) return std::nullopt;
       // A level marker (roll = pitch = 0) keeps each axis's elevation; two spheres whose
       // axis is tilted away from the model's are not the marker's pair (e.g. two
       // distractors) or the level prior would be wrong for them.
@@ -689,43 +758,89 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
       const Vec3 h = (out.centers_H[b] - out.centers_H[a]).normalized();
       const double tilt = std::abs(std::asin(std::clamp(h.z(), -1.0, 1.0)) -
                                    std::asin(std::clamp(u.z(), -1.0, 1.0)));
-      if (tilt > options.partial_max_tilt_deg * M_PI / 180.0) continue;
+      if (tilt > options.partial_max_tilt_deg * M_PI / 180.0) return std::nullopt;
     }
-    T = FitMarkerPoseSubset(marker, out.centers_H, used, yaw_only, options.partial_roll,
-                            initial_H_T_M.linear());
+    const Isometry3 T = FitMarkerPoseSubset(marker, out.centers_H, used, yaw_only, options.partial_roll,
+                                            initial_H_T_M.linear());
     const double rms = fit_rms(T, used);
     if (n - 1 > 2) {
       err = rms;
-      if (err > options.max_fit_rms_m) continue;
+      if (err > options.max_fit_rms_m) return std::nullopt;
     } else if (yaw_only && rms > options.max_fit_rms_m) {
-      continue;  // the pair's axis is not level enough for a yaw-only marker
+      return std::nullopt;  // the pair's axis is not level enough for a yaw-only marker
     }
-    if (best_missing < 0 || err < best_err) {
+    return std::make_pair(T, err);
+  };
+  // The two-sphere pose without `m`, turned by m's visible outline (empty if it shows too little).
+  auto turned_without = [&](int m, const Isometry3& T) -> std::optional<Isometry3> {
+    if (n - 1 != 2 || yaw_only || !options.partial_turn_from_missing) return std::nullopt;
+    const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
+    const Vec3 pivot = 0.5 * (out.centers_H[a] + out.centers_H[b]);
+    const Vec3 axis = (out.centers_H[b] - out.centers_H[a]).normalized();
+    const auto phi = TurnFromMissingSphere(fitness, codes, images, T, pivot, axis, m, options);
+    if (!phi) return std::nullopt;
+    return TurnAbout(T, pivot, axis, *phi);
+  };
+  auto take_partial = [&](int m, const Isometry3& T_pair, const std::optional<Isometry3>& turned) {
+    out.H_T_M = turned ? *turned : T_pair;
+    out.turn_from_missing = turned.has_value();
+    out.missing = m;
+    out.spheres_used = all & ~(1u << m);
+    out.fit_rms_m = fit_rms(T_pair, out.spheres_used);
+    out.why_failed.clear();
+    out.ok = true;
+  };
+
+  if (good == n) {
+    out.H_T_M = FitMarkerPose(marker, out.centers_H, yaw_only);
+    out.fit_rms_m = fit_rms(out.H_T_M, all);
+    if (out.fit_rms_m <= options.max_fit_rms_m) {
+      out.spheres_used = all;
+      out.ok = true;
+      // One sphere seen poorly (an occluder over part of it: its edge fit follows the
+      // occluder's border) beside two clearly seen ones: its centre would set the turn
+      // about the other two's axis. Its outline, taken occlusion-aware, sets it instead.
+      if (options.partial_pose) {
+        int weak = -1, weak_count = 0;
+        for (int i = 0; i < n; ++i)
+          if (!strong(i)) {
+            weak = i;
+            ++weak_count;
+          }
+        if (weak_count == 1) {
+          if (const auto pair = partial_for(weak)) {
+            if (const auto turned = turned_without(weak, pair->first)) take_partial(weak, pair->first, turned);
+          }
+        }
+      }
+      return out;
+    }
+    out.why_failed = "refined centres do not fit the marker geometry";
+  } else {
+    out.why_failed = "a sphere could not be localised";
+  }
+  if (!options.partial_pose || good < n - 1) return out;
+
+  // All spheres but one: the one not localised, or, when all were, each in turn (the
+  // one whose centre does not fit the others).
+  int best_missing = -1;
+  double best_err = 0.0;
+  Isometry3 best_T = Isometry3::Identity();
+  for (int m = 0; m < n; ++m) {
+    if (good < n && out.sphere_ok[m]) continue;  // the one not localised is left out
+    const auto cand = partial_for(m);
+    if (!cand) continue;
+    if (best_missing < 0 || cand->second < best_err) {
       best_missing = m;
-      best_err = err;
-      best_T = T;
+      best_err = cand->second;
+      best_T = cand->first;
     }
   }
   if (best_missing < 0) {
     out.why_failed += "; no partial pose from the others";
     return out;
   }
-  out.H_T_M = best_T;
-  if (n - 1 == 2 && !yaw_only && options.partial_turn_from_missing) {
-    const int a = best_missing == 0 ? 1 : 0, b = best_missing == 2 ? 1 : 2;
-    const Vec3 pivot = 0.5 * (out.centers_H[a] + out.centers_H[b]);
-    const Vec3 axis = (out.centers_H[b] - out.centers_H[a]).normalized();
-    const auto phi = TurnFromMissingSphere(fitness, codes, best_T, pivot, axis, best_missing, options);
-    if (phi) {
-      out.H_T_M = TurnAbout(best_T, pivot, axis, *phi);
-      out.turn_from_missing = true;
-    }
-  }
-  out.missing = best_missing;
-  out.spheres_used = all & ~(1u << best_missing);
-  out.fit_rms_m = fit_rms(best_T, out.spheres_used);
-  out.why_failed.clear();
-  out.ok = true;
+  take_partial(best_missing, best_T, turned_without(best_missing, best_T));
   return out;
 }
 

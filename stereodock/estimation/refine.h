@@ -12,6 +12,7 @@
 // The GA stays the global search and the tracker.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,14 @@ struct RefineOptions {
   int iterations = 3;              ///< edge search + fit rounds (window halves each round)
   double converged_m = 1e-4;       ///< stop after a round (not the first) moving a centre less
   double huber_px = 0.75;          ///< robust loss threshold on tangent residuals, px
+  /// Move each edge point of the mask to the half-way point of the colour profile across it
+  /// (when the camera images are given; docs/fitness.md §4, "Colour edges").
+  bool colour_edges = true;
+  double colour_edge_window_fraction = 0.35;  ///< profile half-width / the sphere's image radius
+  double colour_edge_min_px = 1.5;            ///< profile half-width limits, px
+  double colour_edge_max_px = 3.0;
+  double colour_edge_min_contrast_dn = 10.0;  ///< |inside - outside colour| below this: keep the mask's point
+  double colour_edge_max_shift_px = 1.5;      ///< a larger move: keep the mask's point
   bool fit_radius = true;          ///< let each sphere's apparent radius float (absorbs
                                    ///< uniform mask erosion or dilation)
   double radius_prior_sigma = 0.05;///< prior std-dev of the log radius scale
@@ -101,11 +110,13 @@ struct RefineResult {
 /// Number of bits set in a sphere mask.
 int SpheresUsedCount(std::uint32_t mask);
 
-/// Refines `initial_H_T_M` on one frame's colour codes. Never throws on bad images;
-/// returns ok = false with a reason instead.
+/// Refines `initial_H_T_M` on one frame's colour codes. With `images` (the frame's BGR
+/// images, left and right, at the codes' size) each edge point of the masks is moved to the
+/// half-way point of the colour profile across it (RefineOptions::colour_edges). Never throws
+/// on bad images; returns ok = false with a reason instead.
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const geometry::Isometry3& initial_H_T_M, const RefineOptions& options,
-                        bool yaw_only);
+                        bool yaw_only, const std::array<cv::Mat, 2>* images = nullptr);
 
 /// Rigid fit H_T_M taking the model centres onto `centers_H` (least squares); with
 /// `yaw_only` the rotation is restricted to a turn about z_H.
@@ -124,12 +135,14 @@ geometry::Isometry3 FitMarkerPoseSubset(const marker::MarkerModel& marker,
                                         const geometry::Mat3& initial_R);
 
 /// Sub-pixel silhouette edge points of sphere `index` in one code image, searched along
-/// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`.
-/// Returns pixel positions. Exposed for tests and overlays.
+/// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`;
+/// with `bgr` (that camera's image) each point then moved to the colour profile's half-way
+/// point. Returns pixel positions. Exposed for tests and overlays.
 std::vector<geometry::Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                                 const cv::Mat& code, int index,
                                                 const geometry::Vec3& center_C,
                                                 double radius_m, double half_window_px,
-                                                const RefineOptions& options);
+                                                const RefineOptions& options,
+                                                const cv::Mat* bgr = nullptr);
 
 }  // namespace stereodock::estimation
