@@ -204,6 +204,79 @@ TEST_F(RefineTest, LazyEdgeSearchMatchesTheExhaustiveOneExactly) {
   EXPECT_GT(points, 3000) << "the cases must exercise the search";
 }
 
+// Colour edges (docs/fitness.md §4, 2a): a sphere image whose rim darkens towards one side
+// (a light beside the camera), blurred as a lens does, on a grey background. The mask's edge
+// sits at a few per cent coverage, so it lies outside the outline by about the blur and by
+// less where the rim is dark: the centre of its edge points moves away from the dark side.
+// The colour profile's half-way point stays near the outline on every side. Seeded discs:
+// radius 6-30 px, blur sigma 0.5-1 px, rim darkening 0-50 % towards a random side,
+// background 60-200 DN.
+TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
+  const double r_m = 0.02;
+  std::vector<double> radial_mask, radial_colour, centre_mask, centre_colour;
+  for (int k = 0; k < 40; ++k) {
+    const double r_px = 6.0 + 24.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
+    // A sphere on the optical axis images as a circle of radius fx r / sqrt(z^2 - r^2).
+    const double r_img = cam.intrinsics().fx * r_m / std::sqrt(z * z - r_m * r_m);
+    const Vec3 c_C(0.0, 0.0, z);
+    const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
+    const double blur = 0.5 + 0.5 * u(rng), dark = 0.5 * u(rng), side = 2.0 * M_PI * u(rng);
+    const double bg = 60.0 + 140.0 * u(rng);
+    // The disc's neighbourhood at 8x, box-filtered down (each pixel's coverage), then blurred.
+    constexpr int kS = 8;
+    const int half = static_cast<int>(r_img) + 6;
+    const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
+    cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
+    for (int y = 0; y < hi.rows; ++y)
+      for (int x = 0; x < hi.cols; ++x) {
+        // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
+        const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
+        const double rho = std::hypot(px, py) / r_img;
+        if (rho > 1.0) continue;
+        const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
+        const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
+        hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
+                                           static_cast<float>(220 * shade));
+      }
+    cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
+    cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
+    lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
+    cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
+    cv::Mat bgr;
+    img.convertTo(bgr, CV_8UC3);
+    vision::HueMasker masker(marker_);
+    vision::StereoCodes codes;
+    masker.ComputeStereo(bgr, bgr, &codes);
+    const Vec3 at_C = c_C + Vec3((q.x() - cam.intrinsics().cx) / cam.intrinsics().fx * z,
+                                 (q.y() - cam.intrinsics().cy) / cam.intrinsics().fy * z, 0.0);
+    RefineOptions o;
+    const auto mask_edges = FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o);
+    const auto colour_edges = FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o, &bgr);
+    ASSERT_EQ(mask_edges.size(), colour_edges.size()) << k;
+    ASSERT_GE(mask_edges.size(), 60u) << k;
+    Vec2 m_sum = Vec2::Zero(), c_sum = Vec2::Zero();
+    for (std::size_t i = 0; i < mask_edges.size(); ++i) {
+      radial_mask.push_back(std::abs((mask_edges[i] - q).norm() - r_img));
+      radial_colour.push_back(std::abs((colour_edges[i] - q).norm() - r_img));
+      m_sum += mask_edges[i] - q;
+      c_sum += colour_edges[i] - q;
+    }
+    centre_mask.push_back((m_sum / static_cast<double>(mask_edges.size())).norm());
+    centre_colour.push_back((c_sum / static_cast<double>(colour_edges.size())).norm());
+  }
+  const double rm = testing::Quantile(radial_mask, 0.5), rc = testing::Quantile(radial_colour, 0.5);
+  const double cm = testing::Quantile(centre_mask, 0.5), cc = testing::Quantile(centre_colour, 0.5);
+  std::printf("distance from the outline, median: mask %.3f px, colour %.3f px (p95 %.3f); "
+              "edge-centre offset, median: mask %.3f px, colour %.3f px (max %.3f)\n",
+              rm, rc, testing::Quantile(radial_colour, 0.95), cm, cc, testing::Quantile(centre_colour, 1.0));
+  EXPECT_LT(rc, 0.5 * rm);
+  EXPECT_LT(cc, 0.5 * cm);
+  EXPECT_LT(cc, 0.05);
+}
+
 TEST_F(RefineTest, RecoversThePoseFromPerturbedStarts) {
   std::mt19937_64 rng(32);
   std::uniform_real_distribution<double> u(-1, 1);
