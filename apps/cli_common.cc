@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <ostream>
 #include <stdexcept>
 
@@ -24,6 +25,10 @@ void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* a) {
   sub->add_option("--right", a->right, "right image (PNG or JPEG, 8-bit colour)")
       ->required()
       ->type_name("FILE");
+  AddSearchOptions(sub, a);
+}
+
+void AddSearchOptions(CLI::App* sub, EstimatorArgs* a) {
   sub->add_option("--frames", a->frames,
                   "feed the pair this many times as consecutive frames of a still scene")
       ->check(CLI::Range(1, 100000))
@@ -45,6 +50,20 @@ void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* a) {
   sub->add_option("--threads", a->threads, "threads evaluating a generation")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+}
+
+std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub) {
+  std::vector<const CLI::Option*> out;
+  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads"})
+    out.push_back(sub->get_option(name));
+  return out;
+}
+
+void RejectGaOnlyOptions(const std::vector<const CLI::Option*>& ga_only) {
+  for (const CLI::Option* o : ga_only)
+    if (o->count() > 0)
+      throw InputError("", "--estimator blob",
+                       o->get_name() + " applies to the RM-GA only (--estimator rmga)");
 }
 
 std::filesystem::path MakeOutputDir(const std::string& dir, const std::string& option) {
@@ -87,17 +106,18 @@ estimation::FrameBudget MakeBudget(const EstimatorArgs& a) {
   return estimation::FrameBudget::Seconds((a.budget_ms > 0.0 ? a.budget_ms : 33.0) * 1e-3);
 }
 
-EstimationRun RunEstimation(const Inputs& in, const EstimatorArgs& a) {
+EstimationRun RunEstimation(const Inputs& in, const EstimatorArgs& a, estimation::EstimatorKind kind) {
   EstimationRun run;
-  run.estimator = std::make_unique<estimation::PoseEstimator>(in.rig, in.marker,
-                                                              MakeEstimatorOptions(a), a.seed);
+  run.estimator = std::make_unique<estimation::AnyEstimator>(estimation::AnyEstimator::Make(
+      kind, in.rig, in.marker, MakeEstimatorOptions(a), estimation::BlobEstimatorOptions{}, a.seed));
   run.budget = MakeBudget(a);
   run.frames = a.frames;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < a.frames; ++k) {
     run.last = run.estimator->ProcessFrame(in.pair.left, in.pair.right, run.budget);
     if (run.last.status != estimation::FrameStatus::kOk)
-      throw std::runtime_error("estimator rejected frame " + std::to_string(k) + ": " +
+      throw std::runtime_error(std::string(estimation::EstimatorKindName(kind)) +
+                               " estimator rejected frame " + std::to_string(k) + ": " +
                                run.last.message);
     run.generations_total += run.last.generations;
     run.evaluations_total += run.last.evaluations;
@@ -128,7 +148,7 @@ void PrintRun(std::ostream& os, const EstimationRun& run, const EstimatorArgs& a
   const geometry::Vec3 p = r2(e.H_T_M.translation() * 1e3);
   const geometry::Vec3 rpy = r2(geometry::RollPitchYaw(e.H_T_M.rotation()) * (180.0 / M_PI));
   const geometry::Vec3 pg = r2(e.ga_H_T_M.translation() * 1e3);
-  const double threshold = run.estimator->options().detection_threshold;
+  const double threshold = run.estimator->detection_threshold();
   char line[256];
   auto put = [&](const char* fmt, auto... v) {
     std::snprintf(line, sizeof(line), fmt, v...);
@@ -155,5 +175,48 @@ void PrintRun(std::ostream& os, const EstimationRun& run, const EstimatorArgs& a
       e.total_s * 1e3);
   if (!e.message.empty()) os << "  note       " << e.message << "\n";
 }
+
+std::string Today() {
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  return date;
+}
+
+std::string CpuModel() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+namespace {
+std::string& RecordedCommandLine() {
+  static std::string line;
+  return line;
+}
+}  // namespace
+
+void RecordCommandLine(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789_-./=:,+%@") == std::string::npos;
+    if (i > 0) line += ' ';
+    if (plain) {
+      line += arg;
+      continue;
+    }
+    line += '\'';
+    for (char c : arg) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  RecordedCommandLine() = line;
+}
+
+const std::string& CommandLine() { return RecordedCommandLine(); }
 
 }  // namespace stereodock::apps

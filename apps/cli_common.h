@@ -1,6 +1,7 @@
-// Shared pieces of the `stereodock` subcommands: the estimator options common to estimate
-// and landscape, loading the inputs with errors attributed to the option that named the
-// file, running the estimator on a still pair, and printing its result.
+// Shared pieces of the `stereodock` subcommands: the estimator options common to estimate,
+// landscape and validate, loading the inputs with errors attributed to the option that
+// named the file, running either estimator on a still pair, printing its result, and the
+// stamp (revision, date, machine, command line) of the documents the commands write.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,8 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "stereodock/common/errors.h"
+#include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/geometry/stereo_rig.h"
 #include "stereodock/io/image_io.h"
@@ -21,7 +24,7 @@
 
 namespace stereodock::apps {
 
-/// Options of a still-pair estimation (estimate and landscape).
+/// Options of a still-pair estimation (estimate, landscape, validate).
 struct EstimatorArgs {
   std::string calib, marker, left, right;
   int frames = 30;         ///< the pair is fed this many times, as a still scene
@@ -36,6 +39,14 @@ struct EstimatorArgs {
 /// Registers --calib --marker --left --right --frames --generations --budget-ms --seed
 /// --dof --no-refine --threads on `sub`.
 void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* args);
+/// Registers only the search options: --frames --generations --budget-ms --seed --dof
+/// --no-refine --threads.
+void AddSearchOptions(CLI::App* sub, EstimatorArgs* args);
+/// The options of `sub` (registered by AddSearchOptions) that apply to the RM-GA only:
+/// --generations --budget-ms --seed --dof --no-refine --threads.
+std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub);
+/// Throws InputError(field "--estimator blob") when one of `ga_only` was given.
+void RejectGaOnlyOptions(const std::vector<const CLI::Option*>& ga_only);
 
 /// Runs `f`; an InputError without a field (a whole-file problem such as "file not found")
 /// is re-thrown with `option` as its field, so that the message says which option named it.
@@ -66,7 +77,7 @@ Inputs LoadInputs(const EstimatorArgs& args);
 
 /// An estimator run over `frames` copies of the pair.
 struct EstimationRun {
-  std::unique_ptr<estimation::PoseEstimator> estimator;
+  std::unique_ptr<estimation::AnyEstimator> estimator;
   estimation::FrameEstimate last;  ///< the result of the last frame
   estimation::FrameBudget budget;
   int frames = 0;
@@ -79,9 +90,12 @@ struct EstimationRun {
 estimation::EstimatorOptions MakeEstimatorOptions(const EstimatorArgs& args);
 estimation::FrameBudget MakeBudget(const EstimatorArgs& args);
 
-/// Feeds the pair `args.frames` times to one PoseEstimator. Throws std::runtime_error if
-/// the estimator rejects a frame (the inputs were checked, so that would be a bug).
-EstimationRun RunEstimation(const Inputs& inputs, const EstimatorArgs& args);
+/// Feeds the pair `args.frames` times to one fresh estimator of `kind` (the RM-GA seeded
+/// with `args.seed`, each frame under MakeBudget(args); the blob baseline ignores seed and
+/// budget). Throws std::runtime_error if the estimator rejects a frame (the inputs were
+/// checked, so that would be a bug).
+EstimationRun RunEstimation(const Inputs& inputs, const EstimatorArgs& args,
+                            estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga);
 
 /// The SPEC §3 pose JSON of the run, with frames, generations_total, evaluations (all
 /// frames), time_ms, seed, dof.
@@ -89,5 +103,17 @@ nlohmann::ordered_json RunToJson(const EstimationRun& run, const EstimatorArgs& 
 
 /// Human-readable result: pose in mm and deg, fitness, detection, GA statistics.
 void PrintRun(std::ostream& os, const EstimationRun& run, const EstimatorArgs& args);
+
+/// The source revision the binary was built from (`git describe --always --dirty`), written
+/// at build time by cmake/write_revision.cmake, so that a document names the code that made it.
+const char* SourceRevision();
+/// Today's date, UTC, "YYYY-MM-DD".
+std::string Today();
+/// The CPU's model name from /proc/cpuinfo ("unknown CPU" elsewhere).
+std::string CpuModel();
+/// Keeps the process's command line (main() calls it once, before any command runs).
+void RecordCommandLine(int argc, char** argv);
+/// The recorded command line, each argument that needs it single-quoted for /bin/sh.
+const std::string& CommandLine();
 
 }  // namespace stereodock::apps

@@ -2,7 +2,6 @@
 // frames of a still scene to one estimator: the RM-GA PoseEstimator (default; so the GA
 // converges as it would while tracking) or, with --estimator blob, the classical baseline
 // BlobEstimator (docs/baseline.md). Prints the pose, or only the SPEC §3 pose JSON with --json.
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -45,7 +44,7 @@ void WriteOverlay(const EstimateArgs& a, const Inputs& in, const estimation::Fra
 int RunRmga(const EstimateArgs& a) {
   const Inputs in = LoadInputs(a.est);
   const EstimationRun run = RunEstimation(in, a.est);
-  WriteOverlay(a, in, run.last, run.estimator->options().fitness.outer_scale);
+  WriteOverlay(a, in, run.last, run.estimator->fitness().options().outer_scale);
   // Not detecting the marker is a result (detected: false), not an error: exit 0.
   if (a.json) {
     nlohmann::ordered_json j = RunToJson(run, a.est);
@@ -59,22 +58,12 @@ int RunRmga(const EstimateArgs& a) {
 }
 
 int RunBlob(const EstimateArgs& a) {
-  for (const CLI::Option* o : a.ga_only)
-    if (o->count() > 0)
-      throw InputError("", "--estimator blob",
-                       o->get_name() + " applies to the RM-GA only (--estimator rmga)");
+  RejectGaOnlyOptions(a.ga_only);
   const Inputs in = LoadInputs(a.est);
-  estimation::BlobEstimator est(in.rig, in.marker, estimation::BlobEstimatorOptions{});
-  estimation::FrameEstimate last;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < a.est.frames; ++k) {
-    last = est.ProcessFrame(in.pair.left, in.pair.right);
-    if (last.status != estimation::FrameStatus::kOk)
-      throw std::runtime_error("blob estimator rejected frame " + std::to_string(k) + ": " +
-                               last.message);
-  }
-  const double time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  WriteOverlay(a, in, last, est.options().fitness.outer_scale);
+  const EstimationRun run = RunEstimation(in, a.est, estimation::EstimatorKind::kBlob);
+  const estimation::FrameEstimate& last = run.last;
+  const double time_s = run.time_s;
+  WriteOverlay(a, in, last, run.estimator->fitness().options().outer_scale);
   if (a.json) {
     nlohmann::ordered_json j = io::EstimateToJson(last);
     // No GA ran: its fields would only repeat defaults.
@@ -104,7 +93,7 @@ int RunBlob(const EstimateArgs& a) {
   put("  rotation   roll %7.2f deg   pitch %7.2f deg   yaw %7.2f deg", rpy[0], rpy[1], rpy[2]);
   put("  fitness    %.4f  %s (threshold %.2f)", last.fitness,
       last.detected ? "detected" : "NOT detected: the pose is only the best guess",
-      est.options().detection_threshold);
+      run.estimator->detection_threshold());
   put("  time       %.1f ms for %d frames (last frame %.2f ms)", time_s * 1e3, a.est.frames,
       last.total_s * 1e3);
   if (!last.message.empty()) std::cout << "  note       " << last.message << "\n";
@@ -132,8 +121,7 @@ Command AddEstimateCommand(CLI::App& app) {
                   "blobs, triangulation and a rigid fit (docs/baseline.md)")
       ->check(CLI::IsMember({"rmga", "blob"}))
       ->capture_default_str();
-  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads"})
-    args->ga_only.push_back(sub->get_option(name));
+  args->ga_only = GaOnlyOptions(sub);
   sub->add_option("--overlay", args->overlay,
                   "write the side-by-side overlay of the model at the estimated pose (PNG)")
       ->type_name("FILE");

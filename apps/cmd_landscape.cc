@@ -230,7 +230,7 @@ int RunLandscape(const LandscapeArgs& a) {
   if (ec) throw InputError(a.out, "--out", "cannot create directory: " + ec.message());
 
   const EstimationRun run = RunEstimation(in, a.est);
-  const estimation::PoseEstimator& est = *run.estimator;
+  const estimation::PoseEstimator& est = *run.estimator->rmga();
   const estimation::SearchSpace& space = est.options().space;
   const std::vector<double> best = space.FromPose(run.last.H_T_M);
   const std::vector<double> ga = space.FromPose(run.last.ga_H_T_M);

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
@@ -29,8 +30,6 @@
 namespace stereodock::apps {
 
 namespace fs = std::filesystem;
-
-const char* SourceRevision();  // generated: cmake/write_revision.cmake
 
 namespace {
 
@@ -91,16 +90,8 @@ std::string F(double v, int digits = 1) {
   return os.str();
 }
 
-std::string CpuModel() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-
-// The source revision the binary was built from (`git describe --dirty`, written at build
-// time by cmake/write_revision.cmake), so that a results file names the code that made it.
+// The source revision the binary was built from (cli_common.h), so that a results file
+// names the code that made it.
 std::string Revision() { return SourceRevision(); }
 
 // RMS of the true y and z errors while in the docking state (mm).
@@ -222,13 +213,6 @@ void RunJobs(const Jobs& jobs, const ReportArgs& a) {
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, a.threads); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-}
-
-std::string Today() {
-  std::time_t now = std::time(nullptr);
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-  return date;
 }
 
 // The stress suite (issue 4): closed-loop docking at the worst severity of each disturbance

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "stereodock/common/errors.h"
 
@@ -26,6 +27,7 @@ std::string OneLine(std::string s) {
 }
 
 int Main(int argc, char** argv) {
+  stereodock::apps::RecordCommandLine(argc, argv);  // for the documents commands write
   CLI::App app{"stereodock: stereo-vision docking of an underwater vehicle (3D-MoS + RM-GA)",
                "stereodock"};
   app.require_subcommand(1);
