@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
 #include <map>
 #include <random>
 #include <set>
@@ -18,6 +17,7 @@
 #include "stereodock/io/yaml_reader.h"
 #include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
+#include "stereodock/report/number_format.h"
 
 namespace stereodock::report {
 
@@ -581,16 +581,8 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
 }
 
 namespace {
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-std::string Cell(double v, int digits) {
-  const std::string s = Num(v, digits);
-  return s.empty() ? "–" : s;
-}
+std::string Num(double v, int digits) { return FixedOrEmpty(v, digits); }
+std::string Cell(double v, int digits) { return FixedOr(v, digits, "–"); }
 }  // namespace
 
 std::string SweepCsvHeader() {
