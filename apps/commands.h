@@ -22,5 +22,6 @@ Command AddReportCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
 Command AddRunCommand(CLI::App& app);
 Command AddCalibrateCommand(CLI::App& app);
+Command AddValidateCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

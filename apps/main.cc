@@ -40,6 +40,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddSweepCommand(app),
       stereodock::apps::AddRunCommand(app),
       stereodock::apps::AddCalibrateCommand(app),
+      stereodock::apps::AddValidateCommand(app),
   };
   try {
     app.parse(argc, argv);

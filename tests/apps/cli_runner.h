@@ -84,6 +84,19 @@ inline std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+/// The fields of one CSV line: split at commas outside double quotes, the quotes dropped
+/// (a doubled quote inside a quoted field reads as nothing; the tests' fields hold none).
+inline std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
 /// Ctrl-C contract of a run writing `out`/telemetry.csv and `out`/summary.json: starts the
 /// CLI with `args` (stdout and stderr to /dev/null), waits until the CSV has `min_lines`
 /// lines (at most `timeout`), sends SIGINT, and checks that the run stopped by itself with
