@@ -63,12 +63,19 @@ ValidationSet LoadSet(const std::string& dir) {
   return s;
 }
 
+/// `names` without repeats, in order of first appearance.
+std::vector<std::string> Unique(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names)
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  return out;
+}
+
 /// Conditions in order of first appearance in truth.json.
 std::vector<std::string> Conditions(const std::vector<io::ValidationCase>& cases) {
-  std::vector<std::string> out;
-  for (const auto& c : cases)
-    if (std::find(out.begin(), out.end(), c.condition) == out.end()) out.push_back(c.condition);
-  return out;
+  std::vector<std::string> all;
+  for (const auto& c : cases) all.push_back(c.condition);
+  return Unique(all);
 }
 
 /// Indices into set.cases of the cases to run: those of `wanted` (all when empty). Every
@@ -174,7 +181,7 @@ int RunValidate(const ValidateArgs& a) {
 
   report::ValidationOptions options;
   options.false_lock_mm = a.false_lock_mm;
-  const std::vector<std::string> conditions = a.conditions.empty() ? Conditions(set.cases) : a.conditions;
+  const std::vector<std::string> conditions = a.conditions.empty() ? Conditions(set.cases) : Unique(a.conditions);
   const std::vector<report::ValidationRow> rows = report::SummarizeValidation(results, conditions, options);
   std::printf("stereodock validate: %s on %zu cases of %s, %s; %.1f s\n", estimation::EstimatorKindName(kind),
               chosen.size(), a.set.c_str(), BudgetText(a, kind).c_str(), wall_s);

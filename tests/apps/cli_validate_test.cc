@@ -139,10 +139,14 @@ TEST_F(CliValidate, BlobBaselineRuns) {
 TEST_F(CliValidate, ConditionSelectsCases) {
   const std::string out = MakeTempDir("cli_validate_cond") + "/out";
   auto args = kRmga;
-  args.insert(args.end(), {"--condition", "noisy"});
+  args.insert(args.end(), {"--condition", "noisy", "--condition", "noisy"});
   const auto lines = Run(args, out);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(CsvFields(lines[1])[0], "case_001");
+  const std::string md = ReadText(out + "/validation.md");
+  EXPECT_NE(md.find("| noisy | 1 | 1 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| noisy |"), md.rfind("| noisy |")) << "one row per condition, asked twice:\n" << md;
+  EXPECT_EQ(md.find("| clean |"), std::string::npos) << md;
 }
 
 TEST_F(CliValidate, MalformedTruthNamesFileAndField) {
