@@ -49,9 +49,11 @@ TEST(ValidationSet, RmgaDetectsCleanAndTurbidPairsAccurately) {
     ASSERT_EQ(f.size(), 12u) << lines[i];
     by_condition[f[1]].push_back({f[0], f[3] == "1", f[5].empty() ? 1e9 : std::stod(f[5])});
   }
-  // Measured at 69c3020 + this test (seed 1; the same at seeds 2-4): clean 5/5 detected,
-  // median 0.42 mm, max 1.09 mm; turbid 5/5, median 0.74 mm, max 0.79 mm. Over all 30
-  // pairs 27 detected, no false lock (> 20 mm), max error 6.44 mm (occlusion case_003).
+  // Measured with the estimator of 69c3020 (validate at 0e5a9a6; seed 1, the same at seeds
+  // 2-4, and the same under ASan): clean 5/5 detected, median 0.42 mm, max 1.09 mm; turbid
+  // 5/5, median 0.74 mm, max 0.79 mm. Over all 30 pairs 27 detected, no false lock
+  // (> 20 mm), max error 6.44 mm (occlusion case_003). Runtime: Release 14-16 s wall for the
+  // 30 pairs on a loaded 2-core machine; ASan + UBSan 23 s for the 10 pairs (91 s for 30).
   for (const char* condition : {"clean", "turbid"}) {
     ASSERT_EQ(by_condition[condition].size(), 5u) << condition;
     std::vector<double> errors;
