@@ -1,7 +1,9 @@
 // Classical baseline: colour blobs -> centres -> bias correction -> triangulation -> Umeyama.
 #include "stereodock/estimation/blob_estimator.h"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -34,6 +36,7 @@ bool BlobEstimatorOptions::IsValid(std::string* why) const {
     return false;
   };
   if (min_area_px < 1) return fail("min_area_px must be >= 1");
+  if (candidates_per_colour < 1 || candidates_per_colour > 8) return fail("candidates_per_colour must be in 1..8");
   if (!(epipolar_band_px >= 0.0 && std::isfinite(epipolar_band_px)))
     return fail("epipolar_band_px must be finite and >= 0");
   if (centre != BlobCentre::kMoments && centre != BlobCentre::kEnclosingCircle &&
@@ -145,6 +148,50 @@ BlobEstimator::BlobEstimator(const geometry::StereoRig& rig, const marker::Marke
       fitness_(rig, marker, options.fitness),
       masker_(marker, options.mask) {}
 
+namespace {
+
+// One hypothesis for one sphere: a left blob, the largest right blob in its epipolar band,
+// and the centre they triangulate to.
+struct BlobCandidate {
+  BlobSphere sphere;  // found, areas, raw centres; centre_H and reprojection once triangulated
+  std::string problem;  // why it did not triangulate (empty when it did)
+};
+
+// The combination of one candidate per sphere whose triangulated centres best keep the
+// marker's inter-centre distances (smallest worst error; equal: the larger blobs). `choice`
+// gets the candidate index per sphere; returns the worst distance error, m.
+double ChooseConsistent(const marker::MarkerModel& marker, const std::vector<std::vector<BlobCandidate>>& cands,
+                        std::vector<int>* choice) {
+  const int n = marker.size();
+  std::vector<int> idx(static_cast<std::size_t>(n), 0);
+  double best = std::numeric_limits<double>::infinity();
+  long best_area = -1;
+  while (true) {
+    double worst = 0.0;
+    long area = 0;
+    for (int i = 0; i < n; ++i) {
+      const BlobSphere& a = cands[i][idx[i]].sphere;
+      area += a.area_px[0] + a.area_px[1];
+      for (int j = i + 1; j < n; ++j) {
+        const double d = (a.centre_H - cands[j][idx[j]].sphere.centre_H).norm() -
+                         (marker.spheres[i].center_M - marker.spheres[j].center_M).norm();
+        worst = std::max(worst, std::abs(d));
+      }
+    }
+    if (worst < best - 1e-12 || (std::abs(worst - best) <= 1e-12 && area > best_area)) {
+      best = worst;
+      best_area = area;
+      *choice = idx;
+    }
+    int i = 0;  // next combination (odometer over the spheres' candidate lists)
+    while (i < n && ++idx[i] == static_cast<int>(cands[i].size())) idx[i++] = 0;
+    if (i == n) break;
+  }
+  return best;
+}
+
+}  // namespace
+
 FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                                           BlobDetail* detail_out) {
   const auto t0 = Clock::now();
@@ -171,47 +218,6 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   const auto& camR = rig_.camera(Side::kRight);
   const double f_right = 0.5 * (camR.intrinsics().fx + camR.intrinsics().fy);
 
-  // 1. Blobs: the largest component of each sphere's bit, left first; in the right image
-  // the largest inside the left blob's epipolar band.
-  for (int i = 0; i < n; ++i) {
-    BlobSphere& s = detail.spheres[i];
-    for (int c = 0; c < 2; ++c) {
-      cv::bitwise_and(codes_.code[c], cv::Scalar(1 << i), plane_);
-      const int count = cv::connectedComponentsWithStats(plane_, labels_, stats_, centroids_, 8, CV_32S);
-      Vec3 line = Vec3::Zero();
-      const bool gate = c == 1 && options_.epipolar_band_px > 0.0 && s.found[0];
-      if (gate) {
-        const Vec2 xl = camL.PixelToNormalized(s.centre_px[0]);
-        line = E * Vec3(xl.x(), xl.y(), 1.0);
-        const double norm = std::hypot(line.x(), line.y());
-        if (norm > 0.0) line /= norm;
-      }
-      int best = -1, best_area = 0;
-      for (int k = 1; k < count; ++k) {
-        const int area = stats_.at<int>(k, cv::CC_STAT_AREA);
-        if (area < options_.min_area_px || area <= best_area) continue;
-        if (gate) {
-          const Vec2 xr = camR.PixelToNormalized(
-              Vec2(centroids_.at<double>(k, 0), centroids_.at<double>(k, 1)));
-          if (std::abs(line.dot(Vec3(xr.x(), xr.y(), 1.0))) * f_right > options_.epipolar_band_px) continue;
-        }
-        best = k;
-        best_area = area;
-      }
-      if (best < 0) continue;
-      const cv::Rect box(stats_.at<int>(best, cv::CC_STAT_LEFT), stats_.at<int>(best, cv::CC_STAT_TOP),
-                         stats_.at<int>(best, cv::CC_STAT_WIDTH), stats_.at<int>(best, cv::CC_STAT_HEIGHT));
-      s.found[c] = true;
-      s.area_px[c] = best_area;
-      s.centre_px[c] = ComponentCentre(labels_, best, box, options_.centre,
-                                       rig_.camera(geometry::kSides[c]), options_.auto_fill_ratio);
-    }
-  }
-
-  // 2. Triangulation with the perspective-bias correction: the blob centre is the centre
-  // of the silhouette ellipse, not the projection of the sphere centre (SPEC §4); the
-  // offset depends on the (unknown) centre, so iterate: triangulate, predict the offset
-  // at that centre, subtract it from the measurement, triangulate again.
   cv::Mat P[2];
   for (int c = 0; c < 2; ++c) {
     const Eigen::Matrix<double, 3, 4> m = rig_.C_T_H(geometry::kSides[c]).matrix().topRows<3>();
@@ -231,17 +237,14 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     *X_H = Vec3(X.at<double>(0, 0), X.at<double>(1, 0), X.at<double>(2, 0)) / w;
     return X_H->allFinite();
   };
-
-  int triangulated = 0;
-  std::string problem;
-  for (int i = 0; i < n; ++i) {
-    BlobSphere& s = detail.spheres[i];
-    if (!s.found[0] || !s.found[1]) {
-      if (problem.empty())
-        problem = "sphere " + marker_.spheres[i].name + " not found in the " +
-                  (s.found[0] ? "right" : "left") + " image";
-      continue;
-    }
+  // Triangulation with the perspective-bias correction: the blob centre is the centre of
+  // the silhouette ellipse, not the projection of the sphere centre (SPEC §4); the offset
+  // depends on the (unknown) centre, so iterate: triangulate, predict the offset at that
+  // centre, subtract it from the measurement, triangulate again. Then plausibility: in
+  // front of both cameras, reprojecting onto both blobs.
+  auto triangulate_sphere = [&](int i, BlobCandidate* cand) {
+    BlobSphere& s = cand->sphere;
+    const std::string& name = marker_.spheres[i].name;
     const double r = marker_.spheres[i].radius_m;
     Vec2 px[2] = {s.centre_px[0], s.centre_px[1]};
     Vec3 X_H;
@@ -258,10 +261,9 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
       ok = ok && triangulate(px, &X_H);
     }
     if (!ok) {
-      if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " did not triangulate";
-      continue;
+      cand->problem = "sphere " + name + " did not triangulate";
+      return;
     }
-    // Plausibility: in front of both cameras, reprojects onto both blobs.
     double reproj = 0.0;
     for (int c = 0; c < 2 && ok; ++c) {
       const Side side = geometry::kSides[c];
@@ -277,23 +279,100 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     s.centre_H = X_H;
     s.reprojection_px = reproj;
     if (!ok) {
-      if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " behind a camera";
-      continue;
+      cand->problem = "sphere " + name + " behind a camera";
+    } else if (reproj > options_.max_reprojection_px) {
+      cand->problem = "sphere " + name + " reprojects " + std::to_string(reproj) + " px off";
+    } else {
+      s.triangulated = true;
     }
-    if (reproj > options_.max_reprojection_px) {
+  };
+
+  // 1. Candidates per sphere: the largest `candidates_per_colour` components of its bit in
+  // the left image; for each, the largest component in the right image inside its epipolar
+  // band; triangulated.
+  std::vector<std::vector<BlobCandidate>> cands(static_cast<std::size_t>(n));
+  std::string problem;
+  for (int i = 0; i < n; ++i) {
+    struct Blob {
+      int area;
+      Vec2 centre_px, centroid_px;
+    };
+    std::vector<Blob> blobs[2];
+    for (int c = 0; c < 2; ++c) {
+      cv::bitwise_and(codes_.code[c], cv::Scalar(1 << i), plane_);
+      const int count = cv::connectedComponentsWithStats(plane_, labels_, stats_, centroids_, 8, CV_32S);
+      std::vector<int> order;
+      for (int k = 1; k < count; ++k)
+        if (stats_.at<int>(k, cv::CC_STAT_AREA) >= options_.min_area_px) order.push_back(k);
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return stats_.at<int>(a, cv::CC_STAT_AREA) > stats_.at<int>(b, cv::CC_STAT_AREA);
+      });
+      // The left image's few largest; in the right image every one may be someone's match.
+      if (c == 0 && static_cast<int>(order.size()) > options_.candidates_per_colour)
+        order.resize(static_cast<std::size_t>(options_.candidates_per_colour));
+      for (const int k : order) {
+        const cv::Rect box(stats_.at<int>(k, cv::CC_STAT_LEFT), stats_.at<int>(k, cv::CC_STAT_TOP),
+                           stats_.at<int>(k, cv::CC_STAT_WIDTH), stats_.at<int>(k, cv::CC_STAT_HEIGHT));
+        blobs[c].push_back({stats_.at<int>(k, cv::CC_STAT_AREA),
+                            ComponentCentre(labels_, k, box, options_.centre, rig_.camera(geometry::kSides[c]),
+                                            options_.auto_fill_ratio),
+                            Vec2(centroids_.at<double>(k, 0), centroids_.at<double>(k, 1))});
+      }
+    }
+    if (blobs[0].empty() || blobs[1].empty()) {
       if (problem.empty())
-        problem = "sphere " + marker_.spheres[i].name + " reprojects " + std::to_string(reproj) + " px off";
+        problem = "sphere " + marker_.spheres[i].name + " not found in the " + (blobs[0].empty() ? "left" : "right") +
+                  " image";
       continue;
     }
-    s.triangulated = true;
-    ++triangulated;
+    for (const Blob& left : blobs[0]) {
+      const Blob* match = nullptr;
+      if (options_.epipolar_band_px > 0.0) {
+        const Vec2 xl = camL.PixelToNormalized(left.centre_px);
+        Vec3 line = E * Vec3(xl.x(), xl.y(), 1.0);
+        const double norm = std::hypot(line.x(), line.y());
+        if (norm > 0.0) line /= norm;
+        for (const Blob& right : blobs[1]) {  // largest first: the first in the band wins
+          const Vec2 xr = camR.PixelToNormalized(right.centroid_px);
+          if (std::abs(line.dot(Vec3(xr.x(), xr.y(), 1.0))) * f_right <= options_.epipolar_band_px) {
+            match = &right;
+            break;
+          }
+        }
+      } else {
+        match = &blobs[1].front();
+      }
+      if (!match) {
+        if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " not found in the right image";
+        continue;
+      }
+      BlobCandidate cand;
+      cand.sphere.found[0] = cand.sphere.found[1] = true;
+      cand.sphere.area_px[0] = left.area;
+      cand.sphere.area_px[1] = match->area;
+      cand.sphere.centre_px[0] = left.centre_px;
+      cand.sphere.centre_px[1] = match->centre_px;
+      triangulate_sphere(i, &cand);
+      if (cand.sphere.triangulated) {
+        cands[i].push_back(cand);
+      } else {
+        if (problem.empty()) problem = cand.problem;
+        if (cands[i].empty()) detail.spheres[i] = cand.sphere;  // what was seen, for the detail
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (cands[i].empty()) {
+      out.message = problem.empty() ? "sphere " + marker_.spheres[i].name + " not found" : problem;
+      out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      return out;
+    }
   }
 
-  if (triangulated < n) {
-    out.message = problem;
-    out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return out;
-  }
+  // 2. The candidates that together keep the marker's geometry best.
+  std::vector<int> choice;
+  ChooseConsistent(marker_, cands, &choice);
+  for (int i = 0; i < n; ++i) detail.spheres[i] = cands[i][choice[i]].sphere;
 
   // 3. Rigid fit of the model centres onto the triangulated ones (least squares, no scale).
   Eigen::Matrix3Xd src(3, n), dst(3, n);

@@ -1,7 +1,8 @@
 // The classical baseline the paper argues against (Myint et al. §1, §6): 2D features first,
-// 3D afterwards. Per sphere, the largest blob of its colour in each image, its centre,
-// the perspective bias of a sphere's image centre corrected, stereo triangulation, then
-// the least-squares rigid fit (Umeyama) of the model centres. Same per-frame shape as
+// 3D afterwards. Per sphere, the few largest blobs of its colour in the left image, each
+// with its epipolar match in the right, their centres, the perspective bias of a sphere's
+// image centre corrected, stereo triangulation; the combination that keeps the marker's
+// geometry best, then the least-squares rigid fit (Umeyama) of the model centres. Same per-frame shape as
 // PoseEstimator (docs/baseline.md); reports the SPEC §4 model fitness at its pose so the
 // two are judged by the same F >= 0.5 detection rule.
 #pragma once
@@ -40,6 +41,11 @@ struct BlobEstimatorOptions {
   /// Smallest accepted component, px² (a 40 mm sphere at 1.0 m is ~200 px² on the default
   /// rig; noise speckle and colour fringes are a few px²).
   int min_area_px = 20;
+  /// Blobs tried per sphere colour in the left image (the largest first): each with its
+  /// epipolar match is triangulated, and the combination whose centres keep the marker's
+  /// inter-centre distances best is fitted (a hypothesis-and-verify step; 1: the largest
+  /// blob only, as a plain blob detector).
+  int candidates_per_colour = 3;
   /// Accept in the right image only components whose centre lies within this distance of
   /// the left centre's epipolar line, px (0: no epipolar gate, the largest blob wins).
   double epipolar_band_px = 8.0;

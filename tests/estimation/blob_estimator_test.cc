@@ -278,6 +278,53 @@ TEST(BlobEstimatorTest, EpipolarBandRejectsADistractorOffTheLine) {
   EXPECT_FALSE(b.detected);
 }
 
+// Distractors of the marker's colours larger than its spheres, in both images (so on the
+// epipolar lines: a real ball off the marker), over seeded poses: the largest blob of a
+// colour is then not the marker's. Trying the few largest per colour and keeping the
+// combination that fits the marker's geometry finds the marker; the largest blob alone
+// does not.
+TEST(BlobEstimatorTest, CandidatesThatFitTheMarkersGeometryBeatLargerDistractors) {
+  const auto rig = geometry::StereoRig::Default();
+  const auto marker = marker::MarkerModel::Default();
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const render::MarkerRenderer renderer(rig, {});
+  int found = 0, found_largest_only = 0;
+  const int n = 20;
+  for (int k = 0; k < n; ++k) {
+    const Isometry3 T = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0.03 * u(rng), 0.03 * u(rng), 0.15 * u(rng)),
+                                               Vec3(0.55 + 0.15 * u(rng), 0.05 * u(rng), 0.04 * u(rng)));
+    auto im = renderer.Render(marker, T);
+    // A ball of sphere i's colour, 1.6x its radius, 0.12-0.2 m beside the marker at its depth.
+    const int i = k % 3;
+    const Vec3 ball_H = T.translation() + Vec3(0.0, (u(rng) > 0 ? 1 : -1) * (0.12 + 0.04 * (1 + u(rng))), 0.03 * u(rng));
+    const cv::Scalar colour = i == 0 ? cv::Scalar(20, 20, 230) : i == 1 ? cv::Scalar(20, 200, 20) : cv::Scalar(230, 30, 20);
+    bool in_view = true;
+    for (int c = 0; c < 2; ++c) {
+      const auto side = geometry::kSides[c];
+      const auto q = rig.Project(side, ball_H);
+      const double r_px = 1.6 * rig.camera(side).intrinsics().fx * marker.spheres[static_cast<std::size_t>(i)].radius_m /
+                          (rig.C_T_H(side) * ball_H).z();
+      in_view &= q && q->x() > r_px && q->x() < rig.width() - r_px && q->y() > r_px && q->y() < rig.height() - r_px;
+      if (q) cv::circle(im.image[c], cv::Point2d(q->x(), q->y()), static_cast<int>(r_px), colour, cv::FILLED);
+    }
+    ASSERT_TRUE(in_view) << k;
+    BlobEstimatorOptions largest_only;
+    largest_only.candidates_per_colour = 1;
+    const FrameEstimate a = BlobEstimator(rig, marker, BlobEstimatorOptions{}).ProcessFrame(im.image[0], im.image[1]);
+    const FrameEstimate b = BlobEstimator(rig, marker, largest_only).ProcessFrame(im.image[0], im.image[1]);
+    if (a.detected) {
+      ++found;
+      EXPECT_LT(testing::PositionError(a.H_T_M, T), 0.003) << "pose " << k;
+    }
+    found_largest_only += b.detected;
+  }
+  std::printf("larger distractors: %d/%d found with 3 candidates per colour, %d with the largest blob only\n", found,
+              n, found_largest_only);
+  EXPECT_EQ(found, n);
+  EXPECT_EQ(found_largest_only, 0);
+}
+
 TEST(BlobEstimatorTest, PlainWaterIsNotDetected) {
   const auto rig = geometry::StereoRig::Default();
   const auto marker = marker::MarkerModel::Default();
