@@ -20,7 +20,7 @@ namespace stereodock::apps {
 namespace {
 
 struct CalibrateArgs {
-  std::string left, right, sbs, out, board = "9x6";
+  std::string left, right, sbs, out, board = "9x6", model = "plumb_bob";
   double square_m = 0.025;
   long first_index = 0;
   int every = 1;
@@ -42,6 +42,13 @@ int RunCalibrate(const CalibrateArgs& a) {
   o.board.square_m = a.square_m;
   o.min_pairs = a.min_pairs;
   o.free_k3 = a.free_k3;
+  const auto model = geometry::ParseDistortionModel(a.model);
+  if (!model)
+    throw InputError("command line", "--model",
+                     "'" + a.model + "' is not a lens model: plumb_bob, rational_polynomial or fisheye");
+  o.model = *model;
+  if (a.free_k3 && o.model != geometry::DistortionModel::kPlumbBob)
+    throw InputError("command line", "--free-k3", "is for --model plumb_bob (the other models fit all their coefficients)");
   std::string why;
   if (!o.board.IsValid(&why)) throw InputError("command line", "--board", why);
   io::StereoSourceOptions so;
@@ -89,11 +96,16 @@ int RunCalibrate(const CalibrateArgs& a) {
   for (std::size_t k = 0; k < std::min<std::size_t>(3, order.size()); ++k)
     std::printf(" frame %ld %.3f px", index[static_cast<std::size_t>(r.pairs_used[order[k]])], r.pair_rms_px[order[k]]);
   std::printf("\n");
+  static const char* const kRadTanNames[] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+  static const char* const kFisheyeNames[] = {"k1", "k2", "k3", "k4"};
+  std::printf("lens model %s\n", geometry::DistortionModelName(o.model));
   for (const geometry::Side side : geometry::kSides) {
     const auto& k = r.rig.camera(side).intrinsics();
-    std::printf("%-5s fx %.2f fy %.2f cx %.2f cy %.2f px; k1 %.4f k2 %.4f p1 %.5f p2 %.5f k3 %.4f\n",
-                geometry::SideName(side), k.fx, k.fy, k.cx, k.cy, k.distortion[0], k.distortion[1],
-                k.distortion[2], k.distortion[3], k.distortion[4]);
+    std::printf("%-5s fx %.2f fy %.2f cx %.2f cy %.2f px;", geometry::SideName(side), k.fx, k.fy, k.cx, k.cy);
+    const char* const* names = k.model == geometry::DistortionModel::kFisheye ? kFisheyeNames : kRadTanNames;
+    for (int i = 0; i < geometry::DistortionCoefficientCount(k.model); ++i)
+      std::printf(" %s %.5g", names[i], k.distortion[static_cast<std::size_t>(i)]);
+    std::printf("\n");
   }
   const geometry::Vec3& t = r.rig.t_R_L();
   std::printf("baseline %.2f mm (T = %.2f, %.2f, %.2f mm)\n", 1e3 * r.rig.baseline_m(), 1e3 * t.x(), 1e3 * t.y(),
@@ -125,7 +137,12 @@ Command AddCalibrateCommand(CLI::App& app) {
   sub->add_option("--min-pairs", a->min_pairs, "fewer pairs with the board in both images: an error")
       ->check(CLI::Range(3, 100000))
       ->capture_default_str();
-  sub->add_flag("--free-k3", a->free_k3, "estimate the third radial coefficient too (needs many well-spread views)");
+  sub->add_option("--model", a->model,
+                  "lens model: plumb_bob (k1 k2 p1 p2 [k3]), rational_polynomial (8 coefficients, "
+                  "cv::CALIB_RATIONAL_MODEL) or fisheye (cv::fisheye, k1..k4)")
+      ->capture_default_str();
+  sub->add_flag("--free-k3", a->free_k3,
+                "plumb_bob: estimate the third radial coefficient too (needs many well-spread views)");
   return {sub, [a] {
             // --sbs with --left/--right is refused by io::StereoSource, as for `run`.
             if (a->sbs.empty() && (a->left.empty() || a->right.empty()))

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 #include <regex>
@@ -124,7 +125,22 @@ class Reader {
     return m.v;
   }
 
-  void ReadCamera(const std::string& k_name, const std::string& d_name, CameraIntrinsics* k) const {
+  /// The optional top-level `distortion_model` (ROS names; "fisheye" is "equidistant").
+  std::optional<geometry::DistortionModel> ReadModel() const {
+    const cv::FileNode n = fs_["distortion_model"];
+    if (n.empty() || n.isNone()) return std::nullopt;
+    if (!n.isString())
+      Fail("distortion_model", std::string("must be a model name, got ") + NodeTypeName(n));
+    const auto m = geometry::ParseDistortionModel(n.string());
+    if (!m)
+      Fail("distortion_model", "'" + n.string() +
+                                   "' is not a supported model (plumb_bob, rational_polynomial, "
+                                   "equidistant or its synonym fisheye)");
+    return m;
+  }
+
+  void ReadCamera(const std::string& k_name, const std::string& d_name,
+                  std::optional<geometry::DistortionModel> model, CameraIntrinsics* k) const {
     const Matrix K = ReadShaped(k_name, 3, 3);
     const double tol = 1e-9 * std::max(1.0, std::abs(K(0, 0)));
     if (std::abs(K(1, 0)) > tol || std::abs(K(2, 0)) > tol || std::abs(K(2, 1)) > tol ||
@@ -138,11 +154,41 @@ class Reader {
     k->cx = K(0, 2);
     k->cy = K(1, 2);
     const std::vector<double> D = ReadVector(d_name);
-    if (D.size() != 4 && D.size() != 5)
-      Fail(d_name, "has " + std::to_string(D.size()) +
-                       " coefficients, expected 4 or 5 (k1, k2, p1, p2[, k3])");
+    k->model = model ? *model : ModelOfCount(d_name, D.size());
+    const std::string count = "has " + std::to_string(D.size()) + " coefficients";
+    switch (k->model) {
+      case geometry::DistortionModel::kPlumbBob:
+        if (D.size() != 4 && D.size() != 5)
+          Fail(d_name, count + "; distortion_model plumb_bob takes 4 or 5 (k1, k2, p1, p2[, k3])");
+        break;
+      case geometry::DistortionModel::kRational:
+        if (D.size() != 8)
+          Fail(d_name, count + "; distortion_model rational_polynomial takes 8 (k1, k2, p1, p2, k3, k4, k5, k6)");
+        break;
+      case geometry::DistortionModel::kFisheye:
+        if (D.size() != 4)
+          Fail(d_name, count + "; distortion_model " + (fs_["distortion_model"].string()) +
+                           " (cv::fisheye) takes 4 (k1, k2, k3, k4)");
+        break;
+    }
     k->distortion = {};
     for (std::size_t i = 0; i < D.size(); ++i) k->distortion[i] = D[i];
+  }
+
+  /// Without `distortion_model`, the count decides: 4 or 5 plumb_bob, 8 rational_polynomial.
+  geometry::DistortionModel ModelOfCount(const std::string& d_name, std::size_t n) const {
+    if (n == 4 || n == 5) return geometry::DistortionModel::kPlumbBob;
+    if (n == 8) return geometry::DistortionModel::kRational;
+    const std::string supported =
+        "; supported: 4 or 5 (plumb_bob: k1, k2, p1, p2[, k3]), 8 (rational_polynomial: k1, k2, p1, p2, "
+        "k3, k4, k5, k6), or 4 with distortion_model: equidistant (fisheye)";
+    if (n == 12)
+      Fail(d_name, "has 12 coefficients, OpenCV's thin prism model (cv::CALIB_THIN_PRISM_MODEL), which is "
+                   "not supported" + supported);
+    if (n == 14)
+      Fail(d_name, "has 14 coefficients, OpenCV's tilted model (cv::CALIB_TILTED_MODEL), which is not "
+                   "supported" + supported);
+    Fail(d_name, "has " + std::to_string(n) + " coefficients" + supported);
   }
 
  private:
@@ -336,8 +382,9 @@ geometry::StereoRig ParseStereoCalibration(const std::string& text, const std::s
   CameraIntrinsics left, right;
   left.width = right.width = r.PositiveInt("image_width");
   left.height = right.height = r.PositiveInt("image_height");
-  r.ReadCamera("K1", "D1", &left);
-  r.ReadCamera("K2", "D2", &right);
+  const std::optional<geometry::DistortionModel> model = r.ReadModel();
+  r.ReadCamera("K1", "D1", model, &left);
+  r.ReadCamera("K2", "D2", model, &right);
 
   const Matrix Rm = r.ReadShaped("R", 3, 3);
   Mat3 R;
@@ -381,14 +428,25 @@ std::string FormatStereoCalibration(const geometry::StereoRig& rig) {
   const auto& kr = rig.camera(geometry::Side::kRight).intrinsics();
   STEREODOCK_CHECK_MSG(kl.width == kr.width && kl.height == kr.height,
                        "the calibration format has one image size for both cameras");
+  // One distortion_model for both cameras: a plumb_bob camera beside a rational one is
+  // written as rational_polynomial (the same lens with k4 = k5 = k6 = 0); a fisheye beside a
+  // radial-tangential camera has no common model.
+  using geometry::DistortionModel;
+  DistortionModel model = kl.model;
+  if (kl.model != kr.model) {
+    STEREODOCK_CHECK_MSG(kl.model != DistortionModel::kFisheye && kr.model != DistortionModel::kFisheye,
+                         "the calibration format has one distortion model for both cameras");
+    model = DistortionModel::kRational;
+  }
+  const int n = geometry::DistortionCoefficientCount(model);
   cv::FileStorage fs(
       ".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   auto K = [](const CameraIntrinsics& k) -> cv::Mat {
     return (cv::Mat_<double>(3, 3) << k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
   };
-  auto D = [](const CameraIntrinsics& k) {
-    cv::Mat d(1, 5, CV_64F);
-    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = k.distortion[i];
+  auto D = [n](const CameraIntrinsics& k) {
+    cv::Mat d(1, n, CV_64F);
+    for (int i = 0; i < n; ++i) d.at<double>(0, i) = k.distortion[static_cast<std::size_t>(i)];
     return d;
   };
   cv::Mat R(3, 3, CV_64F), T(3, 1, CV_64F);
@@ -397,6 +455,7 @@ std::string FormatStereoCalibration(const geometry::StereoRig& rig) {
     T.at<double>(i, 0) = rig.t_R_L()(i);
   }
   fs << "image_width" << kl.width << "image_height" << kl.height;
+  fs << "distortion_model" << geometry::DistortionModelName(model);
   fs << "K1" << K(kl) << "D1" << D(kl) << "K2" << K(kr) << "D2" << D(kr);
   fs << "R" << R << "T" << T;
   return fs.releaseAndGetString();

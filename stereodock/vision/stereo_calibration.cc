@@ -1,6 +1,7 @@
 // Stereo calibration from chessboard views (OpenCV calib3d).
 #include "stereodock/vision/stereo_calibration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -60,16 +61,29 @@ std::optional<std::vector<cv::Point2f>> FindChessboard(const cv::Mat& image, con
 
 namespace {
 
-geometry::CameraIntrinsics ToIntrinsics(const cv::Mat& K, const cv::Mat& D, cv::Size size) {
+geometry::CameraIntrinsics ToIntrinsics(const cv::Mat& K, const cv::Mat& D, cv::Size size,
+                                        geometry::DistortionModel model) {
   geometry::CameraIntrinsics k;
+  k.model = model;
   k.width = size.width;
   k.height = size.height;
   k.fx = K.at<double>(0, 0);
   k.fy = K.at<double>(1, 1);
   k.cx = K.at<double>(0, 2);
   k.cy = K.at<double>(1, 2);
-  for (int i = 0; i < 5; ++i) k.distortion[static_cast<std::size_t>(i)] = i < static_cast<int>(D.total()) ? D.at<double>(i) : 0.0;
+  const int n = std::min(geometry::DistortionCoefficientCount(model), static_cast<int>(D.total()));
+  for (int i = 0; i < n; ++i) k.distortion[static_cast<std::size_t>(i)] = D.at<double>(i);
   return k;
+}
+
+// RMS reprojection error (px) of one view of the board in one camera.
+double ViewRms(const std::vector<cv::Point2f>& seen, const std::vector<cv::Point2d>& projected) {
+  double sq = 0.0;
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    const double dx = seen[j].x - projected[j].x, dy = seen[j].y - projected[j].y;
+    sq += dx * dx + dy * dy;
+  }
+  return std::sqrt(sq / static_cast<double>(seen.size()));
 }
 
 }  // namespace
@@ -123,17 +137,28 @@ StereoCalibrationResult StereoCalibrator::Calibrate() const {
   r.pairs_used = used_;
   r.pairs_rejected = rejected_;
   const std::vector<std::vector<cv::Point3f>> obj(static_cast<std::size_t>(n), ChessboardCorners(options_.board));
-  const int dist_flags = options_.free_k3 ? 0 : cv::CALIB_FIX_K3;
   const cv::TermCriteria crit(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-10);
-  cv::Mat K1, D1, K2, D2, R, T, E, F, per_view;
-  std::vector<cv::Mat> rv, tv;
-  cv::calibrateCamera(obj, left_, size_, K1, D1, rv, tv, dist_flags, crit);
-  cv::calibrateCamera(obj, right_, size_, K2, D2, rv, tv, dist_flags, crit);
-  r.rms_px = cv::stereoCalibrate(obj, left_, right_, K1, D1, K2, D2, size_, R, T, E, F, per_view,
-                                 cv::CALIB_USE_INTRINSIC_GUESS | dist_flags, crit);
-  for (int i = 0; i < n; ++i) {
-    const double el = per_view.at<double>(i, 0), er = per_view.at<double>(i, 1);
-    r.pair_rms_px.push_back(std::sqrt(0.5 * (el * el + er * er)));
+  cv::Mat K1, D1, K2, D2, R, T;
+  try {
+    if (options_.model == geometry::DistortionModel::kFisheye) {
+      CalibrateFisheye(obj, K1, D1, K2, D2, R, T, &r);
+    } else {
+      int dist_flags = options_.model == geometry::DistortionModel::kRational ? cv::CALIB_RATIONAL_MODEL : 0;
+      if (options_.model == geometry::DistortionModel::kPlumbBob && !options_.free_k3) dist_flags |= cv::CALIB_FIX_K3;
+      cv::Mat E, F, per_view;
+      std::vector<cv::Mat> rv, tv;
+      cv::calibrateCamera(obj, left_, size_, K1, D1, rv, tv, dist_flags, crit);
+      cv::calibrateCamera(obj, right_, size_, K2, D2, rv, tv, dist_flags, crit);
+      r.rms_px = cv::stereoCalibrate(obj, left_, right_, K1, D1, K2, D2, size_, R, T, E, F, per_view,
+                                     cv::CALIB_USE_INTRINSIC_GUESS | dist_flags, crit);
+      for (int i = 0; i < n; ++i) {
+        const double el = per_view.at<double>(i, 0), er = per_view.at<double>(i, 1);
+        r.pair_rms_px.push_back(std::sqrt(0.5 * (el * el + er * er)));
+      }
+    }
+  } catch (const cv::Exception& e) {
+    throw CalibrationError(std::string("OpenCV's calibration failed (") + e.err +
+                           "); more, better spread views of the whole board usually help");
   }
   geometry::Mat3 Rm;
   geometry::Vec3 tm;
@@ -141,8 +166,48 @@ StereoCalibrationResult StereoCalibrator::Calibrate() const {
     tm(a) = T.at<double>(a);
     for (int b = 0; b < 3; ++b) Rm(a, b) = R.at<double>(a, b);
   }
-  r.rig = geometry::StereoRig(ToIntrinsics(K1, D1, size_), ToIntrinsics(K2, D2, size_), Rm, tm);
+  r.rig = geometry::StereoRig(ToIntrinsics(K1, D1, size_, options_.model), ToIntrinsics(K2, D2, size_, options_.model),
+                              Rm, tm);
   return r;
+}
+
+void StereoCalibrator::CalibrateFisheye(const std::vector<std::vector<cv::Point3f>>& obj, cv::Mat& K1, cv::Mat& D1,
+                                        cv::Mat& K2, cv::Mat& D2, cv::Mat& R, cv::Mat& T,
+                                        StereoCalibrationResult* r) const {
+  // cv::fisheye wants double-precision views; each camera alone first, then the pair from
+  // those guesses (intrinsics refined, skew held at 0).
+  std::vector<std::vector<cv::Point3d>> obj_d;
+  for (const auto& v : obj) obj_d.emplace_back(v.begin(), v.end());
+  std::vector<std::vector<cv::Point2d>> left_d, right_d;
+  for (const auto& v : left_) left_d.emplace_back(v.begin(), v.end());
+  for (const auto& v : right_) right_d.emplace_back(v.begin(), v.end());
+  const cv::TermCriteria crit(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12);
+  const int flags = cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW;
+  std::vector<cv::Vec3d> rv, tv;
+  cv::fisheye::calibrate(obj_d, left_d, size_, K1, D1, rv, tv, flags, crit);
+  cv::fisheye::calibrate(obj_d, right_d, size_, K2, D2, cv::noArray(), cv::noArray(), flags, crit);
+  r->rms_px = cv::fisheye::stereoCalibrate(obj_d, left_d, right_d, K1, D1, K2, D2, size_, R, T,
+                                           flags | cv::fisheye::CALIB_USE_INTRINSIC_GUESS, crit);
+  // Per pair (cv::fisheye::stereoCalibrate gives none): the board's pose in the left camera
+  // from its undistorted corners, the right one through (R, T), both projected back.
+  const cv::Matx33d Rm(R);
+  const cv::Vec3d t(T);
+  for (std::size_t i = 0; i < obj_d.size(); ++i) {
+    std::vector<cv::Point2d> undistorted;
+    cv::fisheye::undistortPoints(left_d[i], undistorted, K1, D1);
+    cv::Vec3d rvec, tvec;
+    cv::solvePnP(obj_d[i], undistorted, cv::Matx33d::eye(), cv::noArray(), rvec, tvec);
+    cv::Matx33d Rl;
+    cv::Rodrigues(rvec, Rl);
+    cv::Vec3d rvec_r;
+    cv::Rodrigues(Rm * Rl, rvec_r);
+    const cv::Vec3d tvec_r = Rm * tvec + t;
+    std::vector<cv::Point2d> pl, pr;
+    cv::fisheye::projectPoints(obj_d[i], pl, rvec, tvec, K1, D1);
+    cv::fisheye::projectPoints(obj_d[i], pr, rvec_r, tvec_r, K2, D2);
+    const double el = ViewRms(left_[i], pl), er = ViewRms(right_[i], pr);
+    r->pair_rms_px.push_back(std::sqrt(0.5 * (el * el + er * er)));
+  }
 }
 
 StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left, const std::vector<cv::Mat>& right,

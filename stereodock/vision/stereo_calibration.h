@@ -1,6 +1,8 @@
 // Stereo calibration from chessboard views, with OpenCV's calib3d: corners by
 // cv::findChessboardCorners + cv::cornerSubPix, each camera by cv::calibrateCamera, then the
-// pair by cv::stereoCalibrate (intrinsics refined from those guesses). The result is the
+// pair by cv::stereoCalibrate (intrinsics refined from those guesses); for the rational lens
+// model with cv::CALIB_RATIONAL_MODEL, for a fisheye lens cv::fisheye::calibrate and
+// cv::fisheye::stereoCalibrate instead. The result is the
 // StereoRig that io::SaveStereoCalibration writes in the calibration-file format the rest of
 // stereodock reads (SPEC §3; OpenCV's X_right = R * X_left + T, T in metres).
 #pragma once
@@ -27,7 +29,10 @@ struct ChessboardSpec {
 struct StereoCalibrationOptions {
   ChessboardSpec board;
   int min_pairs = 8;        ///< fewer pairs with the board found in both images: an error
-  bool free_k3 = false;     ///< estimate k3 too (needs many, well-spread views); else k3 = 0
+  /// The lens model fitted: plumb_bob (k1 k2 p1 p2, k3 with free_k3), rational_polynomial
+  /// (all 8 coefficients) or fisheye (k1..k4).
+  geometry::DistortionModel model = geometry::DistortionModel::kPlumbBob;
+  bool free_k3 = false;     ///< plumb_bob: estimate k3 too (needs many, well-spread views); else k3 = 0
   bool IsValid(std::string* why) const;
 };
 
@@ -62,11 +67,16 @@ class StereoCalibrator {
   bool Add(const cv::Mat& left, const cv::Mat& right);
   int pairs_seen() const { return seen_; }
   int pairs_found() const { return static_cast<int>(left_.size()); }
-  /// cv::calibrateCamera for each camera, then cv::stereoCalibrate. Pair indices in the
-  /// result count the Add calls from 0. Throws CalibrationError with fewer than min_pairs.
+  /// cv::calibrateCamera for each camera, then cv::stereoCalibrate (fisheye: their
+  /// cv::fisheye counterparts). Pair indices in the result count the Add calls from 0.
+  /// Throws CalibrationError with fewer than min_pairs, or when OpenCV's fit fails.
   StereoCalibrationResult Calibrate() const;
 
  private:
+  /// The fisheye branch of Calibrate: K, D, R, T and the RMS errors into `r`.
+  void CalibrateFisheye(const std::vector<std::vector<cv::Point3f>>& obj, cv::Mat& K1, cv::Mat& D1, cv::Mat& K2,
+                        cv::Mat& D2, cv::Mat& R, cv::Mat& T, StereoCalibrationResult* r) const;
+
   StereoCalibrationOptions options_;
   cv::Size size_;
   int seen_ = 0;

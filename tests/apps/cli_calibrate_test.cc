@@ -82,7 +82,37 @@ TEST_F(CliCalibrate, BadInputsAreOneLineErrorsNamingTheOption) {
   ExpectOneLineError(RunCli({"calibrate", "--left", *dir_ + "/nope/%02d.png", "--right", Right(), "--out", out}),
                      {"--left"});
   ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--out", out}), {"--right", "required"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--right", Right(), "--model", "thin_prism", "--out", out}),
+                     {"--model", "plumb_bob, rational_polynomial or fisheye"});
+  ExpectOneLineError(RunCli({"calibrate", "--left", Left(), "--right", Right(), "--model", "fisheye", "--free-k3",
+                             "--out", out}),
+                     {"--free-k3", "plumb_bob"});
   EXPECT_FALSE(fs::exists(out));
+}
+
+// `--model fisheye` on views rendered through a fisheye rig: a file with distortion_model
+// equidistant and k1..k4 that projects like the true rig.
+TEST(CliCalibrateFisheye, WritesAFisheyeCalibrationThatProjectsLikeTheTrueRig) {
+  const std::string dir = MakeTempDir("calibrate_fisheye");
+  const vision::ChessboardSpec board{cv::Size(9, 6), 0.03};
+  const geometry::StereoRig truth = TrueRig(geometry::DistortionModel::kFisheye);
+  const Views v = MakeViews(truth, board, 20, 1, 1.3, 0.45);  // as StereoCalibrationTest
+  for (const char* side : {"left", "right"}) fs::create_directories(dir + "/" + side);
+  for (std::size_t k = 0; k < v.left.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%02zu.png", k);
+    cv::imwrite(dir + "/left" + name, v.left[k]);
+    cv::imwrite(dir + "/right" + name, v.right[k]);
+  }
+  const std::string out = dir + "/calib.yaml";
+  const CliResult r = RunCli({"calibrate", "--left", dir + "/left/%02d.png", "--right", dir + "/right/%02d.png",
+                              "--board", "9x6", "--square", "0.03", "--model", "fisheye", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("lens model equidistant"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" k4 "), std::string::npos) << r.out;
+  const geometry::StereoRig rig = io::LoadStereoCalibration(out);
+  for (const geometry::Side s : geometry::kSides) EXPECT_EQ(rig.camera(s).model(), geometry::DistortionModel::kFisheye);
+  EXPECT_LT(MaxProjectionDifference(truth, rig), 0.6);  // 0.49 px in the library test
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 %YAML:1.0
-# Bad input fixture: D1 has 8 coefficients (OpenCV rational model), not 4 or 5.
+# Valid fixture: D1 has 8 coefficients and no distortion_model: the rational model
+# (k1 k2 p1 p2 k3 k4 k5 k6); D2 has 5: plumb_bob.
 ---
 image_width: 640
 image_height: 480
@@ -13,7 +14,7 @@ D1: !!opencv-matrix
    rows: 1
    cols: 8
    dt: d
-   data: [ 0., 0., 0., 0., 0., 0., 0., 0. ]
+   data: [ 0.1, -0.02, 0.0006, -0.0004, 0.002, 0.3, 0.03, 0. ]
 K2: !!opencv-matrix
    rows: 3
    cols: 3

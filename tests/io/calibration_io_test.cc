@@ -1,5 +1,7 @@
-// Tests of io/calibration_io: round trips, the shipped default, distortion against
-// cv::projectPoints, and one test per bad calibration fixture in tests/data/.
+// Tests of io/calibration_io: round trips of every lens model, the shipped default, OpenCV's
+// cv::FileStorage reading what we write, distortion against cv::projectPoints and
+// cv::fisheye::projectPoints, the distortion_model key, and one test per bad calibration
+// fixture in tests/data/.
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/file_util.h"
 
@@ -10,6 +12,7 @@
 #include <random>
 
 #include "tests/apps/cli_runner.h"
+#include "tests/geometry/lens_samples.h"
 #include "tests/io/expect_input_error.h"
 #include "tests/test_util.h"
 
@@ -44,7 +47,8 @@ void ExpectSameRig(const StereoRig& a, const StereoRig& b) {
     EXPECT_EQ(ka.fy, kb.fy);
     EXPECT_EQ(ka.cx, kb.cx);
     EXPECT_EQ(ka.cy, kb.cy);
-    for (int i = 0; i < 5; ++i) EXPECT_EQ(ka.distortion[i], kb.distortion[i]) << "D[" << i << "]";
+    EXPECT_EQ(ka.model, kb.model) << SideName(s);
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(ka.distortion[i], kb.distortion[i]) << "D[" << i << "]";
     EXPECT_TRUE(a.C_T_H(s).matrix().isApprox(b.C_T_H(s).matrix(), 1e-12)) << SideName(s);
   }
   EXPECT_TRUE(a.R_R_L().isApprox(b.R_R_L(), 1e-15));
@@ -127,6 +131,149 @@ TEST(CalibrationIo, DistortedCalibrationProjectsLikeCvProjectPoints) {
   EXPECT_GT(compared, 200);
 }
 
+constexpr geometry::DistortionModel kModels[] = {geometry::DistortionModel::kPlumbBob,
+                                                 geometry::DistortionModel::kRational,
+                                                 geometry::DistortionModel::kFisheye};
+
+// A random rig of one lens model (both cameras of it) with random extrinsics.
+StereoRig RandomRig(geometry::DistortionModel model, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const CameraIntrinsics l = testing::RandomLens(model, rng), r = testing::RandomLens(model, rng);
+  return StereoRig(l, r, geometry::RotationFromRollPitchYaw(0.01 * u(rng), 0.02 * u(rng), 0.01 * u(rng)),
+                   Vec3(-0.16 + 0.02 * u(rng), 0.003 * u(rng), 0.003 * u(rng)));
+}
+
+TEST(CalibrationIo, EveryLensModelRoundTripsBitForBit) {
+  std::mt19937_64 rng(31);
+  const std::string dir = testing::MakeTempDir("calib_io_models");
+  for (const auto model : kModels) {
+    for (int k = 0; k < 5; ++k) {
+      const StereoRig rig = RandomRig(model, rng);
+      const std::string path = dir + "/rig.yaml";
+      SaveStereoCalibration(path, rig);
+      EXPECT_TRUE(Contains(ReadFileBytes(path), std::string("distortion_model: ") + geometry::DistortionModelName(model)));
+      ExpectSameRig(LoadStereoCalibration(path), rig);
+    }
+  }
+}
+
+// What we write, OpenCV's own reader reads: the same K, D (the model's count), R and T, and
+// the model's name.
+TEST(CalibrationIo, OpenCvFileStorageReadsOurFilesForEveryModel) {
+  std::mt19937_64 rng(32);
+  for (const auto model : kModels) {
+    const StereoRig rig = RandomRig(model, rng);
+    cv::FileStorage fs(FormatStereoCalibration(rig), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    ASSERT_TRUE(fs.isOpened());
+    EXPECT_EQ(fs["distortion_model"].string(), geometry::DistortionModelName(model));
+    EXPECT_EQ(static_cast<int>(fs["image_width"]), rig.width());
+    EXPECT_EQ(static_cast<int>(fs["image_height"]), rig.height());
+    const char* Kname[2] = {"K1", "K2"};
+    const char* Dname[2] = {"D1", "D2"};
+    for (int c = 0; c < 2; ++c) {
+      const CameraIntrinsics& k = rig.camera(geometry::kSides[c]).intrinsics();
+      cv::Mat K, D;
+      fs[Kname[c]] >> K;
+      fs[Dname[c]] >> D;
+      ASSERT_EQ(K.rows, 3);
+      ASSERT_EQ(K.cols, 3);
+      EXPECT_EQ(cv::norm(K, cv::Mat(testing::CvK(k)), cv::NORM_INF), 0.0);
+      const std::vector<double> d = testing::CvD(k);
+      ASSERT_EQ(static_cast<int>(D.total()), static_cast<int>(d.size())) << Dname[c];
+      for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(D.at<double>(static_cast<int>(i)), d[i]) << Dname[c] << i;
+    }
+    cv::Mat R, T;
+    fs["R"] >> R;
+    fs["T"] >> T;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(T.at<double>(i), rig.t_R_L()(i));
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(R.at<double>(i, j), rig.R_R_L()(i, j));
+    }
+  }
+}
+
+// Written files project, through OpenCV's K, D, R, T and its projection of the model
+// (cv::projectPoints with 5 or 8 coefficients, cv::fisheye::projectPoints), as the loaded rig.
+TEST(CalibrationIo, WrittenFilesOfEveryModelProjectLikeOpenCv) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> ux(0.3, 1.5), uyz(-0.3, 0.3);
+  for (const auto model : kModels) {
+    const StereoRig written = RandomRig(model, rng);
+    const std::string text = FormatStereoCalibration(written);
+    const StereoRig rig = ParseStereoCalibration(text, "mem.yaml");
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    cv::Mat K[2], D[2], R, T;
+    fs["K1"] >> K[0];
+    fs["D1"] >> D[0];
+    fs["K2"] >> K[1];
+    fs["D2"] >> D[1];
+    fs["R"] >> R;
+    fs["T"] >> T;
+    cv::Mat rvec[2] = {cv::Mat::zeros(3, 1, CV_64F), cv::Mat()};
+    cv::Mat tvec[2] = {cv::Mat::zeros(3, 1, CV_64F), T};
+    cv::Rodrigues(R, rvec[1]);
+    int compared = 0;
+    for (int n = 0; n < 300; ++n) {
+      const Vec3 p_H(ux(rng), uyz(rng), uyz(rng));
+      const Vec3 p_L = rig.C_T_H(Side::kLeft) * p_H;
+      for (int c = 0; c < 2; ++c) {
+        const Vec3 p_C = rig.C_T_H(geometry::kSides[c]) * p_H;
+        if (p_C.z() < 0.2 || std::hypot(p_C.x(), p_C.y()) / p_C.z() > 0.8) continue;  // in view
+        std::vector<cv::Point3d> obj = {cv::Point3d(p_L.x(), p_L.y(), p_L.z())};
+        std::vector<cv::Point2d> img;
+        if (model == geometry::DistortionModel::kFisheye)
+          cv::fisheye::projectPoints(obj, img, rvec[c], tvec[c], K[c], D[c]);
+        else
+          cv::projectPoints(obj, rvec[c], tvec[c], K[c], D[c], img);
+        const auto px = rig.Project(geometry::kSides[c], p_H);
+        ASSERT_TRUE(px.has_value());
+        EXPECT_NEAR(px->x(), img[0].x, 1e-6) << geometry::DistortionModelName(model) << " camera " << c;
+        EXPECT_NEAR(px->y(), img[0].y, 1e-6) << geometry::DistortionModelName(model) << " camera " << c;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 300) << geometry::DistortionModelName(model);
+  }
+}
+
+// One model per file: a plumb_bob camera beside a rational one is written as
+// rational_polynomial (the same lens, k4 = k5 = k6 = 0).
+TEST(CalibrationIo, APlumbBobCameraBesideARationalOneIsWrittenAsRational) {
+  std::mt19937_64 rng(34);
+  const StereoRig mixed(testing::RandomLens(geometry::DistortionModel::kPlumbBob, rng),
+                        testing::RandomLens(geometry::DistortionModel::kRational, rng), geometry::Mat3::Identity(),
+                        Vec3(-0.16, 0, 0));
+  const std::string text = FormatStereoCalibration(mixed);
+  EXPECT_TRUE(Contains(text, "distortion_model: rational_polynomial")) << text;
+  const StereoRig back = ParseStereoCalibration(text, "mem.yaml");
+  for (const Side s : geometry::kSides) {
+    EXPECT_EQ(back.camera(s).model(), geometry::DistortionModel::kRational);
+    EXPECT_EQ(back.camera(s).intrinsics().distortion, mixed.camera(s).intrinsics().distortion);
+  }
+  const Vec3 p(0.05, -0.03, 0.7);
+  EXPECT_EQ(*back.camera(Side::kLeft).Project(p), *mixed.camera(Side::kLeft).Project(p));
+}
+
+TEST(CalibrationIo, EightCoefficientsWithoutTheKeyAreTheRationalModel) {
+  const StereoRig rig = LoadStereoCalibration(DataPath("calib_d8.yaml"));
+  const auto& l = rig.camera(Side::kLeft).intrinsics();
+  EXPECT_EQ(l.model, geometry::DistortionModel::kRational);
+  EXPECT_DOUBLE_EQ(l.distortion[5], 0.3);  // k4
+  EXPECT_EQ(rig.camera(Side::kRight).model(), geometry::DistortionModel::kPlumbBob);  // its D2 has 5
+}
+
+TEST(CalibrationIo, AFisheyeFileNamesItsModel) {
+  const StereoRig rig = LoadStereoCalibration(DataPath("calib_fisheye.yaml"));  // distortion_model: fisheye
+  for (const Side s : geometry::kSides) EXPECT_EQ(rig.camera(s).model(), geometry::DistortionModel::kFisheye);
+  EXPECT_DOUBLE_EQ(rig.camera(Side::kLeft).intrinsics().distortion[3], -0.001);  // k4
+  // The same file without the key: 4 coefficients are k1 k2 p1 p2.
+  std::string text = ReadFileBytes(DataPath("calib_fisheye.yaml"));
+  text.replace(text.find("distortion_model: fisheye\n"), 26, "");
+  const StereoRig plumb = ParseStereoCalibration(text, "mem.yaml");
+  EXPECT_EQ(plumb.camera(Side::kLeft).model(), geometry::DistortionModel::kPlumbBob);
+  EXPECT_DOUBLE_EQ(plumb.camera(Side::kLeft).intrinsics().distortion[2], 0.003);  // p1
+}
+
 TEST(CalibrationIo, FourCoefficientColumnDistortionIsAccepted) {
   const StereoRig rig = LoadStereoCalibration(DataPath("calib_d4_column.yaml"));
   const auto& d = rig.camera(Side::kLeft).intrinsics().distortion;
@@ -196,10 +343,50 @@ TEST(CalibrationIoBadInput, ReflectionRIsNotARotation) {
   EXPECT_TRUE(Contains(e.reason(), "det(R)")) << e.reason();
 }
 
-TEST(CalibrationIoBadInput, EightDistortionCoefficientsAreRejected) {
-  const InputError e = CatchInputError([] { LoadStereoCalibration(DataPath("calib_d8.yaml")); });
+TEST(CalibrationIoBadInput, ThinPrismAndTiltedModelsAreNotSupported) {
+  const InputError e = CatchInputError([] { LoadStereoCalibration(DataPath("calib_d12.yaml")); });
   EXPECT_EQ(e.field(), "D1");
-  EXPECT_TRUE(Contains(e.reason(), "8 coefficients")) << e.reason();
+  EXPECT_TRUE(Contains(e.reason(), "12 coefficients")) << e.reason();
+  EXPECT_TRUE(Contains(e.reason(), "thin prism")) << e.reason();
+  EXPECT_TRUE(Contains(e.reason(), "not supported")) << e.reason();
+  std::string text = ReadFileBytes(DataPath("calib_d12.yaml"));
+  text.replace(text.find("cols: 12"), 8, "cols: 14");
+  text.replace(text.find("0., 0., 0., 0. ]"), 16, "0., 0., 0., 0., 0., 0. ]");
+  const InputError t = CatchInputError([&] { ParseStereoCalibration(text, "mem.yaml"); });
+  EXPECT_EQ(t.field(), "D1");
+  EXPECT_TRUE(Contains(t.reason(), "tilted")) << t.reason();
+}
+
+TEST(CalibrationIoBadInput, UnknownDistortionModelIsRejected) {
+  const InputError e = CatchInputError([] { LoadStereoCalibration(DataPath("calib_model_unknown.yaml")); });
+  EXPECT_EQ(e.field(), "distortion_model");
+  EXPECT_TRUE(Contains(e.reason(), "'kannala_brandt' is not a supported model")) << e.reason();
+  std::string text = FormatStereoCalibration(StereoRig::Default());
+  text.replace(text.find("distortion_model: plumb_bob"), 27, "distortion_model: 3");
+  const InputError n = CatchInputError([&] { ParseStereoCalibration(text, "mem.yaml"); });
+  EXPECT_EQ(n.field(), "distortion_model");
+  EXPECT_TRUE(Contains(n.reason(), "must be a model name")) << n.reason();
+}
+
+// The key and the coefficient count must agree: each model takes its own count.
+TEST(CalibrationIoBadInput, ACountTheNamedModelDoesNotTakeIsRejected) {
+  struct Case {
+    const char* model;
+    int count;
+    const char* says;
+  };
+  for (const Case& c : {Case{"plumb_bob", 8, "plumb_bob takes 4 or 5"}, Case{"rational_polynomial", 5, "takes 8"},
+                        Case{"equidistant", 5, "takes 4 (k1, k2, k3, k4)"}, Case{"fisheye", 8, "fisheye (cv::fisheye)"}}) {
+    std::string text = FormatStereoCalibration(StereoRig::Default());
+    text.replace(text.find("distortion_model: plumb_bob"), 27, std::string("distortion_model: ") + c.model);
+    const std::string d1 = text.substr(text.find("D1:"), text.find("K2:") - text.find("D1:"));
+    std::string data = "   rows: 1\n   cols: " + std::to_string(c.count) + "\n   dt: d\n   data: [ 0.";
+    for (int i = 1; i < c.count; ++i) data += ", 0.";
+    text.replace(text.find("D1:"), d1.size(), "D1: !!opencv-matrix\n" + data + " ]\n");
+    const InputError e = CatchInputError([&] { ParseStereoCalibration(text, "mem.yaml"); });
+    EXPECT_EQ(e.field(), "D1") << c.model;
+    EXPECT_TRUE(Contains(e.reason(), c.says)) << e.reason();
+  }
 }
 
 TEST(CalibrationIoBadInput, NonPinholeKIsRejected) {

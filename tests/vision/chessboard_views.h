@@ -1,7 +1,7 @@
 // Synthetic chessboard views for the calibration tests: a board imaged through a known,
 // distorted stereo rig, ray-traced at 2 x 2 sub-pixel positions per pixel through
-// geometry::PinholeCamera (its distortion model is OpenCV's), and a measure of how alike
-// two rigs project.
+// geometry::PinholeCamera (its lens models are OpenCV's: a radial-tangential, a rational and a
+// fisheye rig), and a measure of how alike two rigs project.
 #pragma once
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include "stereodock/geometry/pose.h"
 #include "stereodock/geometry/stereo_rig.h"
 #include "stereodock/vision/stereo_calibration.h"
+#include "tests/geometry/lens_samples.h"
 
 namespace stereodock::testing {
 
@@ -23,13 +24,19 @@ using geometry::Vec2;
 using geometry::Vec3;
 using vision::ChessboardSpec;
 
-inline geometry::StereoRig TrueRig() {
+/// The calibration tests' rig: plumb_bob (k1 -0.12 and -0.10), or the same extrinsics with
+/// the rational or fisheye cameras of tests/geometry/lens_samples.h.
+inline geometry::StereoRig TrueRig(geometry::DistortionModel model = geometry::DistortionModel::kPlumbBob) {
+  const Mat3 R = geometry::RotationFromRollPitchYaw(0.008, 0.017, -0.004);
+  if (model == geometry::DistortionModel::kRational)
+    return geometry::StereoRig(Rational8Lens(false), Rational8Lens(true), R, Vec3(-0.16, 0.002, 0.001));
+  if (model == geometry::DistortionModel::kFisheye)
+    return geometry::StereoRig(FisheyeLens(false), FisheyeLens(true), R, Vec3(-0.16, 0.002, 0.001));
   geometry::CameraIntrinsics l, r;
   l.fx = 410.0, l.fy = 408.0, l.cx = 322.0, l.cy = 236.0;
   l.distortion = {-0.12, 0.05, 0.001, -0.0008, 0.0};
   r.fx = 405.0, r.fy = 404.5, r.cx = 317.0, r.cy = 242.0;
   r.distortion = {-0.10, 0.04, -0.0005, 0.0006, 0.0};
-  const Mat3 R = geometry::RotationFromRollPitchYaw(0.008, 0.017, -0.004);
   return geometry::StereoRig(l, r, R, Vec3(-0.16, 0.002, 0.001));
 }
 
@@ -83,7 +90,11 @@ struct Views {
   std::vector<cv::Mat> left, right;
 };
 
-inline Views MakeViews(const geometry::StereoRig& rig, const ChessboardSpec& b, int count, unsigned seed) {
+/// `count` views of the board, `distance_m` ahead on average; `spread` scales how far off the
+/// axis they reach (a wide-angle lens needs the board nearer, to see its squares large enough,
+/// and farther out, to cover its image).
+inline Views MakeViews(const geometry::StereoRig& rig, const ChessboardSpec& b, int count, unsigned seed,
+                       double spread = 1.0, double distance_m = 0.70) {
   const auto rays_l = SubpixelRays(rig.camera(geometry::Side::kLeft));
   const auto rays_r = SubpixelRays(rig.camera(geometry::Side::kRight));
   Isometry3 R_T_L = Isometry3::Identity();
@@ -97,7 +108,7 @@ inline Views MakeViews(const geometry::StereoRig& rig, const ChessboardSpec& b, 
     // The board's centre 0.55-0.85 m ahead of the left camera and off-axis up to ±0.25 m
     // across and ±0.17 m up and down (to the image's corners, as a user should cover them),
     // tilted by up to ±35° about x and y and turned by up to ±15° about its normal.
-    const Vec3 c(0.25 * u(rng), 0.17 * u(rng), 0.70 + 0.15 * u(rng));
+    const Vec3 c(0.25 * spread * u(rng), 0.17 * spread * u(rng), distance_m + 0.15 * (distance_m / 0.7) * u(rng));
     const Mat3 R = geometry::RotationFromRollPitchYaw(0.6 * u(rng), 0.6 * u(rng), 0.26 * u(rng));
     Isometry3 L_T_B = Isometry3::Identity();
     L_T_B.linear() = R;

@@ -45,6 +45,33 @@ TEST(StereoCalibrationTest, RecoversADistortedRigFromSyntheticBoardViews) {
   }
 }
 
+// The rational (cv::CALIB_RATIONAL_MODEL) and fisheye (cv::fisheye) fits on views rendered
+// through a rig of that model: a rig of the model that projects like the true one.
+TEST(StereoCalibrationTest, RecoversRationalAndFisheyeRigsFromSyntheticBoardViews) {
+  for (const geometry::DistortionModel model : {geometry::DistortionModel::kRational, geometry::DistortionModel::kFisheye}) {
+    const geometry::StereoRig truth = TrueRig(model);
+    StereoCalibrationOptions o;
+    o.board = {cv::Size(9, 6), 0.03};
+    o.model = model;
+    // The fisheye's image reaches 65° off the axis and its squares look smaller: the views
+    // come nearer (0.45 m) and spread out to 36°.
+    const bool fisheye = model == geometry::DistortionModel::kFisheye;
+    const Views v = fisheye ? MakeViews(truth, o.board, 20, 1, 1.3, 0.45) : MakeViews(truth, o.board, 20, 1);
+    const StereoCalibrationResult r = CalibrateStereo(v.left, v.right, o);
+    const double diff = MaxProjectionDifference(truth, r.rig);
+    std::printf("%s: %zu of 20 pairs used, RMS %.3f px, max projection difference %.3f px\n",
+                geometry::DistortionModelName(model), r.pairs_used.size(), r.rms_px, diff);
+    EXPECT_GE(r.pairs_used.size(), 12u);
+    for (const geometry::Side s : geometry::kSides) EXPECT_EQ(r.rig.camera(s).model(), model);
+    EXPECT_LT(r.rms_px, 0.2);
+    ASSERT_EQ(r.pair_rms_px.size(), r.pairs_used.size());
+    for (const double e : r.pair_rms_px) EXPECT_LT(e, 0.3);
+    EXPECT_NEAR(r.rig.camera(geometry::Side::kLeft).intrinsics().fx, truth.camera(geometry::Side::kLeft).intrinsics().fx, 4.0);
+    EXPECT_NEAR(r.rig.baseline_m(), truth.baseline_m(), 0.002);
+    EXPECT_LT(diff, 0.6);
+  }
+}
+
 TEST(StereoCalibrationTest, TooFewBoardsIsAnErrorThatSaysHowMany) {
   const geometry::StereoRig truth = TrueRig();
   StereoCalibrationOptions o;

@@ -1,0 +1,38 @@
+%YAML:1.0
+# Valid fixture: a fisheye pair (cv::fisheye, k1 k2 k3 k4), named by the key's synonym.
+---
+image_width: 640
+image_height: 480
+distortion_model: fisheye
+K1: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 400., 0., 3.1950000000000000e+02, 0., 400.,
+       2.3950000000000000e+02, 0., 0., 1. ]
+D1: !!opencv-matrix
+   rows: 1
+   cols: 4
+   dt: d
+   data: [ 0.04, -0.01, 0.003, -0.001 ]
+K2: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 400., 0., 3.1950000000000000e+02, 0., 400.,
+       2.3950000000000000e+02, 0., 0., 1. ]
+D2: !!opencv-matrix
+   rows: 1
+   cols: 4
+   dt: d
+   data: [ 0.03, -0.01, 0.003, -0.001 ]
+R: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]
+T: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ -1.6000000000000000e-01, 0., 0. ]
