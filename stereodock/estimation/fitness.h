@@ -37,6 +37,9 @@ struct FitnessDetail {
 };
 
 /// The fitness function bound to one rig and marker. Thread-safe (const) once built.
+/// Bound to a rig with lens distortion it is exact but slow (every sample point through the
+/// lens model, internal::CountMatchesReference); PoseEstimator therefore binds it to the
+/// ideal rig of estimation/ideal_view.h and scores the remapped codes (docs/fitness.md §2a).
 class FitnessFunction {
  public:
   FitnessFunction(const geometry::StereoRig& rig, const marker::MarkerModel& marker,

@@ -30,6 +30,7 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   if (!ga.IsValid(why)) return false;
   if (!fitness.IsValid(why)) return false;
   if (!refine.IsValid(why)) return false;
+  if (!ideal_view.IsValid(why)) return false;
   if (!mask.IsValid(why)) {
     if (why) *why = "mask: " + *why;
     return false;
@@ -93,7 +94,8 @@ PoseEstimator::PoseEstimator(const geometry::StereoRig& rig, const marker::Marke
     : rig_(rig),
       marker_(marker),
       options_(Validated(options)),
-      fitness_(rig, marker, options.fitness),
+      ideal_(rig, options.ideal_view),
+      fitness_(ideal_.rig(), marker, options.fitness),
       ga_(options.space.Box(), options.ga, seed),
       masker_(marker, options.mask) {}
 
@@ -133,7 +135,7 @@ void PoseEstimator::EvaluateCandidates(const double* params, int count, double* 
   // candidate's fitness is a pure function, so the result does not depend on the threads.
 #pragma omp parallel for num_threads(options_.threads) schedule(static, 1) if (options_.threads > 1)
   for (int k = 0; k < count; ++k) {
-    fitness[k] = fitness_.Evaluate(codes_, options_.space.ToPose(params + k * dim));
+    fitness[k] = fitness_.Evaluate(codes(), options_.space.ToPose(params + k * dim));
   }
 }
 
@@ -170,6 +172,12 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     }
   }
   masker_.ComputeStereo(left_bgr, right_bgr, &codes_);  // adapts the gates to the frame
+  if (ideal_.active()) {
+    const auto t_remap = Clock::now();
+    ideal_.Remap(codes_, &ideal_codes_);
+    out.remap_s = std::chrono::duration<double>(Clock::now() - t_remap).count();
+    out.ideal_view = true;
+  }
   const auto t_mask = Clock::now();
   out.mask_s = std::chrono::duration<double>(t_mask - t0).count();
 
@@ -200,18 +208,19 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   if (options_.refine_enabled &&
       ga.best_fitness >= std::min(options_.refine_min_fitness, options_.detection_threshold)) {
     const bool yaw_only = options_.space.dof == SearchDof::kFour;
+    // Scores on the same codes as the GA; the edges on the cameras' own, through the lens.
     const RefineResult r =
-        RefinePose(fitness_, codes_, out.ga_H_T_M, options_.refine, yaw_only);
+        RefinePose(fitness_, codes(), rig_, codes_, out.ga_H_T_M, options_.refine, yaw_only);
     if (r.ok && options_.space.Contains(r.H_T_M)) {
-      const double f = fitness_.Evaluate(codes_, r.H_T_M);
+      const double f = fitness_.Evaluate(codes(), r.H_T_M);
       // Accept unless the refined pose explains the images clearly worse than the GA's;
       // a partial pose also needs the left-out sphere's place not to contradict it.
       double f_missing = 0.0, f_other = -1.0;
       if (r.partial()) {
         const geometry::Vec3 c = r.H_T_M * marker_.spheres[r.missing].center_M;
-        f_missing = fitness_.SphereFitness(codes_, r.missing, c);
+        f_missing = fitness_.SphereFitness(codes(), r.missing, c);
         for (int j = 0; j < marker_.size(); ++j)
-          if (j != r.missing) f_other = std::max(f_other, fitness_.SphereFitness(codes_, j, c));
+          if (j != r.missing) f_other = std::max(f_other, fitness_.SphereFitness(codes(), j, c));
       }
       if (r.partial() && f_missing < options_.partial_missing_min_fitness) {
         out.message = "partial pose rejected: " + marker_.spheres[r.missing].name +
@@ -251,7 +260,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   }
   {
     // The terms of F at the pose finally chosen, once per frame (one evaluation).
-    const FitnessDetail det = fitness_.EvaluateDetail(codes_, out.H_T_M);
+    const FitnessDetail det = fitness_.EvaluateDetail(codes(), out.H_T_M);
     out.weakest_sphere_cover = 1.0;
     for (int i = 0; i < marker_.size(); ++i) {
       out.sphere_cover[i] = std::min(det.inner_fraction[0][i], det.inner_fraction[1][i]);

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "stereodock/estimation/fitness.h"
+#include "stereodock/estimation/ideal_view.h"
 #include "stereodock/estimation/refine.h"
 #include "stereodock/estimation/search_space.h"
 #include "stereodock/optim/rmga.h"
@@ -74,6 +75,9 @@ struct EstimatorOptions {
   double partial_missing_max_other = 0.5;
   int threads = 1;                   ///< threads evaluating one generation (OpenMP)
   MotionPredictionOptions prediction;
+  /// A rig with lens distortion is scored on ideal pinhole views of its cameras
+  /// (docs/fitness.md §2a); their bounds. No effect on an undistorted rig.
+  IdealViewOptions ideal_view;
 
   bool IsValid(std::string* why) const;
 };
@@ -113,6 +117,10 @@ struct FrameEstimate {
   bool on_boundary = false;     ///< H_T_M lies at the search box's edge (not detected)
   /// A pose predicted from the last two detections was put into the population this frame.
   bool predicted = false;
+  /// Every fitness of this frame (the GA's, the refined pose's, the detection's) was scored
+  /// on the ideal pinhole views of a distorted rig's codes (docs/fitness.md §2a), the fast
+  /// path; false on an undistorted rig, whose codes are scored as they are.
+  bool ideal_view = false;
   /// Per marker sphere, the fraction of its silhouette's inner sample points (the fitness
   /// pattern's) that show its colour at H_T_M, in the camera where that fraction is smaller;
   /// only the first marker.size() entries are set.
@@ -123,6 +131,7 @@ struct FrameEstimate {
   /// (docs/control.md, "A second test for the hold"). 0 for an invalid frame.
   double weakest_sphere_cover = 0.0;
   double mask_s = 0.0, ga_s = 0.0, refine_s = 0.0, total_s = 0.0;  ///< timings, s
+  double remap_s = 0.0;  ///< of which in mask_s: the remap into the ideal views, s (0 if none)
 };
 
 class PoseEstimator {
@@ -142,11 +151,17 @@ class PoseEstimator {
   /// marker).
   void Reset();
 
+  /// The fitness every candidate is scored with: through the ideal rig of a distorted rig
+  /// (IdealView::rig()), through the rig itself otherwise. fitness().Evaluate(codes(), T) is
+  /// F as the estimator sees it.
   const FitnessFunction& fitness() const { return fitness_; }
   const optim::Rmga& ga() const { return ga_; }
   const EstimatorOptions& options() const { return options_; }
-  /// Colour codes of the last valid frame.
-  const vision::StereoCodes& codes() const { return codes_; }
+  /// The colour codes fitness() scores, of the last valid frame: the ideal views' of a
+  /// distorted rig, else the cameras' own.
+  const vision::StereoCodes& codes() const { return ideal_.active() ? ideal_codes_ : codes_; }
+  /// The cameras' own colour codes of the last valid frame (what the refinement's edges read).
+  const vision::StereoCodes& camera_codes() const { return codes_; }
   /// Evaluate a batch of candidate vectors on the last frame's codes (uses `threads`).
   void EvaluateCandidates(const double* params, int count, double* fitness) const;
 
@@ -154,10 +169,12 @@ class PoseEstimator {
   geometry::StereoRig rig_;
   marker::MarkerModel marker_;
   EstimatorOptions options_;
+  IdealView ideal_;  ///< before fitness_, which is built on its rig
   FitnessFunction fitness_;
   optim::Rmga ga_;
   vision::HueMasker masker_;
-  vision::StereoCodes codes_;
+  vision::StereoCodes codes_;        ///< the cameras' own
+  vision::StereoCodes ideal_codes_;  ///< remapped into the ideal views (distorted rigs)
   double refine_reserve_s_ = 0.0;  ///< running estimate of the refinement's duration
   /// The last two detections (index 1 the newer) with their frame times, for the prediction;
   /// `history_size_` of them are valid (counted from index 1).

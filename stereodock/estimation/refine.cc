@@ -420,7 +420,13 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const Isometry3& initial_H_T_M, const RefineOptions& options,
                         bool yaw_only) {
-  const geometry::StereoRig& rig = fitness.rig();
+  return RefinePose(fitness, codes, fitness.rig(), codes, initial_H_T_M, options, yaw_only);
+}
+
+RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& fitness_codes,
+                        const geometry::StereoRig& rig, const vision::StereoCodes& codes,
+                        const Isometry3& initial_H_T_M, const RefineOptions& options,
+                        bool yaw_only) {
   const marker::MarkerModel& marker = fitness.marker();
   RefineResult out;
   const int n = marker.size();
@@ -429,9 +435,12 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
   out.edge_points.assign(n, 0);
   out.rms_px.assign(n, 0.0);
   out.acquired.assign(n, false);
+  const geometry::StereoRig& scored = fitness.rig();
   for (int c = 0; c < 2; ++c) {
-    if (codes.code[c].empty() || codes.code[c].type() != CV_8UC1 ||
-        codes.code[c].cols != rig.width() || codes.code[c].rows != rig.height()) {
+    const cv::Mat& a = codes.code[c];
+    const cv::Mat& b = fitness_codes.code[c];
+    if (a.empty() || a.type() != CV_8UC1 || a.cols != rig.width() || a.rows != rig.height() || b.empty() ||
+        b.type() != CV_8UC1 || b.cols != scored.width() || b.rows != scored.height()) {
       out.why_failed = "colour codes do not match the rig";
       return out;
     }
@@ -444,11 +453,11 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     std::optional<SphereEdgeFit> fit;
     // A sphere that already scores well is fitted from the GA's prediction; otherwise,
     // or when that fit fails, it is first acquired by its own local search.
-    if (fitness.SphereFitness(codes, i, predicted_H) >= options.acquire_below)
+    if (fitness.SphereFitness(fitness_codes, i, predicted_H) >= options.acquire_below)
       fit = FitSphereEdges(rig, codes, i, r, predicted_H, options);
     if (!fit) {
       out.acquired[i] = true;
-      const Vec3 acquired_H = AcquireSphere(fitness, codes, i, predicted_H, options);
+      const Vec3 acquired_H = AcquireSphere(fitness, fitness_codes, i, predicted_H, options);
       fit = FitSphereEdges(rig, codes, i, r, acquired_H, options);
     }
     if (!fit) continue;

@@ -92,6 +92,17 @@ int SpheresUsedCount(std::uint32_t mask);
 
 /// Refines `initial_H_T_M` on one frame's colour codes. Never throws on bad images;
 /// returns ok = false with a reason instead.
+///
+/// The scores (which spheres need acquisition, the acquisition's search) come from `fitness`
+/// on `fitness_codes`; the sub-pixel silhouette edges and the tangent-cone fit read each
+/// camera's own `codes` through `rig`'s exact lens model. `rig` and fitness.rig() must have
+/// the same extrinsics (the same H): for a distorted rig the fitness is the ideal view's
+/// (estimation/ideal_view.h), for an undistorted one both are the same.
+RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& fitness_codes,
+                        const geometry::StereoRig& rig, const vision::StereoCodes& codes,
+                        const geometry::Isometry3& initial_H_T_M, const RefineOptions& options,
+                        bool yaw_only);
+/// As above with fitness.rig() and one set of codes for both.
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const geometry::Isometry3& initial_H_T_M, const RefineOptions& options,
                         bool yaw_only);

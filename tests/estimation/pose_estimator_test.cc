@@ -12,6 +12,7 @@
 
 #include "stereodock/optim/full_search.h"
 #include "stereodock/render/marker_renderer.h"
+#include "tests/geometry/lens_samples.h"
 #include "tests/test_util.h"
 
 namespace stereodock::estimation {
@@ -27,9 +28,11 @@ struct Errors {
   std::vector<double> pos_mm, rot_deg;
 };
 
-// Runs `n` random poses, each as kFrames still frames, in parallel over poses.
-Errors RunRandomPoses(int n, bool refine, SearchDof dof, std::uint64_t seed) {
-  const auto rig = geometry::StereoRig::Default();
+// Runs `n` random poses, each as `frames` still frames, in parallel over poses; `ideal_view`
+// counts the frames scored on ideal views (docs/fitness.md §2a).
+Errors RunRandomPoses(int n, bool refine, SearchDof dof, std::uint64_t seed,
+                      const geometry::StereoRig& rig = geometry::StereoRig::Default(), int frames = kFrames,
+                      int* ideal_view = nullptr) {
   const auto marker = marker::MarkerModel::Default();
   std::mt19937_64 rng(seed);
   testing::PoseRanges ranges;
@@ -48,8 +51,15 @@ Errors RunRandomPoses(int n, bool refine, SearchDof dof, std::uint64_t seed) {
     o.space.dof = dof;
     PoseEstimator est(rig, marker, o, seed * 1000 + k);
     FrameEstimate r;
-    for (int f = 0; f < kFrames; ++f)
+    int ideal = 0;
+    for (int f = 0; f < frames; ++f) {
       r = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(kGenerations));
+      ideal += r.ideal_view;
+    }
+    if (ideal_view) {
+#pragma omp atomic
+      *ideal_view += ideal;
+    }
     e.pos_mm[k] = 1000.0 * testing::PositionError(r.H_T_M, truth[k]);
     e.rot_deg[k] = testing::RotationError(r.H_T_M, truth[k]) * 180.0 / M_PI;
   }
@@ -75,6 +85,34 @@ TEST(PoseEstimatorTest, AccuracyOverHundredRandomPoses) {
   // The paper's method alone is reported, not held to the refined bars; it must still
   // find the marker (the spec's prototype: ~7 mm median).
   EXPECT_LE(testing::Quantile(ga.pos_mm, 0.5), 20.0);
+}
+
+// Distorted rigs (tests/geometry/lens_samples.h: radial-tangential 5 with k1 -0.15, rational 8,
+// fisheye with 65° in the corners), frames rendered through their lenses: the GA scores on the
+// ideal views (every frame says so, and the fitness it scores with is a pinhole's, so no
+// candidate goes through the per-point lens model) and the estimate is as accurate as on the
+// pinhole rig (AccuracyOverHundredRandomPoses: the same bars). 12 poses, 10 frames of 100 generations.
+TEST(PoseEstimatorTest, DistortedRigsAreAsAccurateAsThePinholeRig) {
+  const int n = testing::Scaled(12, 3);
+  for (const auto model : {geometry::DistortionModel::kPlumbBob, geometry::DistortionModel::kRational,
+                           geometry::DistortionModel::kFisheye}) {
+    const geometry::StereoRig rig = testing::DistortedRig(model);
+    {
+      const PoseEstimator est(rig, marker::MarkerModel::Default(), EstimatorOptions{}, 1);
+      for (const geometry::Side s : geometry::kSides) EXPECT_FALSE(est.fitness().rig().camera(s).has_distortion());
+    }
+    int ideal = 0;
+    const Errors e = RunRandomPoses(n, true, SearchDof::kSix, 7, rig, 10, &ideal);
+    EXPECT_EQ(ideal, n * 10) << geometry::DistortionModelName(model);
+    Print((std::string("distorted: ") + geometry::DistortionModelName(model)).c_str(), e);
+    EXPECT_LE(testing::Quantile(e.pos_mm, 0.5), 1.0) << geometry::DistortionModelName(model);
+    EXPECT_LE(testing::Quantile(e.pos_mm, 0.95), 2.0) << geometry::DistortionModelName(model);
+    EXPECT_LE(testing::Quantile(e.rot_deg, 0.5), 0.75) << geometry::DistortionModelName(model);
+  }
+  int ideal = 0;
+  const Errors pinhole = RunRandomPoses(n, true, SearchDof::kSix, 7, geometry::StereoRig::Default(), 10, &ideal);
+  EXPECT_EQ(ideal, 0);  // an undistorted rig's codes are scored as they are
+  Print("pinhole, the same runs", pinhole);
 }
 
 TEST(PoseEstimatorTest, FourDofSearchIsAccurateOnLevelPoses) {

@@ -231,6 +231,15 @@ TEST(CameraTest, TheOneToOneFieldEndsWhereTheRadialMapFolds) {
   EXPECT_NEAR(PinholeCamera(f).max_ideal_radius(), std::tan(89.9 * M_PI / 180.0), 1e-6);
 }
 
+// The fixed lenses the other tests use are one to one over their images.
+TEST(CameraTest, TheTestLensesCoverTheirImages) {
+  for (const bool right : {false, true}) {
+    EXPECT_TRUE(testing::CoversItsImage(testing::RadTan5Lens(right)));
+    EXPECT_TRUE(testing::CoversItsImage(testing::Rational8Lens(right)));
+    EXPECT_TRUE(testing::CoversItsImage(testing::FisheyeLens(right)));
+  }
+}
+
 TEST(CameraTest, InImageUsesPixelCentreConvention) {
   const PinholeCamera cam(CameraIntrinsics{});
   EXPECT_TRUE(cam.InImage(Vec2(-0.49, -0.49)));

@@ -79,7 +79,8 @@ inline CameraIntrinsics RadTan5Lens(bool right) {
   return k;
 }
 
-/// A rational-model camera (8 coefficients) with barrel distortion of about k1 = -0.2.
+/// A rational-model camera (8 coefficients): barrel distortion of about k1 = -0.15, as the
+/// numerator's and denominator's terms of a cv::CALIB_RATIONAL_MODEL fit.
 inline CameraIntrinsics Rational8Lens(bool right) {
   CameraIntrinsics k;
   k.model = DistortionModel::kRational;
@@ -87,7 +88,7 @@ inline CameraIntrinsics Rational8Lens(bool right) {
   k.fy = right ? 404.0 : 409.5;
   k.cx = right ? 321.0 : 318.0;
   k.cy = right ? 238.0 : 241.0;
-  k.distortion = {right ? 0.12 : 0.1, -0.02, 0.0006, -0.0004, 0.002, right ? 0.33 : 0.3, 0.03, 0.0};
+  k.distortion = {right ? 0.16 : 0.15, right ? -0.012 : -0.01, 0.0006, -0.0004, 0.001, right ? 0.32 : 0.3, 0.02, 0.0};
   return k;
 }
 
