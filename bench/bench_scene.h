@@ -1,5 +1,6 @@
-// Shared, fixed-seed inputs of the benchmarks (docs/benchmarks.md): the SPEC §3 rig and
-// marker, one rendered 640x480 stereo pair at a servoing-like pose, its colour codes.
+// Shared, fixed-seed inputs of the benchmarks (docs/benchmarks.md): a rig (the SPEC §3 pinhole
+// rig, or one of three distorted rigs), the marker, one rendered 640x480 stereo pair at a
+// servoing-like pose through that rig's lenses, and its colour codes.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -11,7 +12,16 @@
 
 namespace stereodock::bench {
 
-/// Built once (first use) and shared by every benchmark; read-only afterwards.
+/// The rigs the benchmarks run on (benchmark argument `rig`).
+enum class BenchRig {
+  kPinhole = 0,    ///< SPEC §3: f = 400 px, no distortion
+  kRadTan5 = 1,    ///< the validation rig's calibration (../shared/validation/calib.yaml): plumb_bob, k1 -0.14 / -0.155
+  kRational8 = 2,  ///< rational_polynomial (8 coefficients), barrel of about k1 -0.15
+  kFisheye = 3,    ///< equidistant (cv::fisheye), f = 340 px, 65° off the axis in the corners
+};
+const char* BenchRigName(BenchRig r);
+
+/// Built once per rig (first use) and shared by every benchmark; read-only afterwards.
 struct BenchScene {
   geometry::StereoRig rig;
   marker::MarkerModel marker;
@@ -20,7 +30,7 @@ struct BenchScene {
   vision::StereoCodes codes;          ///< HueMasker output of `images`
 };
 
-const BenchScene& Scene();
+const BenchScene& Scene(BenchRig rig = BenchRig::kPinhole);
 
 /// The paper's real-time rate: generations of 60 individuals per 33 ms frame (i7-3770).
 inline constexpr double kPaperGenerationsPer33ms = 9.0;

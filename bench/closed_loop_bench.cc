@@ -4,12 +4,14 @@
 // the scenario's end). Counter `x_realtime`: simulated seconds per wall second. Variants:
 // the paper's 9 generations per frame, and the 33 ms time budget (whose estimator spends
 // up to 33 ms of real time per frame by design, so it cannot be much faster than real
-// time). Figures in docs/benchmarks.md.
+// time). Argument `rig` (bench/bench_scene.h): the rig the scene is rendered through and
+// the estimator calibrated with. Figures in docs/benchmarks.md.
 #include <chrono>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_scene.h"
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/sim/closed_loop.h"
 
@@ -24,7 +26,8 @@ sim::Scenario DockFront(int generations, double budget_ms) {
 }
 
 void RunLoop(benchmark::State& state, const sim::Scenario& s) {
-  const geometry::StereoRig rig = geometry::StereoRig::Default();
+  const BenchRig which = static_cast<BenchRig>(state.range(0));
+  const geometry::StereoRig rig = Scene(which).rig;
   double sim_s = 0.0, wall_s = 0.0;
   long periods = 0;
   bool docked = true;
@@ -42,14 +45,16 @@ void RunLoop(benchmark::State& state, const sim::Scenario& s) {
   state.counters["x_realtime"] = sim_s / wall_s;
   state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
   state.counters["ms_per_period"] = 1e3 * wall_s / static_cast<double>(periods);
-  state.SetLabel(docked ? "docked" : "NOT DOCKED");
+  state.SetLabel(std::string(docked ? "docked, " : "NOT DOCKED, ") + BenchRigName(which));
 }
 
 void BM_ClosedLoopDockFront9Generations(benchmark::State& state) { RunLoop(state, DockFront(9, 0.0)); }
-BENCHMARK(BM_ClosedLoopDockFront9Generations)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopDockFront9Generations)->ArgName("rig")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Iterations(1)
+    ->Unit(benchmark::kSecond)->UseRealTime();
 
 void BM_ClosedLoopDockFrontBudget33ms(benchmark::State& state) { RunLoop(state, DockFront(0, 33.0)); }
-BENCHMARK(BM_ClosedLoopDockFrontBudget33ms)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopDockFrontBudget33ms)->ArgName("rig")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Iterations(1)
+    ->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace stereodock::bench

@@ -1,12 +1,16 @@
 // The RM-GA on the real fitness: one generation of 60 (threads 1 and 2), one 33 ms frame
 // of PoseEstimator::ProcessFrame (refinement off and on), the refinement alone and a 2 mm
-// y-z full-search landscape. All seeds fixed; the GA is warmed up so that its population
-// tracks the marker, the state it spends its frames in.
+// y-z full-search landscape, on the pinhole rig and (argument `rig`, bench/bench_scene.h) on
+// three distorted rigs, whose candidates are scored on ideal views (docs/fitness.md §2a);
+// BM_IdealViewRemap is that per-frame remap alone. All seeds fixed; the GA is warmed up so
+// that its population tracks the marker, the state it spends its frames in.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <string>
 
 #include "bench/bench_scene.h"
+#include "stereodock/estimation/ideal_view.h"
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/estimation/refine.h"
 #include "stereodock/optim/full_search.h"
@@ -15,8 +19,8 @@
 namespace stereodock::bench {
 namespace {
 
-estimation::PoseEstimator MakeEstimator(int threads, bool refine) {
-  const BenchScene& s = Scene();
+estimation::PoseEstimator MakeEstimator(int threads, bool refine, BenchRig rig = BenchRig::kPinhole) {
+  const BenchScene& s = Scene(rig);
   estimation::EstimatorOptions eo;
   eo.threads = threads;
   eo.refine_enabled = refine;
@@ -34,7 +38,8 @@ estimation::PoseEstimator MakeEstimator(int threads, bool refine) {
 void BM_RmgaGeneration(benchmark::State& state) {
   constexpr int kGenerations = 50;
   const int threads = static_cast<int>(state.range(0));
-  const estimation::PoseEstimator est = MakeEstimator(threads, false);
+  const BenchRig rig = static_cast<BenchRig>(state.range(1));
+  const estimation::PoseEstimator est = MakeEstimator(threads, false, rig);
   optim::Rmga ga(est.options().space.Box(), est.options().ga, /*seed=*/3);
   const optim::BatchObjective objective = [&est](const double* p, int n, double* f) {
     est.EvaluateCandidates(p, n, f);
@@ -57,49 +62,83 @@ void BM_RmgaGeneration(benchmark::State& state) {
   state.counters["generations_per_33ms"] = per_33ms;
   state.counters["x_paper"] = per_33ms / kPaperGenerationsPer33ms;
   state.counters["us_per_generation"] = 1e6 * elapsed_s / generations;
+  state.SetLabel(BenchRigName(rig));
 }
-BENCHMARK(BM_RmgaGeneration)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()
+BENCHMARK(BM_RmgaGeneration)->ArgNames({"threads", "rig"})->ArgsProduct({{1, 2}, {0, 1, 2, 3}})->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 // One whole 33 ms frame (masks + GA until the deadline [+ refinement]).
+// Counters: generations per frame, mask_ms (colour codes and, on a distorted rig, the remap
+// into the ideal views), remap_ms (the remap alone), refine_ms, ideal_view (1: scored on them).
 void BM_RmgaFrame(benchmark::State& state) {
-  const BenchScene& s = Scene();
   const bool refine = state.range(0) != 0;
-  estimation::PoseEstimator est = MakeEstimator(1, refine);
-  long generations = 0, frames = 0;
-  double mask_s = 0.0, refine_s = 0.0;
+  const BenchRig rig = static_cast<BenchRig>(state.range(1));
+  const BenchScene& s = Scene(rig);
+  estimation::PoseEstimator est = MakeEstimator(1, refine, rig);
+  long generations = 0, frames = 0, ideal = 0;
+  double mask_s = 0.0, remap_s = 0.0, refine_s = 0.0;
   for (auto _ : state) {
     const estimation::FrameEstimate r = est.ProcessFrame(
         s.images.image[0], s.images.image[1], estimation::FrameBudget::Seconds(0.033));
     generations += r.generations;
     mask_s += r.mask_s;
+    remap_s += r.remap_s;
     refine_s += r.refine_s;
+    ideal += r.ideal_view;
     ++frames;
   }
   state.counters["generations"] = static_cast<double>(generations) / frames;
   state.counters["x_paper"] = static_cast<double>(generations) / frames / kPaperGenerationsPer33ms;
   state.counters["mask_ms"] = 1e3 * mask_s / frames;
+  state.counters["remap_ms"] = 1e3 * remap_s / frames;
   state.counters["refine_ms"] = 1e3 * refine_s / frames;
-  state.SetLabel(refine ? "refine on" : "refine off");
+  state.counters["ideal_view"] = static_cast<double>(ideal) / frames;
+  state.SetLabel(std::string(refine ? "refine on, " : "refine off, ") + BenchRigName(rig));
 }
-BENCHMARK(BM_RmgaFrame)->ArgName("refine")->Arg(0)->Arg(1)->UseRealTime()
+BENCHMARK(BM_RmgaFrame)->ArgNames({"refine", "rig"})->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// The refinement alone, from the GA's typical start: the true pose off by a few mm.
+// The per-frame remap of both cameras' codes into their ideal views (a distorted rig's only
+// extra work per frame before the GA). Counter: ideal_px, the pixels of one ideal view.
+void BM_IdealViewRemap(benchmark::State& state) {
+  const BenchRig rig = static_cast<BenchRig>(state.range(0));
+  const BenchScene& s = Scene(rig);
+  const estimation::IdealView view(s.rig, estimation::IdealViewOptions{});
+  vision::StereoCodes ideal;
+  for (auto _ : state) {
+    view.Remap(s.codes, &ideal);
+    benchmark::DoNotOptimize(ideal.code[0].data);
+  }
+  state.counters["ideal_px"] = static_cast<double>(view.rig().width()) * view.rig().height();
+  state.SetLabel(BenchRigName(rig));
+}
+BENCHMARK(BM_IdealViewRemap)->ArgName("rig")->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+// The refinement alone, from the GA's typical start: the true pose off by a few mm. On a
+// distorted rig as the estimator runs it: scores on the ideal views, edges on the cameras'
+// own codes through the lens model.
 void BM_Refine(benchmark::State& state) {
-  const BenchScene& s = Scene();
-  const estimation::FitnessFunction fitness(s.rig, s.marker, estimation::FitnessOptions{});
+  const BenchRig rig = static_cast<BenchRig>(state.range(0));
+  const BenchScene& s = Scene(rig);
+  const estimation::IdealView view(s.rig, estimation::IdealViewOptions{});
+  const estimation::FitnessFunction fitness(view.rig(), s.marker, estimation::FitnessOptions{});
+  vision::StereoCodes ideal = s.codes;
+  if (view.active()) view.Remap(s.codes, &ideal);
   geometry::Isometry3 start = s.H_T_M_true;
   start.translation() += geometry::Vec3(0.006, -0.003, 0.002);
   const estimation::RefineOptions options;
+  bool ok = true;
   for (auto _ : state) {
     const estimation::RefineResult r =
-        estimation::RefinePose(fitness, s.codes, start, options, /*yaw_only=*/false);
+        estimation::RefinePose(fitness, ideal, s.rig, s.codes, start, options, /*yaw_only=*/false);
+    ok &= r.ok;
     benchmark::DoNotOptimize(r.H_T_M);
   }
+  if (!ok) state.SkipWithError("refinement failed");
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(BenchRigName(rig));
 }
-BENCHMARK(BM_Refine)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Refine)->ArgName("rig")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
 // The refinement with one sphere wholly hidden (its bit cleared in both code images): the
 // hidden sphere's local search and failed edge fit, then the partial pose from the other

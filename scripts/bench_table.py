@@ -8,12 +8,24 @@ Usage: scripts/bench_table.py bench.json [more.json ...] > table.md
 import json
 import sys
 
+RIGS = {0: "pinhole", 1: "radtan5 (validation rig)", 2: "rational8", 3: "fisheye"}  # bench/bench_scene.h
+
 PAIRS = [  # (ours, baseline in the same run, what the ratio says)
     ("BM_HueMasks", "BM_HueMasksReference", "colour masks vs cv::cvtColor + table"),
     ("BM_HueMasks", "BM_CvtColorHsvFull", "colour masks vs cv::cvtColor alone"),
-    ("BM_FitnessEval/0", "BM_FitnessEvalReference/0", "fitness near the marker vs double-precision reference"),
-    ("BM_FitnessEval/1", "BM_FitnessEvalReference/1", "fitness anywhere in the space vs reference"),
     ("BM_FrameGuardCheck", "BM_FrameGuardReference", "frame guard vs serial FNV + cv::mean"),
+] + [
+    (f"BM_FitnessEval/{a}/rig:{r}", f"BM_FitnessEvalReference/{a}/rig:{r}",
+     f"fitness {where} vs double-precision reference, {RIGS[r]}")
+    for r in RIGS for a, where in ((0, "near the marker"), (1, "anywhere in the space"))
+]
+
+# (benchmark without its /rig:N, counter): generations per 33 ms on a distorted rig against
+# the pinhole rig's in the same run (target of issue 16: >= 0.8).
+RIG_RATIOS = [
+    ("BM_RmgaGeneration/threads:1", "generations_per_33ms", "one generation (threads 1)"),
+    ("BM_RmgaFrame/refine:0", "generations", "33 ms frame, refinement off"),
+    ("BM_RmgaFrame/refine:1", "generations", "33 ms frame, refinement on"),
 ]
 
 
@@ -59,18 +71,25 @@ def main(paths):
     for ours, base, what in PAIRS:
         if ours in rows and base in rows:
             print(f"| {what} (`{base}` / `{ours}`) | {rows[base][0] / rows[ours][0]:.2f}× |")
-    g1 = rows.get("BM_RmgaGeneration/threads:1")
-    g2 = rows.get("BM_RmgaGeneration/threads:2")
+    for base, counter, what in RIG_RATIOS:
+        pin = rows.get(f"{base}/rig:0")
+        for r in (1, 2, 3):
+            dis = rows.get(f"{base}/rig:{r}")
+            if pin and dis and counter in pin[2] and counter in dis[2]:
+                print(f"| generations per 33 ms, {RIGS[r]} vs pinhole: {what} | "
+                      f"{dis[2][counter] / pin[2][counter]:.2f}× |")
+    g1 = rows.get("BM_RmgaGeneration/threads:1/rig:0") or rows.get("BM_RmgaGeneration/threads:1")
+    g2 = rows.get("BM_RmgaGeneration/threads:2/rig:0") or rows.get("BM_RmgaGeneration/threads:2")
     if g1 and g2:
         print(f"| one generation on 2 threads vs 1 (wall) | {g1[1] / g2[1]:.2f}× |")
     if g1 and "x_paper" in g1[2]:
         print(f"| generations of 60 per 33 ms vs the paper's 9 | {g1[2]['x_paper']:.1f}× |")
-    loop = rows.get("BM_ClosedLoopDockFront9Generations")
-    if loop and "x_realtime" in loop[2]:
-        print(f"| closed loop, 9 generations: simulated s per wall s (target 10) | {loop[2]['x_realtime']:.2f}× |")
-    loopb = rows.get("BM_ClosedLoopDockFrontBudget33ms")
-    if loopb and "x_realtime" in loopb[2]:
-        print(f"| closed loop, 33 ms budget: simulated s per wall s | {loopb[2]['x_realtime']:.2f}× |")
+    for r in RIGS:
+        for name, what in (("BM_ClosedLoopDockFront9Generations", "9 generations"),
+                           ("BM_ClosedLoopDockFrontBudget33ms", "33 ms budget")):
+            loop = rows.get(f"{name}/rig:{r}") or (rows.get(name) if r == 0 else None)
+            if loop and "x_realtime" in loop[2]:
+                print(f"| closed loop, {what}, {RIGS[r]}: simulated s per wall s | {loop[2]['x_realtime']:.2f}× |")
 
 
 if __name__ == "__main__":

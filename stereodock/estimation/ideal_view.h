@@ -23,7 +23,7 @@ struct IdealViewOptions {
   /// The ideal view is at most this many times the camera's image along each axis (a
   /// strong fisheye lens's footprint is unbounded towards 90°).
   double max_scale = 2.0;
-  /// ... and reaches at most this far off the optical axis, deg.
+  /// ... and reaches at most this far off the optical axis along x and along y, deg.
   double max_half_angle_deg = 80.0;
 
   bool IsValid(std::string* why) const;
