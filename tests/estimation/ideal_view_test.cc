@@ -185,7 +185,7 @@ TEST(IdealViewTest, TheFitnessThroughTheIdealViewAgreesWithTheExactOne) {
     render::RenderOptions ro;
     ro.noise_sigma = 2.0;
     std::vector<double> diff;
-    double sum = 0.0;
+    double sum = 0.0, signed_sum = 0.0;
     for (int scene = 0; scene < testing::Scaled(20, 4); ++scene) {
       ro.noise_seed = scene;
       const Isometry3 truth = testing::RandomVisiblePose(rig, marker, {}, rng);
@@ -194,17 +194,18 @@ TEST(IdealViewTest, TheFitnessThroughTheIdealViewAgreesWithTheExactOne) {
       view.Remap(codes, &ideal_codes);
       for (int k = 0; k < 300; ++k) {
         const Isometry3 T = k < 150 ? Near(truth, 0.003, 0.005, rng) : Near(truth, 0.03, 0.05, rng);
-        const double d = std::abs(ideal.Evaluate(ideal_codes, T) - internal::EvaluateReference(exact, codes, T));
-        diff.push_back(d);
-        sum += d;
+        const double e = ideal.Evaluate(ideal_codes, T) - internal::EvaluateReference(exact, codes, T);
+        diff.push_back(std::abs(e));
+        sum += std::abs(e);
+        signed_sum += e;
       }
       // At the truth itself.
       const double at_truth = ideal.Evaluate(ideal_codes, truth) - internal::EvaluateReference(exact, codes, truth);
       EXPECT_LT(std::abs(at_truth), 0.06) << geometry::DistortionModelName(m) << " scene " << scene;
     }
     const double mean = sum / diff.size(), p99 = testing::Quantile(diff, 0.99), worst = testing::Quantile(diff, 1.0);
-    std::printf("%-20s |F_ideal - F_exact| over %zu candidates: mean %.4f, p99 %.4f, max %.4f\n",
-                geometry::DistortionModelName(m), diff.size(), mean, p99, worst);
+    std::printf("%-20s |F_ideal - F_exact| over %zu candidates: mean %.4f, p99 %.4f, max %.4f (signed mean %.4f)\n",
+                geometry::DistortionModelName(m), diff.size(), mean, p99, worst, signed_sum / diff.size());
     EXPECT_LT(mean, 0.01) << geometry::DistortionModelName(m);
     EXPECT_LT(p99, 0.04) << geometry::DistortionModelName(m);
     EXPECT_LT(worst, 0.08) << geometry::DistortionModelName(m);
