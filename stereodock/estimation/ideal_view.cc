@@ -114,29 +114,35 @@ IdealView::IdealView(const geometry::StereoRig& rig, const IdealViewOptions& opt
   CameraIntrinsics ideal[2];
   for (int c = 0; c < 2; ++c) ideal[c] = IdealOf(rig.camera(geometry::kSides[c]).intrinsics(), boxes[c], width, height);
   ideal_rig_ = geometry::StereoRig(ideal[0], ideal[1], rig.R_R_L(), rig.t_R_L());
-  for (int c = 0; c < 2; ++c) {
-    const geometry::Side side = geometry::kSides[c];
-    const PinholeCamera& cam = rig.camera(side);
-    // The pull table first (the camera pixel of each ideal pixel, -1 for none), then its
-    // inverse, sorted by camera pixel.
-    std::vector<std::int32_t> source(static_cast<std::size_t>(width) * height, -1);
-    std::vector<std::int32_t>& first = first_[c];
-    first.assign(static_cast<std::size_t>(cam.width()) * cam.height() + 1, 0);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const auto p = SourcePixel(side, Vec2(u, v));
-        if (!p || !cam.InImage(*p)) continue;
-        const int x = static_cast<int>(std::floor(p->x() + 0.5)), y = static_cast<int>(std::floor(p->y() + 0.5));
-        const std::int32_t s = y * cam.width() + x;
-        source[static_cast<std::size_t>(v) * width + u] = s;
-        ++first[static_cast<std::size_t>(s) + 1];
-      }
-    for (std::size_t p = 1; p < first.size(); ++p) first[p] += first[p - 1];
-    std::vector<std::int32_t>& targets = targets_[c];
-    targets.assign(static_cast<std::size_t>(first.back()), 0);
-    std::vector<std::int32_t> next(first.begin(), first.end() - 1);
-    for (std::size_t i = 0; i < source.size(); ++i)
-      if (source[i] >= 0) targets[static_cast<std::size_t>(next[static_cast<std::size_t>(source[i])]++)] = static_cast<std::int32_t>(i);
+  for (int c = 0; c < 2; ++c) BuildTable(c);
+}
+
+void IdealView::BuildTable(int c) {
+  const geometry::Side side = geometry::kSides[c];
+  const PinholeCamera& cam = camera_rig_.camera(side);
+  const int width = ideal_rig_.width(), height = ideal_rig_.height();
+  // The pull table first (the camera pixel each ideal pixel reads, -1 for none), counting
+  // the readers of every camera pixel; then its inverse, in camera-pixel order.
+  std::vector<std::int32_t> source(static_cast<std::size_t>(width) * height, -1);
+  std::vector<std::int32_t>& first = first_[c];
+  first.assign(static_cast<std::size_t>(cam.width()) * cam.height() + 1, 0);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const auto p = SourcePixel(side, Vec2(u, v));
+      if (!p || !cam.InImage(*p)) continue;
+      const int x = static_cast<int>(std::floor(p->x() + 0.5)), y = static_cast<int>(std::floor(p->y() + 0.5));
+      const std::int32_t s = y * cam.width() + x;
+      source[static_cast<std::size_t>(v) * width + u] = s;
+      ++first[static_cast<std::size_t>(s) + 1];
+    }
+  for (std::size_t p = 1; p < first.size(); ++p) first[p] += first[p - 1];
+  std::vector<std::int32_t>& targets = targets_[c];
+  targets.assign(static_cast<std::size_t>(first.back()), 0);
+  std::vector<std::int32_t> next(first.begin(), first.end() - 1);  // the next free slot per camera pixel
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    if (source[i] < 0) continue;
+    std::int32_t& slot = next[static_cast<std::size_t>(source[i])];
+    targets[static_cast<std::size_t>(slot++)] = static_cast<std::int32_t>(i);
   }
 }
 
@@ -163,23 +169,20 @@ void IdealView::Remap(const vision::StereoCodes& codes, vision::StereoCodes* ide
     for (int y = 0; y < src.rows; ++y) {
       const std::uint8_t* row = src.ptr<std::uint8_t>(y);
       const std::int32_t* row_first = first + static_cast<std::ptrdiff_t>(y) * src.cols;
+      auto push = [&](int x) {
+        const std::uint8_t v = row[x];
+        if (v)
+          for (std::int32_t t = row_first[x]; t < row_first[x + 1]; ++t) out[targets[t]] = v;
+      };
       int x = 0;
       // Eight code bytes at a time: a zero word (water) costs one load and one test.
       for (; x + 8 <= src.cols; x += 8) {
         std::uint64_t word;
         std::memcpy(&word, row + x, sizeof word);
         if (word == 0) continue;
-        for (int j = x; j < x + 8; ++j) {
-          const std::uint8_t v = row[j];
-          if (!v) continue;
-          for (std::int32_t t = row_first[j]; t < row_first[j + 1]; ++t) out[targets[t]] = v;
-        }
+        for (int j = x; j < x + 8; ++j) push(j);
       }
-      for (; x < src.cols; ++x) {
-        const std::uint8_t v = row[x];
-        if (!v) continue;
-        for (std::int32_t t = row_first[x]; t < row_first[x + 1]; ++t) out[targets[t]] = v;
-      }
+      for (; x < src.cols; ++x) push(x);
     }
   }
 }

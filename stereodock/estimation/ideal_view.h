@@ -62,6 +62,9 @@ class IdealView {
   std::optional<geometry::Vec2> SourcePixel(geometry::Side side, const geometry::Vec2& ideal_px) const;
 
  private:
+  /// The inverse table of camera `c` (first_[c], targets_[c]), once ideal_rig_ is set.
+  void BuildTable(int c);
+
   geometry::StereoRig camera_rig_;
   geometry::StereoRig ideal_rig_;
   bool active_ = false;
