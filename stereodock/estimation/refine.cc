@@ -572,13 +572,11 @@ VisiblePart CollectVisiblePart(const geometry::StereoRig& rig, const vision::Ste
 //  2. fine: sub-pixel edges along the normals of that silhouette; the edge rays on its
 //     tangent cone (within huber_px) fit phi by least squares, twice.
 // Returns the turn, or empty when the sphere shows too little of its outline.
-std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
+std::optional<double> TurnFromMissingSphere(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                                             const vision::StereoCodes& codes,
                                             const std::array<cv::Mat, 2>* images, const Isometry3& T,
                                             const Vec3& pivot_H, const Vec3& axis_H, int missing,
                                             const RefineOptions& options) {
-  const geometry::StereoRig& rig = fitness.rig();
-  const marker::MarkerModel& marker = fitness.marker();
   const double r = marker.spheres[missing].radius_m;
   const Vec3 m_M = marker.spheres[missing].center_M;
   const double max_rad = options.partial_turn_max_deg * M_PI / 180.0;
@@ -670,7 +668,13 @@ std::optional<double> TurnFromMissingSphere(const FitnessFunction& fitness,
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
                         const Isometry3& initial_H_T_M, const RefineOptions& options,
                         bool yaw_only, const std::array<cv::Mat, 2>* images) {
-  const geometry::StereoRig& rig = fitness.rig();
+  return RefinePose(fitness, codes, fitness.rig(), codes, initial_H_T_M, options, yaw_only, images);
+}
+
+RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& fitness_codes,
+                        const geometry::StereoRig& rig, const vision::StereoCodes& codes,
+                        const Isometry3& initial_H_T_M, const RefineOptions& options,
+                        bool yaw_only, const std::array<cv::Mat, 2>* images) {
   const marker::MarkerModel& marker = fitness.marker();
   RefineResult out;
   const int n = marker.size();
@@ -679,9 +683,12 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
   out.edge_points.assign(n, 0);
   out.rms_px.assign(n, 0.0);
   out.acquired.assign(n, false);
+  const geometry::StereoRig& scored = fitness.rig();
   for (int c = 0; c < 2; ++c) {
-    if (codes.code[c].empty() || codes.code[c].type() != CV_8UC1 ||
-        codes.code[c].cols != rig.width() || codes.code[c].rows != rig.height()) {
+    const cv::Mat& a = codes.code[c];
+    const cv::Mat& b = fitness_codes.code[c];
+    if (a.empty() || a.type() != CV_8UC1 || a.cols != rig.width() || a.rows != rig.height() || b.empty() ||
+        b.type() != CV_8UC1 || b.cols != scored.width() || b.rows != scored.height()) {
       out.why_failed = "colour codes do not match the rig";
       return out;
     }
@@ -694,11 +701,11 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     std::optional<SphereEdgeFit> fit;
     // A sphere that already scores well is fitted from the GA's prediction; otherwise,
     // or when that fit fails, it is first acquired by its own local search.
-    if (fitness.SphereFitness(codes, i, predicted_H) >= options.acquire_below)
+    if (fitness.SphereFitness(fitness_codes, i, predicted_H) >= options.acquire_below)
       fit = FitSphereEdges(rig, codes, images, i, r, predicted_H, options);
     if (!fit) {
       out.acquired[i] = true;
-      const Vec3 acquired_H = AcquireSphere(fitness, codes, i, predicted_H, options);
+      const Vec3 acquired_H = AcquireSphere(fitness, fitness_codes, i, predicted_H, options);
       fit = FitSphereEdges(rig, codes, images, i, r, acquired_H, options);
     }
     if (!fit) continue;
@@ -777,7 +784,7 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
     const Vec3 pivot = 0.5 * (out.centers_H[a] + out.centers_H[b]);
     const Vec3 axis = (out.centers_H[b] - out.centers_H[a]).normalized();
-    const auto phi = TurnFromMissingSphere(fitness, codes, images, T, pivot, axis, m, options);
+    const auto phi = TurnFromMissingSphere(rig, marker, codes, images, T, pivot, axis, m, options);
     if (!phi) return std::nullopt;
     return TurnAbout(T, pivot, axis, *phi);
   };
