@@ -34,10 +34,12 @@ TEST(ValidationSet, RmgaDetectsCleanAndTurbidPairsAccurately) {
   if (!fs::exists(fs::path(dir) / "truth.json"))
     GTEST_SKIP() << "no validation set at " << dir << " (set STEREODOCK_VALIDATION_DIR to its folder)";
   const std::string out = MakeTempDir("validation_set") + "/out";
-  // 10 frames x 30 generations per pair from a cold start, about what 10 frames of 33 ms
-  // give on a loaded 2-core machine. Release: all 30 pairs. Under the sanitizers (several
+  // 10 frames x 100 generations per pair from a cold start: a fifth of what 10 frames of
+  // 33 ms give through this distorted rig since the colour codes are remapped into an ideal
+  // view (~470 generations per frame, docs/benchmarks.md "Distorted cameras"; 30 were the
+  // slow reference path's 27). Release: all 30 pairs. Under the sanitizers (several
   // times slower) only the two conditions asserted below.
-  std::vector<std::string> args = {"validate", "--set", dir, "--generations", "30", "--frames", "10", "--out", out};
+  std::vector<std::string> args = {"validate", "--set", dir, "--generations", "100", "--frames", "10", "--out", out};
   if (Sanitized()) args.insert(args.end(), {"--condition", "clean", "--condition", "turbid"});
   const CliResult r = RunCli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -144,21 +144,28 @@ TEST(ClosedLoopFaultTest, MarkerTurnedOutOfViewIsFoundBySearchingTowardsIt) {
 
 // A side current of 0.04 m/s carries the vehicle out of the marker's view in servoing with
 // the paper's approach and sway law (seed 1, as stress/current-0.03 with 0.04 m/s): the
-// marker faced the cameras when last seen, so the search sways towards it (heading kept) and
-// finds it; the yaw search of before did not (the marker seen from 0.3 m to the side is
-// turned beyond the estimator's ±17°). 20 s of each.
+// marker faced the cameras when last seen, so the search sways towards it (heading kept),
+// finds it and goes on to docking. The yaw search finds it too (since the refinement turns a
+// pose by a sphere's visible outline, docs/occlusion.md), but seen from ~0.3 m to the side
+// it is turned near the estimator's ±17° edge: lost again within 2 s, the next search finds
+// nothing and the vehicle backs off. (Before that refinement the yaw search did not find it
+// at all.) 28 s of each.
 TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingTowardsIt) {
-  if (testing::Sanitized()) GTEST_SKIP() << "two 20 s closed-loop runs: Release only";
+  if (testing::Sanitized()) GTEST_SKIP() << "two 28 s closed-loop runs: Release only";
   Scenario s = Load("stress/current-0.03");
   s.disturbances.current.mean_W_m_per_s.y() = 0.04;
-  s.duration_s = 20.0;
+  s.duration_s = 28.0;
   const RunResult r = RunScenario(s);
   const double search_at = r.When("transition", "swaying towards it");
   const double found_at = r.When("transition", "search -> servoing");
   ASSERT_GT(search_at, 5.0);
   ASSERT_GT(found_at, search_at);
+  EXPECT_GT(r.When("transition", "servoing -> docking"), found_at);
   int swaying = 0;
   for (const auto& row : r.rows) {
+    if (row.t_s > found_at) {
+      EXPECT_NE(row.state, DockingState::kSafe) << row.t_s;  // kept once found
+    }
     if (row.state != DockingState::kSearch) continue;
     EXPECT_FALSE(row.pose_used) << row.t_s;
     EXPECT_DOUBLE_EQ(row.axis_v.yaw_v, 2.5) << row.t_s;  // heading kept
@@ -170,7 +177,9 @@ TEST(ClosedLoopFaultTest, MarkerCarriedOutOfViewByACurrentIsFoundBySwayingToward
   s.docking.search_sway_offset_v = 0.0;  // the search yaws, as before
   const RunResult yawed = RunScenario(s);
   EXPECT_TRUE(yawed.Has("transition", "searching towards"));
-  EXPECT_FALSE(yawed.Has("transition", "search -> servoing"));
+  EXPECT_TRUE(yawed.Has("transition", "search -> back_off"));
+  EXPECT_FALSE(yawed.Has("transition", "-> docking"));
+  ExpectNoThrustWithoutAFreshPose(yawed);
 }
 
 // A yaw push of 40° in 1 s (2.7 times the paper's rate) while regulating, the estimator
@@ -223,12 +232,13 @@ TEST(ClosedLoopFaultTest, MarkerLostMidViewByAYawPushIsFoundByYawingBack) {
 }
 
 // A marker turned one way and off to the other side: under a 0.05 m/s side current with the
-// approach hold and the pd sway law (seed 27; seeds 15, 17, 20, 24, 27 and 30 of 1-30 do the
-// same, seed 14 did before the renderer shaded every pixel of the small objects), the marker
-// drifts out of view at -29° while turned -13°; yawing towards its bearing found it
-// at the estimator's ±17° edge with the vehicle still turning, lost it within 0.1 s, and the
-// next yaw search spun the vehicle away (the run aborted). Facing it while swaying finds it
-// turned by little, and the run goes on to dock. 22 s of each.
+// approach hold and the pd sway law (seed 24; seeds 20 and 24 of 1-30 do this since the
+// refinement turns a pose by a sphere's visible outline; seeds 15, 17, 20, 24, 27 and 30 did
+// before it, seed 14 before the renderer shaded every pixel of the small objects), the marker
+// drifts out of view at -30° while turned -9°. Facing it while swaying finds it turned by
+// little, and the run goes on to dock. Yawing towards its bearing instead finds it at the
+// estimator's ±17° edge, loses it again and does not reach docking in the 22 s (before, the
+// next yaw search spun the vehicle away and the run aborted). 22 s of each.
 TEST(ClosedLoopFaultTest, MarkerTurnedAndOffToTheOtherSideIsFoundFacingIt) {
   if (testing::Sanitized()) GTEST_SKIP() << "two 22 s closed-loop runs: Release only";
   Scenario s = Load("stress/current-0.03");
@@ -236,7 +246,7 @@ TEST(ClosedLoopFaultTest, MarkerTurnedAndOffToTheOtherSideIsFoundFacingIt) {
   s.controller.sway_law = control::SwayLaw::kPd;
   s.docking.approach_hold = true;
   s.docking.approach_hold_fitness = 0.2;
-  s.seed = 27;
+  s.seed = 24;
   s.duration_s = 22.0;
   const RunResult r = RunScenario(s);
   const double search_at = r.When("transition", "to face it");
@@ -265,16 +275,34 @@ TEST(ClosedLoopFaultTest, MarkerTurnedAndOffToTheOtherSideIsFoundFacingIt) {
   EXPECT_FALSE(yawed.Has("transition", "-> docking"));
 }
 
-TEST(ClosedLoopFaultTest, DeadThrusterIsCaughtByTheWatchdogWhichStopsThrusting) {
+// The port horizontal thruster dies 0.4 s into servoing (dock-front-thruster, seed 1). No
+// thruster feedback exists, so one of the state machine's watchdogs must end the run: the
+// no-progress watchdog while the marker stays in view (it did until the refinement became
+// more exact, docs/faults.md), or, as now, the one-sided thrust turns the marker beyond the
+// estimator's ±17° within 2 s, the search and back-off find nothing, and the re-approach's
+// timeout aborts. Either way: aborted with zero thrust for good, and within the longest
+// chain of the two (lost 1 s, safe hold, search, back-off, approach timeout).
+TEST(ClosedLoopFaultTest, DeadThrusterEndsInAWatchdogAbortWithZeroThrust) {
   if (testing::Sanitized()) GTEST_SKIP() << "a long run: Release only";
   const Scenario s = Load("dock-front-thruster");
   const RunResult r = RunScenario(s);
   const double failed_at = r.When("fault", "horizontal_left stops responding");
   const double aborted_at = r.When("transition", "-> aborted");
   ASSERT_NEAR(failed_at, 6.0, 0.05);
-  ASSERT_GT(aborted_at, failed_at + s.docking.no_progress_s - 1.0);
-  EXPECT_LT(aborted_at, failed_at + s.docking.no_progress_s + 20.0);
-  EXPECT_TRUE(r.Has("transition", "no progress"));
+  const bool by_progress = r.Has("transition", "no progress");
+  const bool by_approach = r.Has("transition", "no detection in");
+  EXPECT_NE(by_progress, by_approach);  // exactly one watchdog fired
+  if (by_progress) {
+    EXPECT_GT(aborted_at, failed_at + s.docking.no_progress_s - 1.0);
+    EXPECT_LT(aborted_at, failed_at + s.docking.no_progress_s + 20.0);
+  } else {
+    ASSERT_TRUE(r.Has("transition", "servoing -> safe"));
+    EXPECT_LT(r.When("transition", "servoing -> safe"), failed_at + 5.0);
+    const auto& d = s.docking;
+    const double chain_s = 1.0 + d.safe_hold_s + d.search_s + d.back_off_s + d.approach_timeout_s;
+    EXPECT_GT(aborted_at, failed_at + d.approach_timeout_s);
+    EXPECT_LT(aborted_at, failed_at + chain_s + 5.0);
+  }
   for (const auto& row : r.rows) {
     if (row.t_s >= failed_at + 0.05) {
       EXPECT_NE(row.fault.find("thruster_failed_horizontal_left"), std::string::npos);

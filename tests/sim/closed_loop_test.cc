@@ -210,19 +210,17 @@ void ExpectSameTelemetry(const RunResult& a, const RunResult& b) {
   }
 }
 
-// Beyond the paper (docking.approach_hold, docs/control.md): under 0.04 m/s of side current
-// the paper's approach arrives ~0.24 m off the marker's line and loses it in servoing; with
-// the approach hold steering sway (and yaw, on detections) from the poses of the approach it
-// docks. Same seed, same damped sway law: the hold is the only difference. 45 s instead of
-// 150 s (with the hold it docked 18.1 s after the first detection when this test was
-// written; without it the marker was lost at 8.9 s and never docked in 150 s).
-// 0.04 m/s of side current, pd sway law, seed 1: with the approach hold the marker stays in
-// view and the run docks; without it the vehicle arrives drifting and loses the marker in
-// servoing. Before the search could turn to face the marker while swaying (docs/docking.md)
-// that run never docked; now the search finds it again and the run docks, later.
+// Beyond the paper (docking.approach_hold, docs/control.md): under 0.05 m/s of side current
+// (stress/current-0.05-hold, pd sway law, seed 1) the paper's approach arrives drifting, loses
+// the marker in servoing and does not dock in 45 s; with the approach hold steering sway (and
+// yaw, on detections) from the poses of the approach the marker stays in view and the run
+// docks (28.1 s after the first detection at cf85f9e). Same seed, same damped sway law: the
+// hold is the only difference. This test used 0.04 m/s until the refinement turned poses by
+// a sphere's visible outline (docs/occlusion.md): at 0.04 m/s the paper's approach now keeps
+// the marker in view too. 45 s instead of 150 s.
 TEST(ClosedLoopTest, ApproachHoldKeepsTheMarkerInViewAgainstACurrentThatCarriesItOutOtherwise) {
   if (testing::Sanitized()) GTEST_SKIP() << "two 45 s runs: Release only";
-  Scenario s = Load("stress/current-0.04-hold");
+  Scenario s = Load("stress/current-0.05-hold");
   ASSERT_TRUE(s.docking.approach_hold);
   s.duration_s = 45.0;
   s.stop_after_docked_s = 1.0;
