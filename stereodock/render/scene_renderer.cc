@@ -112,12 +112,21 @@ bool AppearanceOptions::IsValid(std::string* why) const {
     return Fail(why, "look.stripe_width_m and caustics must be >= 0");
   if (!(plate_thickness_m > 0.0 && plate_margin_m >= 0.0 && stand_radius_m > 0.0))
     return Fail(why, "look: plate thickness and stand radius must be > 0, plate margin >= 0");
+  if (!(backing_plate_margin_m >= 0.0 && backing_plate_margin_m <= 1.0))
+    return Fail(why, "look.backing_plate_margin_m must be in 0..1 m");
+  if (!(metal_gloss >= 0.0 && metal_gloss <= 10.0)) return Fail(why, "look.metal_gloss must be in 0..10");
   return true;
 }
 
 bool SceneRenderOptions::IsValid(std::string* why) const {
-  if (!water.IsValid(why) || !light.IsValid(why) || !sensor.IsValid(why) || !look.IsValid(why))
+  if (!water.IsValid(why) || !light.IsValid(why) || !sensor.IsValid(why) || !look.IsValid(why) ||
+      !shadows.IsValid(why))
     return false;
+  for (int c = 0; c < 2; ++c)
+    if (!response[c].IsValid(why)) {
+      if (why) *why = std::string(c == 0 ? "left " : "right ") + *why;
+      return false;
+    }
   if (supersample < 1 || supersample > 6) return Fail(why, "supersample must be in 1..6");
   if (background_scale < 1 || background_scale > 8) return Fail(why, "background_scale must be in 1..8");
   return true;
@@ -218,6 +227,8 @@ struct CameraFrame {
   std::vector<std::uint64_t> row_small, col_small;  // bit k: a rectangle of small[k] spans the row / column
   std::vector<std::uint8_t> tile_big;     // bit 0 block, bit 1 plate
   float pool_E[6] = {0, 0, 0, 0, 0, 0};   // static irradiance of each pool face (× gain)
+  Vec3 sky_M = Vec3::Zero();              // shadows only: towards the sky light, in M
+  Vec3 led_M[2] = {Vec3::Zero(), Vec3::Zero()};  // shadows only: the LEDs, in M
   V3 env_up, env_side, env_down;          // bubble reflections
 
   const V3& Trans(float d) const {
@@ -225,6 +236,13 @@ struct CameraFrame {
     i = std::clamp(i, 0, T_last);
     return T[i];
   }
+};
+
+// Visible fraction of the sky light and of each LED at a surface point (shadows.h); ShadeC
+// without one takes every light as wholly visible.
+struct LightVis {
+  float sky = 1.f;
+  float led[2] = {1.f, 1.f};
 };
 
 // Per-thread scratch memory, reused between calls.
@@ -1106,6 +1124,9 @@ struct SceneRenderer::Impl {
   float shininess = 40.f;
   bool force_sse2 = false;          // ForceSse2: no AVX2 kernels (the same images)
   BoxM block, plate;
+  bool shadows_on = false;              // SceneRenderOptions::shadows.enabled
+  internal::MarkerShadows marker_shadows;
+  double sky_alpha_rad = 0.0;           // angular radius of the sky light (shadows)
   float hole_y = 0, hole_z = 0, hole_r = 0, hole_depth = 0, face_x = 0;
   V3 sphere_albedo[marker::MarkerModel::kMaxSpheres];
 
@@ -1126,7 +1147,9 @@ struct SceneRenderer::Impl {
   float Phong(float x) const { return x / (shininess - shininess * x + x); }
   V3 Water(const CameraFrame& f, const V3& L, float t, const V3& d_C) const;
   V3 ShadeC(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo, float spec,
-            float ao, bool hole_shadow) const;
+            float ao, bool hole_shadow, const LightVis* vis = nullptr) const;
+  // Shadows: the lights' visible fractions at the box point p_C (normal n_C).
+  LightVis BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const;
   V3 ShadePoolFace(const CameraFrame& f, int face, const V3& p, float path, float cos_n) const;
   V3 TracePool(const CameraFrame& f, const V3& d_C) const;
   // TracePool for the rays j of `idx` (n of them; dxc.. their rays in C), 8 at a time with
@@ -1148,6 +1171,10 @@ struct SceneRenderer::Impl {
   };
   void TraceBoxes(const CameraFrame& f, const V3& d_C, unsigned bits, BoxHit* hit) const;
   V3 ShadeBox(const CameraFrame& f, const V3& d_C, const BoxHit& b) const {
+    if (shadows_on && !b.in_hole) {
+      const LightVis vis = BoxLightVis(f, d_C * b.t, b.n_C);
+      return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole, &vis);
+    }
     return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole);
   }
   V3 ShadeSmall(const CameraFrame& f, const V3& d, float t, int k, float s) const;
@@ -1577,12 +1604,20 @@ SceneRenderer::Impl::Impl(const geometry::StereoRig& r, const world::World& wo,
   block.hi = V3::From(Vec3(st.back_x_m, st.block_y_max_m, st.block_z_max_m));
   block.albedo = ToV3(o.look.block_bgr);
   block.id0 = kIdBlock;
-  const double m = o.look.plate_margin_m;
-  plate.lo = V3::From(Vec3(st.back_x_m, std::min(st.block_y_min_m, -st.post_radius_m) - m,
-                           std::min(st.block_z_min_m, -st.post_radius_m) - m));
-  plate.hi = V3::From(Vec3(st.back_x_m + o.look.plate_thickness_m,
-                           std::max(st.block_y_max_m, st.post_radius_m) + m,
-                           std::max(st.block_z_max_m, st.post_radius_m) + m));
+  double m = o.look.plate_margin_m;
+  double py0 = std::min(st.block_y_min_m, -st.post_radius_m), py1 = std::max(st.block_y_max_m, st.post_radius_m);
+  double pz0 = std::min(st.block_z_min_m, -st.post_radius_m), pz1 = std::max(st.block_z_max_m, st.post_radius_m);
+  if (o.look.backing_plate) {
+    for (const auto& sp : world.marker.spheres) {
+      py0 = std::min(py0, sp.center_M.y() - sp.radius_m);
+      py1 = std::max(py1, sp.center_M.y() + sp.radius_m);
+      pz0 = std::min(pz0, sp.center_M.z() - sp.radius_m);
+      pz1 = std::max(pz1, sp.center_M.z() + sp.radius_m);
+    }
+    m = o.look.backing_plate_margin_m;
+  }
+  plate.lo = V3::From(Vec3(st.back_x_m, py0 - m, pz0 - m));
+  plate.hi = V3::From(Vec3(st.back_x_m + o.look.plate_thickness_m, py1 + m, pz1 + m));
   plate.albedo = ToV3(o.look.plate_bgr);
   plate.id0 = kIdPlate;
   hole_y = static_cast<float>(st.hole_y_m);
@@ -1595,6 +1630,9 @@ SceneRenderer::Impl::Impl(const geometry::StereoRig& r, const world::World& wo,
                                    o.look.sphere_value);
     sphere_albedo[i] = ToV3(bgr * (1.0 / 255.0));
   }
+  shadows_on = o.shadows.enabled;
+  if (shadows_on) marker_shadows = internal::MarkerShadows(world);
+  sky_alpha_rad = o.shadows.sky_angular_radius_deg * M_PI / 180.0;
 }
 
 V3 SceneRenderer::Impl::Water(const CameraFrame& f, const V3& L, float t, const V3& d_C) const {
@@ -1609,20 +1647,22 @@ V3 SceneRenderer::Impl::Water(const CameraFrame& f, const V3& L, float t, const 
 }
 
 V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const V3& n,
-                               const V3& albedo, float spec, float ao, bool hole_shadow) const {
+                               const V3& albedo, float spec, float ao, bool hole_shadow,
+                               const LightVis* vis) const {
   const V3 p = d * t;
+  const float vis_sky = vis ? vis->sky : 1.f;
   const float depth = std::max(0.f, f.o_W.z + Dot(f.zrow, p));
   const V3& Tz = f.Trans(depth);
   const float g = static_cast<float>(o.light.ground_fraction);
   const float hemi = g + (1.f - g) * (0.5f + 0.5f * Dot(n, f.up_C));
   const float ns = std::max(0.f, Dot(n, f.sky_C));
-  const float e_sky = f.ambient * hemi * ao + f.sky * ns * (hole_shadow ? ao : 1.f);
+  const float e_sky = f.ambient * hemi * ao + f.sky * ns * (hole_shadow ? ao : 1.f) * vis_sky;
   V3 E = Tz * e_sky;
   V3 S(0, 0, 0);
   if (spec > 0.f && ns > 0.f) {
     const V3 hv = Normalized(f.sky_C - d);
     const float nh = Dot(n, hv);
-    if (nh > 0.f) S += Tz * (spec * f.sky * Phong(nh));
+    if (nh > 0.f) S += Tz * (spec * f.sky * Phong(nh) * vis_sky);
   }
   for (int k = 0; k < f.n_leds; ++k) {
     const Led& led = f.led[k];
@@ -1642,7 +1682,7 @@ V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const
       const float y = p_M.y + a * (led_M.y - p_M.y) - hole_y, z = p_M.z + a * (led_M.z - p_M.z) - hole_z;
       if (!(a > 0.f && a < 1.f) || y * y + z * z > hole_r * hole_r) continue;
     }
-    const V3 Tl = f.Trans(dist) * (f.led_power * beam / d2);
+    const V3 Tl = f.Trans(dist) * (f.led_power * beam / d2 * (vis ? vis->led[k] : 1.f));
     E += f.led_col * Tl * ndl;
     if (spec > 0.f) {
       const V3 hv = Normalized(l - d);
@@ -1652,6 +1692,22 @@ V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const
   }
   const V3 L = (albedo * E + S) * 255.f;
   return Water(f, L, t, d);
+}
+
+LightVis SceneRenderer::Impl::BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const {
+  LightVis v;
+  const V3 q = f.o_M + f.R_MC * p_C;
+  const Vec3 p_M(q.x, q.y, q.z);
+  if (f.sky > 0.f && Dot(n_C, f.sky_C) > 0.f)
+    v.sky = static_cast<float>(marker_shadows.Visibility(p_M, f.sky_M, sky_alpha_rad, HUGE_VAL));
+  for (int k = 0; k < f.n_leds; ++k) {
+    const Vec3 to = f.led_M[k] - p_M;
+    const double dist = to.norm();
+    if (!(dist > 0.0) || Dot(n_C, f.led[k].pos_C - p_C) <= 0.f) continue;
+    v.led[k] = static_cast<float>(
+        marker_shadows.Visibility(p_M, to / dist, std::atan(o.shadows.led_radius_m / dist), dist));
+  }
+  return v;
 }
 
 V3 SceneRenderer::Impl::ShadePoolFace(const CameraFrame& f, int face, const V3& p, float path,
@@ -2095,6 +2151,12 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     f->led_mid.axis_W = Normalized(f->led[0].axis_W + f->led[1].axis_W);
   }
   f->led_veil = f->n_leds > 0 ? static_cast<float>(o.water.led_backscatter_dn * turbidity * gain) : 0.f;
+  if (shadows_on) {
+    const Isometry3 M_T_W = world.station.W_T_M.inverse();
+    f->sky_M = M_T_W.linear() * o.light.sky_dir_W.normalized();
+    const Vec3 leds_H[2] = {world.vehicle.led_left_H, world.vehicle.led_right_H};
+    for (int k = 0; k < f->n_leds; ++k) f->led_M[k] = M_T_W * (W_T_H * leds_H[k]);
+  }
 
   // Static irradiance of the pool faces (inward normals), before the depth dimming.
   const V3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -2151,15 +2213,16 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
   };
   const auto& st = world.station;
   const V3 metal = ToV3(o.look.metal_bgr);
+  const float metal_spec = spec * static_cast<float>(o.look.metal_gloss);
   for (int i = 0; i < world.marker.size(); ++i) {
     const auto& sp = world.marker.spheres[i];
     add_sphere(C_T_M * sp.center_M, sp.radius_m, static_cast<std::uint8_t>(kIdSphere + i),
                sphere_albedo[i], spec);
-    add_cylinder(C_T_M * Vec3::Zero(), C_T_M * sp.center_M, st.arm_radius_m, kIdMetal, metal, spec);
+    add_cylinder(C_T_M * Vec3::Zero(), C_T_M * sp.center_M, st.arm_radius_m, kIdMetal, metal, metal_spec);
   }
-  add_sphere(C_T_M * Vec3::Zero(), st.post_radius_m, kIdMetal, metal, spec);  // hub
+  add_sphere(C_T_M * Vec3::Zero(), st.post_radius_m, kIdMetal, metal, metal_spec);  // hub
   add_cylinder(C_T_M * Vec3::Zero(), C_T_M * Vec3(st.back_x_m, 0, 0), st.post_radius_m, kIdMetal, metal,
-               spec);
+               metal_spec);
   {
     // Stand: from under the plate straight down (z_W) to the floor.
     const Vec3 top_M(st.back_x_m + 0.5 * o.look.plate_thickness_m, 0.5 * (plate.lo.y + plate.hi.y), plate.hi.z);
@@ -2280,7 +2343,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         TraceBoxes(f, r.d, bits, &bh);
         if (!(bh.t < kNoHit)) continue;
         sc->low_id[k] = bh.id;
-        if (use_avx2 && !bh.in_hole) {
+        if (use_avx2 && !bh.in_hole && !shadows_on) {
           boxes.dx[nbox] = r.d.x, boxes.dy[nbox] = r.d.y, boxes.dz[nbox] = r.d.z, boxes.t[nbox] = bh.t;
           boxes.nx[nbox] = bh.n_C.x, boxes.ny[nbox] = bh.n_C.y, boxes.nz[nbox] = bh.n_C.z;
           boxes.ab[nbox] = bh.albedo.x, boxes.ag[nbox] = bh.albedo.y, boxes.ar[nbox] = bh.albedo.z;
@@ -3084,6 +3147,7 @@ void SceneRenderer::RenderInto(const Isometry3& W_T_H, const FrameEffects& effec
   for (int c = 0; c < 2; ++c) {
     im.BuildFrame(c, W_T_H, effects, T, &frame);
     im.RenderCamera(c, frame, effects, &scratch, &out->image[c], stats);
+    ApplyCameraResponse(im.o.response[c], &out->image[c]);  // nothing at the default (linear)
   }
 }
 

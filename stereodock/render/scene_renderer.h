@@ -4,6 +4,7 @@
 // About 2 ms per 640x480 stereo pair on one core with AVX2; the model is in docs/rendering.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -13,7 +14,9 @@
 #include <opencv2/core.hpp>
 
 #include "stereodock/geometry/stereo_rig.h"
+#include "stereodock/render/camera_response.h"
 #include "stereodock/render/marker_renderer.h"
+#include "stereodock/render/shadows.h"
 #include "stereodock/world/world.h"
 
 namespace stereodock::render {
@@ -86,11 +89,18 @@ struct AppearanceOptions {
   cv::Vec3d hole_bgr{0.10, 0.10, 0.10};   ///< inside the docking hole
   cv::Vec3d plate_bgr{0.50, 0.50, 0.50};  ///< mounting plate
   cv::Vec3d metal_bgr{0.55, 0.55, 0.55};  ///< arms, hub, post
+  double metal_gloss = 1.0;               ///< specular weight of arms, hub, post × light.specular
   cv::Vec3d rod_bgr{0.60, 0.60, 0.58};    ///< the vehicle's docking rod
   cv::Vec3d stand_bgr{0.45, 0.45, 0.45};  ///< stand from the plate to the floor
   double plate_thickness_m = 0.012;
   double plate_margin_m = 0.02;     ///< plate extends this far beyond the block and the post
   double stand_radius_m = 0.015;
+  /// A backing plate: the mounting plate (at x_M = station.back_x_m, plate_bgr) spans the
+  /// marker's spheres as well as the block and the post, plus backing_plate_margin_m on
+  /// every side (as behind the marker of the independent validation set). Off: the plate
+  /// spans only the block and the post, plus plate_margin_m.
+  bool backing_plate = false;
+  double backing_plate_margin_m = 0.15;
   bool IsValid(std::string* why) const;
 };
 
@@ -99,6 +109,11 @@ struct SceneRenderOptions {
   LightingOptions light;
   SensorOptions sensor;
   AppearanceOptions look;
+  /// Shadows of the marker on the block and the plate (off: none but in the docking hole).
+  ShadowOptions shadows;
+  /// Per camera (left, right): white balance and tone curve applied to the finished image
+  /// (default linear, unit gains: the image as rendered).
+  std::array<CameraResponse, 2> response;
   /// Anti-aliasing of the edges between background objects (block faces, hole, plate,
   /// pool): rays per pixel along each axis, 2..6; 1 blends each edge pixel 30 % with its
   /// neighbours across the edge (cheap). Small objects (spheres, arms, rod, occluders) are
