@@ -35,6 +35,16 @@ SEVERITY_LABEL = {
     "motion_blur": "motion blur kernel length (px)",
     "no_marker_away": "distractor spheres (vehicle turned away)",
     "no_marker_far": "distractor spheres (marker beyond range)",
+    "key_light": "share of the marker's light from a key light (0 = flat)",
+    "shadows": "key-light share, backing plate, soft shadows",
+    "hard_shadows": "key-light share, backing plate, hard shadows",
+    "arm_grey": "albedo of arms, hub and post",
+    "white_plate": "albedo of the backing plate",
+    "pale_pool": "pool tiles blended towards white",
+    "sphere_px": "sphere image radius (px)",
+    "gamma": "gamma of both cameras (1 = linear)",
+    "gamma_right": "gamma of the right camera (left linear)",
+    "white_balance_right": "right camera warmer by w (gains 1-w, 1, 1+w)",
 }
 
 

@@ -18,6 +18,7 @@
 #include "stereodock/io/yaml_reader.h"
 #include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
+#include "stereodock/report/sweep_fidelity.h"
 
 namespace stereodock::report {
 
@@ -48,6 +49,16 @@ const std::vector<KindInfo>& Kinds() {
       {DisturbanceKind::kMotionBlur, "motion_blur", 1, 101, true},
       {DisturbanceKind::kNoMarkerAway, "no_marker_away", 0, 24, true},
       {DisturbanceKind::kNoMarkerFar, "no_marker_far", 0, 24, true},
+      {DisturbanceKind::kKeyLight, "key_light", 0, 0.98, false},
+      {DisturbanceKind::kShadows, "shadows", 0, 0.98, false},
+      {DisturbanceKind::kHardShadows, "hard_shadows", 0, 0.98, false},
+      {DisturbanceKind::kArmGrey, "arm_grey", 0, 1, false},
+      {DisturbanceKind::kWhitePlate, "white_plate", 0, 1, false},
+      {DisturbanceKind::kPalePool, "pale_pool", 0, 1, false},
+      {DisturbanceKind::kSpherePx, "sphere_px", 2, 60, false},
+      {DisturbanceKind::kGamma, "gamma", 0.2, 5, false},
+      {DisturbanceKind::kGammaRight, "gamma_right", 0.2, 5, false},
+      {DisturbanceKind::kWhiteBalanceRight, "white_balance_right", -0.5, 0.5, false},
   };
   return k;
 }
@@ -334,7 +345,8 @@ std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRi
   const double x0 = far ? 1.15 : c.marker_min_m, x1 = far ? 1.6 : c.marker_max_m;
   while (static_cast<int>(out.size()) < c.poses) {
     Isometry3 T = Isometry3::Identity();
-    for (int attempt = 0; attempt < 100000; ++attempt) {
+    bool found = false;
+    for (int attempt = 0; attempt < 100000 && !found; ++attempt) {
       const double x = x0 + (x1 - x0) * 0.5 * (u(rng) + 1.0);
       // y and z scaled with the distance: the view's half-width is ~0.8 x, half-height ~0.6 x.
       const Vec3 p(x, 0.6 * x * u(rng), 0.45 * x * u(rng));
@@ -343,8 +355,12 @@ std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRi
           geometry::RotationFromRollPitchYaw(rp * u(rng), rp * u(rng), c.yaw_abs_deg * kDegToRad * u(rng)), p);
       // Inside the RM-GA's search box (y ±0.4, z ±0.2 m) with a margin, as docking starts.
       if (std::abs(p.y()) > 0.36 || std::abs(p.z()) > 0.17) continue;
-      if (marker::AllSpheresInside(rig, marker, T, 4.0, 32) && SpheresUnobstructed(rig, world, T)) break;
+      found = marker::AllSpheresInside(rig, marker, T, 4.0, 32) && SpheresUnobstructed(rig, world, T);
     }
+    if (!found)
+      throw InputError("sweep", "marker_distance_m",
+                       "no pose at " + io::FormatDouble(x0) + ".." + io::FormatDouble(x1) +
+                           " m has every sphere 4 px inside both images and in plain view (100000 tries)");
     out.push_back(T);
   }
   return out;
@@ -424,11 +440,16 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       if (severity > 0.0) ro.light.led_power *= severity;
     }
     own = std::make_unique<render::SceneRenderer>(rig_, world_, ro);
+  } else if (IsFidelityKind(kind) && kind != DisturbanceKind::kSpherePx) {
+    own = std::make_unique<render::SceneRenderer>(rig_, world_, FidelityRenderOptions(kind, severity));
   }
   const render::SceneRenderer& renderer = own ? *own : *renderer_;
   const marker::MarkerModel& marker = world_.marker;
   const bool present = !IsNoMarker(kind);
-  const auto& poses = kind == DisturbanceKind::kNoMarkerFar ? far_poses_ : poses_;
+  std::vector<Isometry3> own_poses;
+  if (kind == DisturbanceKind::kSpherePx) own_poses = SpherePxPoses(config_, rig_, world_, severity);
+  const auto& poses = kind == DisturbanceKind::kSpherePx ? own_poses
+                      : kind == DisturbanceKind::kNoMarkerFar ? far_poses_ : poses_;
   const int n = static_cast<int>(poses.size());
 
   struct Acc {
@@ -448,6 +469,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     case DisturbanceKind::kDistractors:
     case DisturbanceKind::kNoMarkerAway:
     case DisturbanceKind::kNoMarkerFar: measure_name = "distractors_placed"; break;
+    case DisturbanceKind::kSpherePx: measure_name = "sphere_radius_px"; break;
     default: break;
   }
 
@@ -477,6 +499,10 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       ++measure_count;
     }
     if (kind == DisturbanceKind::kLight) base.light_gain = severity;
+    if (kind == DisturbanceKind::kSpherePx) {
+      measure_sum += MeanSphereRadiusPx(rig_, marker, H_T_M);
+      ++measure_count;
+    }
     if (kind == DisturbanceKind::kOcclusion) {
       const Isometry3 W_T_M = world_.station.W_T_M;
       std::vector<Vec3> eyes_W;

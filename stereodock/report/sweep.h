@@ -33,6 +33,18 @@ enum class DisturbanceKind {
   kMotionBlur,    ///< horizontal linear blur kernel length, px
   kNoMarkerAway,  ///< vehicle turned away (60-120° yaw): no marker; severity = distractor count
   kNoMarkerFar,   ///< marker 1.15-1.6 m ahead, outside the search range; severity = distractor count
+  // Renderer fidelity (issue 16 part 3, report/sweep_fidelity.h): what an independent renderer
+  // showed and the default scene does not.
+  kKeyLight,          ///< share 0..0.98 of the marker face's light from a key light (0 = flat, ambient only)
+  kShadows,           ///< backing plate, key light of this share, soft shadows of the marker
+  kHardShadows,       ///< the same with hard shadows
+  kArmGrey,           ///< grey albedo 0..1 of the arms, hub and post (default 0.55)
+  kWhitePlate,        ///< backing plate of this grey albedo 0..1 behind the marker (default 0.5)
+  kPalePool,          ///< pool tiles blended towards white, 0..1
+  kSpherePx,          ///< sphere image radius, px (marker at the distance that gives it)
+  kGamma,             ///< both cameras gamma-encoded, severity = gamma (1 = linear, as rendered)
+  kGammaRight,        ///< the right camera only gamma-encoded
+  kWhiteBalanceRight, ///< the right camera warmer by w: gains (B, G, R) = (1 - w, 1, 1 + w)
 };
 const char* DisturbanceKindName(DisturbanceKind kind);
 /// True for the kinds whose frames have no marker inside the search range.
