@@ -1,9 +1,11 @@
 // BM_SceneRender: one 640x480 stereo pair of the pool scene (render/scene_renderer.h) on one
 // core, at the servoing (marker 0.6 m ahead) and docked (0.35 m) set points; variants with
-// the AVX2 kernels off (SSE2 baseline), with turbidity and bubbles, and the renderer's
-// construction. Figures in docs/rendering.md.
+// the AVX2 kernels off (SSE2 baseline), with turbidity and bubbles, with the fidelity options
+// (backing plate, key light, soft shadows, sRGB right camera), and the renderer's construction.
+// Figures in docs/rendering.md.
 #include <benchmark/benchmark.h>
 
+#include "stereodock/render/lighting_presets.h"
 #include "stereodock/render/scene_renderer.h"
 
 namespace stereodock::bench {
@@ -69,6 +71,25 @@ void BM_SceneRenderTurbidBubbles(benchmark::State& state) {
   Run(state, fx);
 }
 BENCHMARK(BM_SceneRenderTurbidBubbles)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+// The fidelity options that cost time: the backing plate (more box samples), soft shadows
+// on it (their box samples shaded by the scalar ShadeC with a shadow test per light), a key
+// light, and a tone curve on the right camera (one table pass).
+const render::SceneRenderer& RendererFidelity() {
+  static const render::SceneRenderer r = [] {
+    render::SceneRenderOptions o;
+    o.look.backing_plate = true;
+    o.light = render::KeyLighting(0.6, o.light);
+    o.shadows.enabled = true;
+    o.shadows.sky_angular_radius_deg = 2.0;
+    o.shadows.led_radius_m = 0.02;
+    o.response[1].curve = render::ToneCurve::kSrgb;
+    return render::SceneRenderer(geometry::StereoRig::Default(), world::DefaultWorld(), o);
+  }();
+  return r;
+}
+void BM_SceneRenderPlateShadows(benchmark::State& state) { Run(state, {}, RendererFidelity()); }
+BENCHMARK(BM_SceneRenderPlateShadows)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Construction: ray tables through the calibration, pool textures, noise textures.
 void BM_SceneRendererConstruct(benchmark::State& state) {

@@ -1147,7 +1147,12 @@ struct SceneRenderer::Impl {
   float Phong(float x) const { return x / (shininess - shininess * x + x); }
   V3 Water(const CameraFrame& f, const V3& L, float t, const V3& d_C) const;
   V3 ShadeC(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo, float spec,
-            float ao, bool hole_shadow, const LightVis* vis = nullptr) const;
+            float ao, bool hole_shadow) const;
+  // ShadeC with the sky light and each LED scaled by their visible fractions `vis` (shadows);
+  // ShadeC is ShadeLit<false> (no shadow terms in the default path's code).
+  template <bool kShadows>
+  V3 ShadeLit(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo, float spec, float ao,
+              bool hole_shadow, const LightVis* vis) const;
   // Shadows: the lights' visible fractions at the box point p_C (normal n_C).
   LightVis BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const;
   V3 ShadePoolFace(const CameraFrame& f, int face, const V3& p, float path, float cos_n) const;
@@ -1170,11 +1175,10 @@ struct SceneRenderer::Impl {
     bool in_hole = false;
   };
   void TraceBoxes(const CameraFrame& f, const V3& d_C, unsigned bits, BoxHit* hit) const;
+  // ShadeBox with shadows (out of line: the default path's code stays as it was).
+  V3 ShadeBoxShadowed(const CameraFrame& f, const V3& d_C, const BoxHit& b) const;
   V3 ShadeBox(const CameraFrame& f, const V3& d_C, const BoxHit& b) const {
-    if (shadows_on && !b.in_hole) {
-      const LightVis vis = BoxLightVis(f, d_C * b.t, b.n_C);
-      return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole, &vis);
-    }
+    if (__builtin_expect(shadows_on, 0)) return ShadeBoxShadowed(f, d_C, b);
     return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole);
   }
   V3 ShadeSmall(const CameraFrame& f, const V3& d, float t, int k, float s) const;
@@ -1647,22 +1651,32 @@ V3 SceneRenderer::Impl::Water(const CameraFrame& f, const V3& L, float t, const 
 }
 
 V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const V3& n,
-                               const V3& albedo, float spec, float ao, bool hole_shadow,
-                               const LightVis* vis) const {
+                               const V3& albedo, float spec, float ao, bool hole_shadow) const {
+  return ShadeLit<false>(f, d, t, n, albedo, spec, ao, hole_shadow, nullptr);
+}
+
+template <bool kShadows>
+V3 SceneRenderer::Impl::ShadeLit(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo,
+                                 float spec, float ao, bool hole_shadow, const LightVis* vis) const {
   const V3 p = d * t;
-  const float vis_sky = vis ? vis->sky : 1.f;
   const float depth = std::max(0.f, f.o_W.z + Dot(f.zrow, p));
   const V3& Tz = f.Trans(depth);
   const float g = static_cast<float>(o.light.ground_fraction);
   const float hemi = g + (1.f - g) * (0.5f + 0.5f * Dot(n, f.up_C));
   const float ns = std::max(0.f, Dot(n, f.sky_C));
-  const float e_sky = f.ambient * hemi * ao + f.sky * ns * (hole_shadow ? ao : 1.f) * vis_sky;
+  float e_sky_dir = f.sky * ns * (hole_shadow ? ao : 1.f);
+  if constexpr (kShadows) e_sky_dir *= vis->sky;
+  const float e_sky = f.ambient * hemi * ao + e_sky_dir;
   V3 E = Tz * e_sky;
   V3 S(0, 0, 0);
   if (spec > 0.f && ns > 0.f) {
     const V3 hv = Normalized(f.sky_C - d);
     const float nh = Dot(n, hv);
-    if (nh > 0.f) S += Tz * (spec * f.sky * Phong(nh) * vis_sky);
+    if (nh > 0.f) {
+      float sky_spec = spec * f.sky * Phong(nh);
+      if constexpr (kShadows) sky_spec *= vis->sky;
+      S += Tz * sky_spec;
+    }
   }
   for (int k = 0; k < f.n_leds; ++k) {
     const Led& led = f.led[k];
@@ -1682,7 +1696,9 @@ V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const
       const float y = p_M.y + a * (led_M.y - p_M.y) - hole_y, z = p_M.z + a * (led_M.z - p_M.z) - hole_z;
       if (!(a > 0.f && a < 1.f) || y * y + z * z > hole_r * hole_r) continue;
     }
-    const V3 Tl = f.Trans(dist) * (f.led_power * beam / d2 * (vis ? vis->led[k] : 1.f));
+    float e_led = f.led_power * beam / d2;
+    if constexpr (kShadows) e_led *= vis->led[k];
+    const V3 Tl = f.Trans(dist) * e_led;
     E += f.led_col * Tl * ndl;
     if (spec > 0.f) {
       const V3 hv = Normalized(l - d);
@@ -1692,6 +1708,12 @@ V3 SceneRenderer::Impl::ShadeC(const CameraFrame& f, const V3& d, float t, const
   }
   const V3 L = (albedo * E + S) * 255.f;
   return Water(f, L, t, d);
+}
+
+V3 SceneRenderer::Impl::ShadeBoxShadowed(const CameraFrame& f, const V3& d_C, const BoxHit& b) const {
+  if (b.in_hole) return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole);  // no shadows inside
+  const LightVis vis = BoxLightVis(f, d_C * b.t, b.n_C);
+  return ShadeLit<true>(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole, &vis);
 }
 
 LightVis SceneRenderer::Impl::BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const {
