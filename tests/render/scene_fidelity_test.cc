@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "stereodock/geometry/sphere_silhouette.h"
@@ -31,21 +32,27 @@ struct Scene {
   world::World world = world::DefaultWorld();
 };
 
-// Smallest distance between the ray p + s d (0 < s < s_max) and the segment a-b: ternary
-// search over the segment of the (convex) distance to the ray. Independent of shadows.cc.
+// Smallest distance between the ray p + s d (0 < s < s_max) and the segment a-b: golden-
+// section search over the segment of the (convex) distance to the ray. Independent of
+// shadows.cc's closed form.
 double RaySegmentDistance(const Vec3& p, const Vec3& d, double s_max, const Vec3& a, const Vec3& b) {
   auto dist = [&](double t) {
     const Vec3 q = a + t * (b - a);
     const double s = std::clamp((q - p).dot(d), 0.0, s_max);
     return (p + s * d - q).norm();
   };
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 32; ++i) {  // (2/3)^32: 2e-6 of the segment
-    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
-    if (dist(m1) < dist(m2)) hi = m2;
-    else lo = m1;
+  constexpr double kG = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0, m1 = hi - kG, m2 = lo + kG, f1 = dist(m1), f2 = dist(m2);
+  for (int i = 0; i < 30; ++i) {  // 0.618^30: 5e-7 of the segment
+    if (f1 < f2) {
+      hi = m2, m2 = m1, f2 = f1;
+      m1 = hi - kG * (hi - lo), f1 = dist(m1);
+    } else {
+      lo = m1, m1 = m2, f1 = f2;
+      m2 = lo + kG * (hi - lo), f2 = dist(m2);
+    }
   }
-  return dist(0.5 * (lo + hi));
+  return std::min({dist(0.0), dist(1.0), dist(0.5 * (lo + hi))});
 }
 
 struct Part {
@@ -113,6 +120,11 @@ cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Iso
   const Isometry3 M_T_C = st.W_T_M.inverse() * W_T_H * s.rig.H_T_C(side);
   const Vec3 o_M = M_T_C.translation();
   const double px_rad = 1.0 / camera.intrinsics().fx;
+  // Quick reject: every part lies within 0.15 m of M's origin.
+  auto near_marker = [](const Vec3& from, const Vec3& dir, double s_max) {
+    const double along = std::clamp(-from.dot(dir), 0.0, s_max);
+    return (from + along * dir).norm() < 0.15;
+  };
   cv::Mat cls(camera.height(), camera.width(), CV_8UC1, cv::Scalar(kOther));
   for (int y = 0; y < cls.rows; ++y)
     for (int x = 0; x < cls.cols; ++x) {
@@ -125,6 +137,7 @@ cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Iso
       const Vec3 P = o_M + t * d;
       bool unsure = false, in_front = false;
       for (const Part& q : parts) {
+        if (!near_marker(o_M, d, t)) break;
         const double dist = RaySegmentDistance(o_M, d, t, q.a, q.b);
         const double slack = 2.0 * px_rad * (q.a - o_M).norm();
         in_front |= dist < q.r + slack;
@@ -143,6 +156,7 @@ cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Iso
           l = (l - P) / range;
         }
         if (n.dot(l) <= 0.0) continue;  // the face does not see the light
+        if (!near_marker(P, l, range)) continue;
         for (const Part& q : parts) {
           const double dist = RaySegmentDistance(P + 1e-6 * n, l, range, q.a, q.b);
           if (std::abs(dist - q.r) < 5e-4) unsure = true;
@@ -455,6 +469,76 @@ TEST(SceneFidelityTest, MasksStillFindTheSpheresOnPaleBackgroundsAndUnderFlatOrK
         }
       }
     }
+  }
+}
+
+// What the sweep's bad cells do to the (adaptive) colour masks, on one frame at 0.7 m: the
+// spheres stay covered, and the test prints per camera and sphere the pixels of its bit
+// beyond 1.5× its silhouette and the offset of the mask's centroid (within 1.5×) from the
+// silhouette's centre (docs/robustness.md "Renderer fidelity" quotes them).
+TEST(SceneFidelityTest, MasksUnderKeyLightGammaAndWhiteBalanceDifferences) {
+  const Scene s;
+  struct Case {
+    const char* name;
+    SceneRenderOptions o;
+  };
+  std::vector<Case> cases(5);
+  cases[0].name = "default";
+  cases[1].name = "key light 0.9";
+  cases[1].o.light = KeyLighting(0.9, cases[1].o.light);
+  cases[2].name = "gamma 2.2 both";
+  for (auto& r : cases[2].o.response) {
+    r.curve = ToneCurve::kGamma;
+    r.gamma = 2.2;
+  }
+  cases[3].name = "gamma 2.2 right";
+  cases[3].o.response[1] = cases[2].o.response[1];
+  cases[4].name = "right 20 % warmer";
+  cases[4].o.response[1].gain_bgr = WarmerGains(0.2);
+  const Isometry3 H_T_M = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0.01, -0.02, 0.08), Vec3(0.7, 0.05, -0.03));
+  for (const Case& c : cases) {
+    const SceneRenderer r(s.rig, s.world, c.o);
+    FrameEffects fx;
+    fx.noise_seed = 5;
+    const StereoImages im = r.Render(r.VehiclePoseFor(H_T_M), fx);
+    vision::HueMasker masker(s.world.marker);
+    vision::StereoCodes codes;
+    masker.ComputeStereo(im.image[0], im.image[1], &codes);
+    std::printf("%-18s", c.name);
+    for (int cam = 0; cam < 2; ++cam) {
+      const Side side = geometry::kSides[cam];
+      const auto& camera = s.rig.camera(side);
+      for (int i = 0; i < s.world.marker.size(); ++i) {
+        const auto& sp = s.world.marker.spheres[i];
+        const auto e = geometry::SphereSilhouette(s.rig.C_T_H(side) * (H_T_M * sp.center_M), sp.radius_m);
+        ASSERT_TRUE(e);
+        int inside = 0, hit = 0, far = 0, n = 0;
+        Vec2 sum = Vec2::Zero();
+        for (int y = 0; y < camera.height(); ++y)
+          for (int x = 0; x < camera.width(); ++x) {
+            const bool on = (codes.code[cam].at<std::uint8_t>(y, x) >> i) & 1;
+            const Vec2 q = camera.PixelToNormalized(Vec2(x, y)) - e->center;
+            const Vec2 v(-e->major_dir.y(), e->major_dir.x());
+            const double a = q.dot(e->major_dir) / e->semi_major, b = q.dot(v) / e->semi_minor;
+            const double rho = std::sqrt(a * a + b * b);
+            if (rho < 0.85) {
+              ++inside;
+              hit += on;
+            }
+            if (!on) continue;
+            if (rho < 1.5) {
+              sum += Vec2(x, y);
+              ++n;
+            } else {
+              ++far;
+            }
+          }
+        EXPECT_GT(hit, 0.9 * inside) << c.name << " " << geometry::SideName(side) << " " << sp.name;
+        const Vec2 off = sum / std::max(1, n) - camera.NormalizedToPixel(e->center);
+        std::printf(" | %s %c far %5d off %+.2f %+.2f", geometry::SideName(side), sp.name[0], far, off.x(), off.y());
+      }
+    }
+    std::printf("\n");
   }
 }
 
