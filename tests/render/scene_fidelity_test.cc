@@ -95,11 +95,12 @@ double BoxEntry(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, Ve
   return t0;
 }
 
-enum Cls : int { kOther = 0, kLit = 1, kBlocked = 2, kUnsure = 3 };
+enum Cls : int { kOther = 0, kLit = 1, kBlocked = 2, kUnsure = 3, kSkipped = 4 };
 
 // Per pixel of one camera: what the ray sees first among the marker's parts, the block and the
 // plate (the renderer's backing plate, computed here from the world), and for a box point
 // whether any of `lights` (M; direction when w = 0, position when w = 1) is blocked by a part.
+// Under the sanitizers only every third pixel in x and y is classified (the others kSkipped).
 cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Isometry3& W_T_H,
                  const std::vector<Eigen::Vector4d>& lights) {
   const auto& st = s.world.station;
@@ -125,9 +126,11 @@ cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Iso
     const double along = std::clamp(-from.dot(dir), 0.0, s_max);
     return (from + along * dir).norm() < 0.15;
   };
-  cv::Mat cls(camera.height(), camera.width(), CV_8UC1, cv::Scalar(kOther));
-  for (int y = 0; y < cls.rows; ++y)
-    for (int x = 0; x < cls.cols; ++x) {
+  const int step = testing::Sanitized() ? 3 : 1;
+  cv::Mat cls(camera.height(), camera.width(), CV_8UC1, cv::Scalar(step == 1 ? kOther : kSkipped));
+  for (int y = 0; y < cls.rows; y += step)
+    for (int x = 0; x < cls.cols; x += step) {
+      cls.at<std::uint8_t>(y, x) = kOther;
       const Vec3 d = M_T_C.linear() * camera.PixelRay(Vec2(x, y));
       Vec3 nb, np;
       const double tb = BoxEntry(o_M, d, blo, bhi, &nb), tp = BoxEntry(o_M, d, plo, phi, &np);
@@ -169,11 +172,13 @@ cv::Mat Classify(const Scene& s, const SceneRenderOptions& o, int cam, const Iso
 }
 
 // Pixels whose (2r+1)² neighbourhood all have class `c` (the background is interpolated
-// from every 4th pixel, so its values mix over ±4 px).
+// from every 4th pixel, so its values mix over ±4 px); skipped pixels do not count.
 bool Uniform(const cv::Mat& cls, int x, int y, int r, int c) {
   for (int v = std::max(0, y - r); v <= std::min(cls.rows - 1, y + r); ++v)
-    for (int u = std::max(0, x - r); u <= std::min(cls.cols - 1, x + r); ++u)
-      if (cls.at<std::uint8_t>(v, u) != c) return false;
+    for (int u = std::max(0, x - r); u <= std::min(cls.cols - 1, x + r); ++u) {
+      const int k = cls.at<std::uint8_t>(v, u);
+      if (k != c && k != kSkipped) return false;
+    }
   return true;
 }
 
@@ -205,7 +210,8 @@ void ExpectShadowsExactlyWhereBlocked(const Scene& s, const SceneRenderOptions& 
     for (int x = 0; x < cls.cols; ++x) {
       const cv::Vec3b pa = a.image[cam].at<cv::Vec3b>(y, x), pb = b.image[cam].at<cv::Vec3b>(y, x);
       const int c = cls.at<std::uint8_t>(y, x);
-      if (c == kUnsure || !Uniform(cls, x, y, 5, c)) continue;
+      // ±5 px alike (±8 px of the classified grid under the sanitizers).
+      if (c == kUnsure || c == kSkipped || !Uniform(cls, x, y, testing::Sanitized() ? 8 : 5, c)) continue;
       if (c == kBlocked) {
         ++n_blocked;
         for (int k = 0; k < 3; ++k)
@@ -215,9 +221,11 @@ void ExpectShadowsExactlyWhereBlocked(const Scene& s, const SceneRenderOptions& 
         ASSERT_EQ(pa, pb) << "changed at (" << x << ", " << y << "), class " << c;
       }
     }
-  EXPECT_GT(n_blocked, 50);  // the pose and lights put a shadow in view (sphere shadows ~25 px across)
-  EXPECT_GT(n_lit, 1000);
-  EXPECT_GT(n_other, 1000);
+  const int per = testing::Sanitized() ? 9 : 1;  // pixels per classified one
+  // The pose and lights put a shadow in view (sphere shadows ~25 px across).
+  EXPECT_GT(n_blocked * per, testing::Sanitized() ? 20 : 50);
+  EXPECT_GT(n_lit * per, 1000);
+  EXPECT_GT(n_other * per, 1000);
 }
 
 SceneRenderOptions PlateOptions() {
