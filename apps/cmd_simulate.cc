@@ -68,6 +68,8 @@ int RunSimulation(const SimulateArgs& a) {
   const geometry::StereoRig rig = a.calib.empty()
                                       ? geometry::StereoRig::Default()
                                       : WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });
+  if (std::string field, why; !s.mismatch.calibration.FitsRig(rig, &field, &why))
+    throw InputError(a.scenario, "mismatch.calibration." + field, why + " (rig of " + (a.calib.empty() ? "the SPEC" : a.calib) + ")");
   namespace fs = std::filesystem;
   const fs::path out = MakeOutputDir(a.out);
   {
@@ -132,8 +134,10 @@ int RunSimulation(const SimulateArgs& a) {
       vision::OverlayOptions oo;
       oo.fitness = r.fitness;
       oo.label = docking::DockingStateName(r.state);
-      const cv::Mat frame = r.estimated ? vision::DrawOverlay(rig, s.world.marker, loop.last_images().image[0],
-                                                              loop.last_images().image[1], r.est_H_T_M, oo)
+      // The estimate drawn with the estimator's own rig and marker: where it believes the spheres are.
+      const cv::Mat frame = r.estimated ? vision::DrawOverlay(loop.estimator_rig(), loop.estimator_marker(),
+                                                              loop.last_images().image[0], loop.last_images().image[1],
+                                                              r.est_H_T_M, oo)
                                         : [&] {
                                             cv::Mat m;
                                             cv::hconcat(loop.last_images().image[0], loop.last_images().image[1], m);

@@ -50,7 +50,7 @@ class ScenarioParser {
     const YAML::Node root = r_.LoadMap(text);
     r_.CheckKeys(root, "", {"name", "description", "mode", "duration_s", "stop_after_docked_s",
                             "seed", "start", "marker_pose", "estimator", "controller", "docking",
-                            "image", "thruster", "vehicle", "disturbances", "faults"});
+                            "image", "thruster", "vehicle", "disturbances", "faults", "mismatch"});
     Scenario s;
     s.name = r_.String(r_.Required(root, "name", "name"), "name");
     if (s.name.empty()) r_.Fail("name", "must not be empty");
@@ -80,6 +80,7 @@ class ScenarioParser {
     Vehicle(root, &s.vehicle, &s.vehicle_preset);
     Disturbances(root, &s);
     Faults(root, &s);
+    Mismatch(root, &s.mismatch);
     s.disturbances.current.seed = s.seed * 7919 + 1;
 
     std::string field, why;
@@ -418,6 +419,58 @@ class ScenarioParser {
     });
   }
 
+  // docs/scenarios.md "mismatch", docs/mismatch.md: the estimator's models differ from the truth.
+  void Mismatch(const YAML::Node& root, sim::ModelMismatch* m) {
+    const YAML::Node n = r_.Map(root, "mismatch", "mismatch", {"calibration", "marker"});
+    if (!n.IsDefined()) return;
+    const YAML::Node c = r_.Map(n, "calibration", "mismatch.calibration",
+                                {"focal_error_pct", "focal_error_left_pct", "focal_error_right_pct",
+                                 "principal_point_error_left_px", "principal_point_error_right_px", "baseline_error_m",
+                                 "rotation_error_deg", "distortion_ignored_fraction"});
+    std::string p = "mismatch.calibration.";
+    auto& cal = m->calibration;
+    auto pct = [&](const YAML::Node& x, const std::string& f) { return 0.01 * r_.InRange(x, f, -10.0, 10.0); };
+    auto px = [&](const YAML::Node& x, const std::string& f) {
+      if (!x.IsSequence() || x.size() != 2) r_.Fail(f, "must be a list of 2 numbers [du, dv] in px" + YamlReader::LineOf(x));
+      return geometry::Vec2(r_.InRange(x[0], f + "[0]", -50.0, 50.0), r_.InRange(x[1], f + "[1]", -50.0, 50.0));
+    };
+    r_.Maybe(c, "focal_error_pct", p, &cal.focal_error_rel, pct);
+    r_.Maybe(c, "focal_error_left_pct", p, &cal.focal_error_left_rel, pct);
+    r_.Maybe(c, "focal_error_right_pct", p, &cal.focal_error_right_rel, pct);
+    r_.Maybe(c, "principal_point_error_left_px", p, &cal.principal_point_error_left_px, px);
+    r_.Maybe(c, "principal_point_error_right_px", p, &cal.principal_point_error_right_px, px);
+    r_.Maybe(c, "baseline_error_m", p, &cal.baseline_error_m,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -0.05, 0.05); });
+    r_.Maybe(c, "rotation_error_deg", p, &cal.rotation_error_rad,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -5.0, 5.0) * kDeg; });
+    r_.Maybe(c, "distortion_ignored_fraction", p, &cal.distortion_ignored_fraction,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
+    const YAML::Node mk = r_.Map(n, "marker", "mismatch.marker",
+                                 {"sphere_center_error_m", "sphere_center_offsets", "sphere_radius_error_m",
+                                  "sphere_hue_error_deg", "seed"});
+    p = "mismatch.marker.";
+    auto& mm = m->marker;
+    r_.Maybe(mk, "sphere_center_error_m", p, &mm.sphere_center_error_m,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 0.01); });
+    if (mk.IsDefined())
+      r_.ForEachMap(mk, "sphere_center_offsets", p + "sphere_center_offsets", {"sphere", "offset_m"},
+                    [&](const YAML::Node& o, const std::string& f) {
+        sim::MarkerMismatch::Offset off;
+        off.sphere = r_.String(r_.Required(o, "sphere", f + ".sphere"), f + ".sphere");
+        off.offset_M = r_.Vec3(r_.Required(o, "offset_m", f + ".offset_m"), f + ".offset_m");
+        mm.sphere_center_offsets.push_back(off);
+      });
+    r_.Maybe(mk, "sphere_radius_error_m", p, &mm.sphere_radius_error_m,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -0.01, 0.01); });
+    r_.Maybe(mk, "sphere_hue_error_deg", p, &mm.sphere_hue_error_deg,
+             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -90.0, 90.0); });
+    if (const YAML::Node x = YamlReader::Optional(mk, "seed"); x.IsDefined()) {
+      const long long v = r_.Integer(x, p + "seed");
+      if (v < 0) r_.Fail(p + "seed", "must not be negative" + YamlReader::LineOf(x));
+      mm.seed = static_cast<std::uint64_t>(v);
+    }
+  }
+
   YamlReader r_;
 };
 
@@ -627,6 +680,34 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::EndMap;
   }
   e << YAML::EndSeq << YAML::EndMap;
+  const auto& cal = s.mismatch.calibration;
+  auto px = [&](const char* key, const geometry::Vec2& v) {
+    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << YAML::EndSeq;
+  };
+  e << YAML::Key << "mismatch" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "focal_error_pct" << YAML::Value << 100.0 * cal.focal_error_rel
+    << YAML::Key << "focal_error_left_pct" << YAML::Value << 100.0 * cal.focal_error_left_rel
+    << YAML::Key << "focal_error_right_pct" << YAML::Value << 100.0 * cal.focal_error_right_rel;
+  px("principal_point_error_left_px", cal.principal_point_error_left_px);
+  px("principal_point_error_right_px", cal.principal_point_error_right_px);
+  e << YAML::Key << "baseline_error_m" << YAML::Value << cal.baseline_error_m
+    << YAML::Key << "rotation_error_deg" << YAML::Value << cal.rotation_error_rad / kDeg
+    << YAML::Key << "distortion_ignored_fraction" << YAML::Value << cal.distortion_ignored_fraction << YAML::EndMap;
+  const auto& mk = s.mismatch.marker;
+  e << YAML::Key << "marker" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "sphere_center_error_m" << YAML::Value << mk.sphere_center_error_m
+    << YAML::Key << "sphere_center_offsets" << YAML::Value << YAML::BeginSeq;
+  for (const auto& o : mk.sphere_center_offsets) {
+    e << YAML::BeginMap << YAML::Key << "sphere" << YAML::Value << o.sphere;
+    EmitVec(e, "offset_m", o.offset_M);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq
+    << YAML::Key << "sphere_radius_error_m" << YAML::Value << mk.sphere_radius_error_m
+    << YAML::Key << "sphere_hue_error_deg" << YAML::Value << mk.sphere_hue_error_deg;
+  if (mk.seed) e << YAML::Key << "seed" << YAML::Value << *mk.seed;  // absent: the scenario's seed
+  e << YAML::EndMap << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -82,9 +82,15 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const geometry::StereoRig& rig)
   ro.light.leds_on = scenario_.image.leds;
   ro.sensor.noise_sigma = scenario_.image.noise_sigma;
   ro.sensor.seed = scenario_.seed;
+  // The renderer draws the true rig and marker; the estimator (either kind) gets its own
+  // copies, which differ from them by the scenario's model mismatch (zero: the same).
   renderer_ = std::make_unique<render::SceneRenderer>(rig_, scenario_.world, ro);
+  if (!scenario_.mismatch.calibration.FitsRig(rig_, &field, &why))
+    throw std::invalid_argument("scenario mismatch.calibration." + field + ": " + why);
+  est_rig_ = EstimatorRig(rig_, scenario_.mismatch.calibration);
+  est_marker_ = EstimatorMarker(scenario_.world.marker, scenario_.mismatch.marker, scenario_.seed);
   estimator_ = std::make_unique<estimation::AnyEstimator>(
-      estimation::AnyEstimator::Make(scenario_.estimator.kind, rig_, scenario_.world.marker,
+      estimation::AnyEstimator::Make(scenario_.estimator.kind, est_rig_, est_marker_,
                                      scenario_.estimator.options, scenario_.estimator.blob, scenario_.seed));
   docking::DockingOptions dock = scenario_.docking;
   dock.dock_enabled = scenario_.mode == RunMode::kDock;

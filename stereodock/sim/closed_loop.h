@@ -1,9 +1,10 @@
 // The closed loop of SPEC §1 in simulation: every 33 ms control period the stereo pair is
 // rendered at the vehicle's true pose (with the scenario's image disturbances and camera
 // faults), checked by the frame guard, fed to the pose estimator (which sees only the
-// images), the docking state machine and P controller decide the voltages, and the
-// thrusters and vehicle dynamics integrate to the next period with contact, pushes and
-// current. The same estimator, controller and state machine run against real cameras.
+// images, and models rig and marker with its own, possibly mismatched, copies), the docking
+// state machine and P controller decide the voltages, and the thrusters and vehicle
+// dynamics integrate to the next period with contact, pushes and current. The same
+// estimator, controller and state machine run against real cameras.
 #pragma once
 
 #include <memory>
@@ -44,7 +45,10 @@ const char* OutcomeName(Outcome o);
 class ClosedLoop {
  public:
   /// Builds the renderer, estimator, controller, state machine, vehicle and disturbances.
-  /// Throws std::invalid_argument if the scenario is invalid.
+  /// `rig` is the true rig, which the renderer uses; the estimator gets
+  /// EstimatorRig(rig, scenario.mismatch.calibration) and the marker model with
+  /// scenario.mismatch.marker (docs/mismatch.md). Throws std::invalid_argument if the
+  /// scenario is invalid or its mismatch does not fit `rig`.
   ClosedLoop(const Scenario& scenario, const geometry::StereoRig& rig);
   ~ClosedLoop();
 
@@ -64,6 +68,11 @@ class ClosedLoop {
   const render::StereoImages& last_images() const { return images_; }
   /// The estimator's last result.
   const estimation::FrameEstimate& last_estimate() const { return estimate_; }
+  /// The rig the renderer draws with (the true one) and the rig and marker the estimator was
+  /// built with (the truth with the scenario's model mismatch applied, sim/model_mismatch.h).
+  const geometry::StereoRig& rig() const { return rig_; }
+  const geometry::StereoRig& estimator_rig() const { return est_rig_; }
+  const marker::MarkerModel& estimator_marker() const { return est_marker_; }
 
  private:
   struct Physics;
@@ -74,6 +83,8 @@ class ClosedLoop {
 
   Scenario scenario_;
   geometry::StereoRig rig_;
+  geometry::StereoRig est_rig_;        ///< the estimator's calibration (rig_ with the mismatch)
+  marker::MarkerModel est_marker_;     ///< the estimator's marker model
   std::unique_ptr<render::SceneRenderer> renderer_;
   std::unique_ptr<estimation::AnyEstimator> estimator_;
   std::unique_ptr<docking::DockingStateMachine> sm_;

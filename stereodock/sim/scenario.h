@@ -14,6 +14,7 @@
 #include "stereodock/estimation/pose_estimator.h"
 #include "stereodock/sim/contact.h"
 #include "stereodock/sim/disturbance.h"
+#include "stereodock/sim/model_mismatch.h"
 #include "stereodock/sim/thruster.h"
 #include "stereodock/sim/vehicle_model.h"
 #include "stereodock/world/world.h"
@@ -139,6 +140,9 @@ struct Scenario {
   /// Corrupted estimator output: inside these windows the estimate's pose and fitness are
   /// replaced by NaN (a numerical fault anywhere upstream), to prove that it is never used.
   std::vector<TimeWindow> nan_pose;
+  /// The estimator's calibration and marker model differ from the true ones the renderer
+  /// uses (sim/model_mismatch.h, docs/mismatch.md); zero by default: the same models.
+  ModelMismatch mismatch;
 
   /// Everything consistent: positive times, start pose inside the pool, options valid.
   /// On failure `field` names the scenario field and `why` the reason.

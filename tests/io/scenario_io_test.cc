@@ -253,5 +253,99 @@ TEST(ScenarioIoTest, ApproachHoldIsReadAndWrittenBack) {
                    docking::DockingOptions{}.approach_hold_min_cover);
 }
 
+// The `mismatch:` section (docs/scenarios.md, docs/mismatch.md): every key is read into the
+// estimator's mismatch, written back by the resolved-scenario writer and read again to the
+// same values; without the section the mismatch is zero.
+TEST(ScenarioIoTest, MismatchIsReadAndWrittenBack) {
+  const std::string head = "name: m\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n";
+  const sim::Scenario s = ParseScenario(
+      head +
+          "mismatch:\n"
+          "  calibration:\n"
+          "    focal_error_pct: 0.5\n"
+          "    focal_error_left_pct: -0.2\n"
+          "    focal_error_right_pct: 0.3\n"
+          "    principal_point_error_left_px: [1.5, -2]\n"
+          "    principal_point_error_right_px: [-3, 0.25]\n"
+          "    baseline_error_m: 0.0007\n"
+          "    rotation_error_deg: -0.1\n"
+          "    distortion_ignored_fraction: 1\n"
+          "  marker:\n"
+          "    sphere_center_error_m: 0.0005\n"
+          "    sphere_center_offsets: [{sphere: green, offset_m: [0.001, 0, -0.0005]}]\n"
+          "    sphere_radius_error_m: -0.0003\n"
+          "    sphere_hue_error_deg: 8\n"
+          "    seed: 42\n",
+      "m.yaml");
+  const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
+  EXPECT_EQ(FormatScenario(back), FormatScenario(s));
+  for (const sim::Scenario& x : {s, back}) {
+    const auto& c = x.mismatch.calibration;
+    EXPECT_NEAR(c.focal_error_rel, 0.005, 1e-15);
+    EXPECT_NEAR(c.focal_error_left_rel, -0.002, 1e-15);
+    EXPECT_NEAR(c.focal_error_right_rel, 0.003, 1e-15);
+    EXPECT_EQ(c.principal_point_error_left_px, geometry::Vec2(1.5, -2.0));
+    EXPECT_EQ(c.principal_point_error_right_px, geometry::Vec2(-3.0, 0.25));
+    EXPECT_EQ(c.baseline_error_m, 0.0007);
+    EXPECT_NEAR(c.rotation_error_rad, -0.1 * M_PI / 180.0, 1e-15);
+    EXPECT_EQ(c.distortion_ignored_fraction, 1.0);
+    const auto& m = x.mismatch.marker;
+    EXPECT_EQ(m.sphere_center_error_m, 0.0005);
+    ASSERT_EQ(m.sphere_center_offsets.size(), 1u);
+    EXPECT_EQ(m.sphere_center_offsets[0].sphere, "green");
+    EXPECT_EQ(m.sphere_center_offsets[0].offset_M, geometry::Vec3(0.001, 0.0, -0.0005));
+    EXPECT_EQ(m.sphere_radius_error_m, -0.0003);
+    EXPECT_EQ(m.sphere_hue_error_deg, 8.0);
+    ASSERT_TRUE(m.seed.has_value());
+    EXPECT_EQ(*m.seed, 42u);
+  }
+  const sim::Scenario none = ParseScenario(head, "none.yaml");
+  EXPECT_TRUE(none.mismatch.IsZero());
+  const sim::Scenario none_back = ParseScenario(FormatScenario(none), "resolved.yaml");
+  EXPECT_TRUE(none_back.mismatch.IsZero());
+  EXPECT_FALSE(none_back.mismatch.marker.seed.has_value()) << "no seed given: the run's seed, also when resolved";
+}
+
+TEST(ScenarioIoTest, BadMismatchValuesAreNamed) {
+  const std::string head = "name: m\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\nmismatch:\n";
+  const struct {
+    const char* section;
+    const char* field;
+    const char* reason;
+  } cases[] = {
+      {"  calibration: {focal_error_pct: 12}", "mismatch.calibration.focal_error_pct", "-10..10"},
+      {"  calibration: {focal_error_right_pct: nan}", "mismatch.calibration.focal_error_right_pct", ""},
+      {"  calibration: {principal_point_error_left_px: [1]}", "mismatch.calibration.principal_point_error_left_px",
+       "list of 2"},
+      {"  calibration: {principal_point_error_right_px: [1, 80]}",
+       "mismatch.calibration.principal_point_error_right_px[1]", "-50..50"},
+      {"  calibration: {baseline_error_m: \"0.001\"}", "mismatch.calibration.baseline_error_m", "quoted"},
+      {"  calibration: {baseline_error_m: 0.2}", "mismatch.calibration.baseline_error_m", "-0.05..0.05"},
+      {"  calibration: {rotation_error_deg: 6}", "mismatch.calibration.rotation_error_deg", "-5..5"},
+      {"  calibration: {distortion_ignored_fraction: 1.5}", "mismatch.calibration.distortion_ignored_fraction", "0..1"},
+      {"  calibration: {focal_pct: 1}", "mismatch.calibration.focal_pct", "unknown key"},
+      {"  marker: {sphere_center_error_m: -0.001}", "mismatch.marker.sphere_center_error_m", "0..0.01"},
+      {"  marker: {sphere_center_offsets: [{sphere: purple, offset_m: [0, 0, 0.001]}]}",
+       "mismatch.marker.sphere_center_offsets[0].sphere", "purple"},
+      {"  marker: {sphere_center_offsets: [{sphere: red}]}", "mismatch.marker.sphere_center_offsets[0].offset_m", "missing"},
+      {"  marker: {sphere_center_offsets: [{sphere: red, offset_m: [0, 0, 0.02]}]}",
+       "mismatch.marker.sphere_center_offsets[0].offset_m", "-0.01..0.01"},
+      {"  marker: {sphere_radius_error_m: -0.0195}", "mismatch.marker.sphere_radius_error_m", "-0.01..0.01"},
+      {"  marker: {sphere_hue_error_deg: 100}", "mismatch.marker.sphere_hue_error_deg", "-90..90"},
+      {"  marker: {seed: -1}", "mismatch.marker.seed", "negative"},
+      {"  lens: {}", "mismatch.lens", "unknown key"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ParseScenario(head + c.section + "\n", "bad.yaml");
+      ADD_FAILURE() << c.section << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.yaml") << c.section;
+      EXPECT_EQ(e.field(), c.field) << c.section << ": " << e.what();
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << c.section << ": " << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stereodock::io
