@@ -10,9 +10,11 @@
 #include <mutex>
 #include <thread>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
+#include "stereodock/io/calibration_io.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/report/sweep.h"
 
@@ -34,7 +36,13 @@ int RunSweep(const SweepArgs& a) {
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec) throw InputError(a.out, "--out", "cannot create the directory: " + ec.message());
-  const report::SweepEvaluator evaluator(config, geometry::StereoRig::Default(), world::DefaultWorld());
+  // The rig of the sweep file's `calibration` (path relative to the sweep file), else the SPEC rig.
+  const geometry::StereoRig rig =
+      config.calibration.empty()
+          ? geometry::StereoRig::Default()
+          : WithOption("calibration", [&] { return io::LoadStereoCalibration(config.calibration); });
+  report::CheckSweepFitsRig(config, rig, a.config);
+  const report::SweepEvaluator evaluator(config, rig, world::DefaultWorld());
 
   struct Job {
     const report::DisturbanceSpec* spec;
@@ -72,7 +80,9 @@ int RunSweep(const SweepArgs& a) {
   std::string csv = report::SweepCsvHeader() + "\n";
   for (const auto& r : all) csv += report::SweepCsvRow(r) + "\n";
   io::WriteFileBytes((out / "sweep.csv").string(), csv, "--out");
-  std::string md = "# Robustness sweep\n\nConfig: `" + a.config + "`, " + std::to_string(jobs.size()) +
+  std::string md = "# Robustness sweep\n\nConfig: `" + a.config + "`" +
+                   (config.calibration.empty() ? std::string(" (SPEC rig)") : ", rig `" + config.calibration + "`") +
+                   ", " + std::to_string(jobs.size()) +
                    " cells, " + std::to_string(static_cast<int>(wall)) + " s wall on " +
                    std::to_string(a.threads) + " thread(s).\n\n" + report::SweepMarkdown(config, all);
   io::WriteFileBytes((out / "sweep.md").string(), md, "--out");

@@ -8,7 +8,11 @@ disturbance, OUT_DIR/sweep_<disturbance>.png: position error (median solid, p95 
 log scale), rotation error (median and p95, degrees) and detection rate (or, for the cells
 without a marker, the false-detection rate) against the severity, both estimators on the
 same axes. The clean cell (severity 0 of every disturbance's baseline) is drawn as a dotted
-line per estimator. Needs matplotlib (Debian: python3-matplotlib).
+line per estimator. The model-mismatch disturbances (kind mismatch_*, docs/mismatch.md) get a
+fourth panel, the signed median depth error (%) against the geometric prediction, the
+prediction's median position error in the first, and one more figure,
+OUT_DIR/sweep_mismatch_overview.png: the median position error against each mismatch, both
+estimators and the prediction. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
 import math
@@ -35,7 +39,74 @@ SEVERITY_LABEL = {
     "motion_blur": "motion blur kernel length (px)",
     "no_marker_away": "distractor spheres (vehicle turned away)",
     "no_marker_far": "distractor spheres (marker beyond range)",
+    "mismatch_focal": "focal-length error (%)",
+    "mismatch_principal_point": "principal-point error Δcx (px)",
+    "mismatch_baseline": "baseline error (mm)",
+    "mismatch_rotation": "right camera turned about its vertical (deg, + = outwards)",
+    "mismatch_distortion": "fraction of the lens distortion ignored",
+    "mismatch_sphere_center": "sphere-centre error (mm, random direction)",
+    "mismatch_sphere_radius": "sphere-radius error (mm)",
+    "mismatch_sphere_hue": "sphere-hue error (deg)",
 }
+
+
+def severity_label(kind, name):
+    """The x label; the camera of a per-camera mismatch from the disturbance's name."""
+    label = SEVERITY_LABEL.get(kind, "severity")
+    for cam in ("left", "right"):
+        if name.endswith("_" + cam):
+            label += f", {cam} camera"
+    return label
+
+
+def with_clean(rs, clean_row, pred_pos="0"):
+    """A mismatch curve with the clean cell as its severity-0 point (the same frames, no mismatch);
+    `pred_pos` the prediction's position error there (0, or "nan" on a log axis)."""
+    if clean_row is None or any(num(r["severity"]) == 0.0 for r in rs):
+        return rs
+    zero = dict(clean_row, severity="0", pred_pos_median_mm=pred_pos, pred_depth_rel_median_pct="0")
+    return sorted(rs + [zero], key=lambda r: num(r["severity"]))
+
+
+def plot_mismatch_overview(rows, names, out_dir):
+    """One panel per mismatch disturbance: median position error, both estimators and the prediction."""
+    names = [n for n in names if next(r for r in rows if r["disturbance"] == n)["kind"].startswith("mismatch_")]
+    if not names:
+        return
+    clean = {r["estimator"]: r for r in rows if r["kind"] == "clean"}
+    cols = min(4, len(names))
+    nrows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(3.6 * cols, 3.0 * nrows), squeeze=False)
+    for ax, name in zip(axes.flat, names):
+        sel = [r for r in rows if r["disturbance"] == name]
+        for est in sorted({r["estimator"] for r in sel}, reverse=True):
+            rs = with_clean(sorted((r for r in sel if r["estimator"] == est), key=lambda r: num(r["severity"])),
+                            clean.get(est))
+            x = [num(r["severity"]) for r in rs]
+            c = COLOURS.get(est, None)
+            ax.plot(x, [num(r["pos_median_mm"]) for r in rs], "o-", color=c, label=LABELS.get(est, est))
+            if est in clean:
+                ax.axhline(num(clean[est]["pos_median_mm"]), color=c, ls=":", lw=1)
+        est0 = sel[0]["estimator"]
+        rs = with_clean(sorted((r for r in sel if r["estimator"] == est0), key=lambda r: num(r["severity"])),
+                        clean.get(est0))
+        ax.plot([num(r["severity"]) for r in rs], [num(r["pred_pos_median_mm"]) for r in rs], "kx--", lw=1,
+                label="predicted (geometry)")
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel(severity_label(sel[0]["kind"], name), fontsize=8)
+        ax.set_ylabel("position error median (mm)", fontsize=8)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=8)
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.suptitle(f"model mismatch: median position error against the truth (N = {rows[0]['poses']} per cell; "
+                 "severity 0 and dotted: clean)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    fig.savefig(os.path.join(out_dir, "sweep_mismatch_overview.png"), dpi=90)
+    plt.close(fig)
 
 
 def num(s):
@@ -63,9 +134,12 @@ def main(argv):
         sel = [r for r in rows if r["disturbance"] == name]
         kind = sel[0]["kind"]
         present = sel[0]["marker_present"] == "1"
-        fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+        mismatch = kind.startswith("mismatch_")
+        fig, axes = plt.subplots(1, 4 if mismatch else 3, figsize=(17 if mismatch else 13, 3.8))
         for est in sorted({r["estimator"] for r in sel}, reverse=True):
             rs = sorted((r for r in sel if r["estimator"] == est), key=lambda r: num(r["severity"]))
+            if mismatch:
+                rs = with_clean(rs, clean.get(est))
             x = [num(r["severity"]) for r in rs]
             c = COLOURS.get(est, None)
             lab = LABELS.get(est, est)
@@ -78,6 +152,17 @@ def main(argv):
             if present and est in clean:
                 axes[0].axhline(num(clean[est]["pos_p95_mm"]), color=c, ls=":", lw=1,
                                 label=lab + " clean p95")
+            if mismatch:
+                axes[3].plot(x, [num(r["depth_rel_median_pct"]) for r in rs], "o-", color=c, label=lab + " median")
+        if mismatch:
+            est0 = sel[0]["estimator"]
+            rs = with_clean(sorted((r for r in sel if r["estimator"] == est0), key=lambda r: num(r["severity"])),
+                            clean.get(est0), pred_pos="nan")
+            x = [num(r["severity"]) for r in rs]
+            axes[0].plot(x, [num(r["pred_pos_median_mm"]) for r in rs], "kx--", lw=1, label="predicted median")
+            axes[3].plot(x, [num(r["pred_depth_rel_median_pct"]) for r in rs], "kx--", lw=1, label="predicted median")
+            axes[3].axhline(0.0, color="grey", lw=0.5)
+            axes[3].set_ylabel("depth error, signed (%)")
         axes[0].set_yscale("log")
         axes[0].yaxis.set_major_formatter(FormatStrFormatter("%g"))
         # labelled minor ticks at 2 and 5 of each decade only (all of them crowd near 1)
@@ -93,7 +178,7 @@ def main(argv):
         axes[2].set_ylabel(("detection" if present else "false-detection") + " rate (%)")
         axes[2].set_ylim(-5, 105)
         for ax in axes:
-            ax.set_xlabel(SEVERITY_LABEL.get(kind, "severity"))
+            ax.set_xlabel(severity_label(kind, name))
             ax.grid(True, alpha=0.3)
         # one legend for the three panels, below them, so that it covers no data
         handles, labels = axes[0].get_legend_handles_labels()
@@ -103,6 +188,7 @@ def main(argv):
         fig.tight_layout(rect=(0, 0.09, 1, 1))
         fig.savefig(os.path.join(out_dir, f"sweep_{name}.png"), dpi=90)
         plt.close(fig)
+    plot_mismatch_overview(rows, names, out_dir)
     return 0
 
 

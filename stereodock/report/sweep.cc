@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <map>
 #include <random>
@@ -18,6 +19,7 @@
 #include "stereodock/io/yaml_reader.h"
 #include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
+#include "stereodock/report/mismatch_prediction.h"
 
 namespace stereodock::report {
 
@@ -48,6 +50,14 @@ const std::vector<KindInfo>& Kinds() {
       {DisturbanceKind::kMotionBlur, "motion_blur", 1, 101, true},
       {DisturbanceKind::kNoMarkerAway, "no_marker_away", 0, 24, true},
       {DisturbanceKind::kNoMarkerFar, "no_marker_far", 0, 24, true},
+      {DisturbanceKind::kMismatchFocal, "mismatch_focal", -10, 10, false},
+      {DisturbanceKind::kMismatchPrincipalPoint, "mismatch_principal_point", -50, 50, false},
+      {DisturbanceKind::kMismatchBaseline, "mismatch_baseline", -50, 50, false},
+      {DisturbanceKind::kMismatchRotation, "mismatch_rotation", -5, 5, false},
+      {DisturbanceKind::kMismatchDistortion, "mismatch_distortion", 0, 1, false},
+      {DisturbanceKind::kMismatchSphereCenter, "mismatch_sphere_center", 0, 10, false},
+      {DisturbanceKind::kMismatchSphereRadius, "mismatch_sphere_radius", -10, 10, false},
+      {DisturbanceKind::kMismatchSphereHue, "mismatch_sphere_hue", -90, 90, false},
   };
   return k;
 }
@@ -196,6 +206,46 @@ bool IsNoMarker(DisturbanceKind kind) {
   return kind == DisturbanceKind::kNoMarkerAway || kind == DisturbanceKind::kNoMarkerFar;
 }
 
+bool IsMismatch(DisturbanceKind kind) {
+  switch (kind) {
+    case DisturbanceKind::kMismatchFocal:
+    case DisturbanceKind::kMismatchPrincipalPoint:
+    case DisturbanceKind::kMismatchBaseline:
+    case DisturbanceKind::kMismatchRotation:
+    case DisturbanceKind::kMismatchDistortion:
+    case DisturbanceKind::kMismatchSphereCenter:
+    case DisturbanceKind::kMismatchSphereRadius:
+    case DisturbanceKind::kMismatchSphereHue: return true;
+    default: return false;
+  }
+}
+
+sim::ModelMismatch MismatchFor(const DisturbanceSpec& spec, double severity, std::uint64_t marker_seed) {
+  sim::ModelMismatch m;
+  auto& cal = m.calibration;
+  const bool left = spec.camera != "right", right = spec.camera != "left";
+  switch (spec.kind) {
+    case DisturbanceKind::kMismatchFocal:
+      if (left && right) cal.focal_error_rel = 0.01 * severity;
+      else if (left) cal.focal_error_left_rel = 0.01 * severity;
+      else cal.focal_error_right_rel = 0.01 * severity;
+      break;
+    case DisturbanceKind::kMismatchPrincipalPoint:
+      if (left) cal.principal_point_error_left_px.x() = severity;
+      if (right) cal.principal_point_error_right_px.x() = severity;
+      break;
+    case DisturbanceKind::kMismatchBaseline: cal.baseline_error_m = 1e-3 * severity; break;
+    case DisturbanceKind::kMismatchRotation: cal.rotation_error_rad = severity * kDegToRad; break;
+    case DisturbanceKind::kMismatchDistortion: cal.distortion_ignored_fraction = severity; break;
+    case DisturbanceKind::kMismatchSphereCenter: m.marker.sphere_center_error_m = 1e-3 * severity; break;
+    case DisturbanceKind::kMismatchSphereRadius: m.marker.sphere_radius_error_m = 1e-3 * severity; break;
+    case DisturbanceKind::kMismatchSphereHue: m.marker.sphere_hue_error_deg = severity; break;
+    default: break;
+  }
+  m.marker.seed = marker_seed;
+  return m;
+}
+
 bool SweepConfig::IsValid(std::string* field, std::string* why) const {
   auto fail = [&](const std::string& f, const std::string& w) {
     if (field) *field = f;
@@ -231,13 +281,38 @@ bool SweepConfig::IsValid(std::string* field, std::string* why) const {
   return true;
 }
 
+namespace {
+// The sweep's mismatched marker for a pose: the sphere-centre directions differ per pose.
+std::uint64_t MarkerSeed(const SweepConfig& c, int pose) {
+  return c.seed * 1000003ull + static_cast<std::uint64_t>(pose) * 104729ull + 5ull;
+}
+}  // namespace
+
+void CheckSweepFitsRig(const SweepConfig& config, const geometry::StereoRig& rig, const std::string& source) {
+  for (std::size_t i = 0; i < config.disturbances.size(); ++i) {
+    const auto& d = config.disturbances[i];
+    if (!IsMismatch(d.kind)) continue;
+    const std::string f = "disturbances[" + std::to_string(i) + "]";
+    bool distorted = false;
+    for (const auto side : geometry::kSides)
+      for (double k : rig.camera(side).intrinsics().distortion) distorted |= k != 0.0;
+    if (d.kind == DisturbanceKind::kMismatchDistortion && !distorted)
+      throw InputError(source, f + ".kind", "mismatch_distortion needs a rig with lens distortion: name one with `calibration`");
+    for (std::size_t j = 0; j < d.severities.size(); ++j) {
+      std::string field, why;
+      if (!MismatchFor(d, d.severities[j]).calibration.FitsRig(rig, &field, &why))
+        throw InputError(source, f + ".severities[" + std::to_string(j) + "]", why);
+    }
+  }
+}
+
 SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
                              const marker::MarkerModel& marker) {
   const io::YamlReader r(source);
   const YAML::Node root = r.LoadMap(text);
   r.CheckKeys(root, "", {"seed", "poses", "frames", "generations", "marker_distance_m", "yaw_abs_deg",
                          "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "rmga_partial_pose", "estimators",
-                         "disturbances"});
+                         "disturbances", "calibration"});
   SweepConfig c;
   auto integer = [&](const YAML::Node& n, const std::string& f, long long lo, long long hi) {
     const long long v = r.Integer(n, f);
@@ -269,6 +344,11 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
           [&](const YAML::Node& n, const std::string& f) { return r.InRange(n, f, 0.0, 1.0); });
   r.Maybe(root, "rmga_partial_pose", "", &c.rmga_partial_pose,
           [&](const YAML::Node& n, const std::string& f) { return r.Bool(n, f); });
+  r.Maybe(root, "calibration", "", &c.calibration, [&](const YAML::Node& n, const std::string& f) {
+    const std::string path = r.String(n, f);
+    if (path.empty()) r.Fail(f, "must name a stereo calibration file" + io::YamlReader::LineOf(n));
+    return path;
+  });
   if (const YAML::Node n = io::YamlReader::Optional(root, "estimators"); n.IsDefined()) {
     if (!n.IsSequence()) r.Fail("estimators", "must be a list of rmga, blob" + io::YamlReader::LineOf(n));
     c.estimators.clear();
@@ -288,7 +368,7 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
     const YAML::Node d = list[i];
     const std::string f = "disturbances[" + std::to_string(i) + "]";
     if (!d.IsMap()) r.Fail(f, std::string("must be a map, got ") + io::YamlReader::KindName(d) + io::YamlReader::LineOf(d));
-    r.CheckKeys(d, f + ".", {"kind", "name", "sphere", "severities"});
+    r.CheckKeys(d, f + ".", {"kind", "name", "sphere", "camera", "severities"});
     DisturbanceSpec s;
     s.kind = Kinds()[static_cast<std::size_t>(r.Choice(r.Required(d, "kind", f + ".kind"), f + ".kind", kind_names))].kind;
     if (s.kind == DisturbanceKind::kOcclusion) {
@@ -303,7 +383,14 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
     } else if (io::YamlReader::Optional(d, "sphere").IsDefined()) {
       r.Fail(f + ".sphere", "only for kind occlusion" + io::YamlReader::LineOf(d["sphere"]));
     }
+    const bool per_camera = s.kind == DisturbanceKind::kMismatchFocal || s.kind == DisturbanceKind::kMismatchPrincipalPoint;
+    if (const YAML::Node cam = io::YamlReader::Optional(d, "camera"); cam.IsDefined()) {
+      if (!per_camera) r.Fail(f + ".camera", "only for kinds mismatch_focal and mismatch_principal_point" + io::YamlReader::LineOf(cam));
+      const std::vector<std::string> cams = {"left", "right", "both"};
+      s.camera = cams[static_cast<std::size_t>(r.Choice(cam, f + ".camera", cams))];
+    }
     s.name = s.kind == DisturbanceKind::kOcclusion ? "occlusion_" + s.sphere : DisturbanceKindName(s.kind);
+    if (per_camera && s.camera != "both") s.name += "_" + s.camera;
     if (io::YamlReader::Optional(d, "name").IsDefined()) s.name = r.String(d["name"], f + ".name");
     const YAML::Node sev = io::YamlReader::Optional(d, "severities");
     if (sev.IsDefined()) {
@@ -314,6 +401,13 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
     } else if (s.kind != DisturbanceKind::kClean) {
       r.Fail(f + ".severities", "missing" + io::YamlReader::LineOf(d));
     }
+    if (s.kind == DisturbanceKind::kMismatchSphereRadius)
+      for (std::size_t j = 0; j < s.severities.size(); ++j) {
+        std::string field, why;
+        const double mm = s.severities[j];  // out of the kind's range: IsValid below says so
+        if (std::abs(mm) <= Info(s.kind).hi && !MismatchFor(s, mm).marker.IsValid(marker, &field, &why))
+          r.Fail(f + ".severities[" + std::to_string(j) + "]", why + " (severity in mm)" + io::YamlReader::LineOf(sev[j]));
+      }
     c.disturbances.push_back(s);
   }
   std::string field, why;
@@ -322,7 +416,10 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
 }
 
 SweepConfig LoadSweepConfig(const std::string& path, const marker::MarkerModel& marker) {
-  return ParseSweepConfig(io::ReadFileBytes(path), path, marker);
+  SweepConfig c = ParseSweepConfig(io::ReadFileBytes(path), path, marker);
+  if (!c.calibration.empty() && std::filesystem::path(c.calibration).is_relative())
+    c.calibration = (std::filesystem::path(path).parent_path() / c.calibration).lexically_normal().string();
+  return c;
 }
 
 std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRig& rig,
@@ -427,12 +524,15 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
   }
   const render::SceneRenderer& renderer = own ? *own : *renderer_;
   const marker::MarkerModel& marker = world_.marker;
+  // Mismatch kinds: the frames are the truth's, the estimators get perturbed copies.
+  const bool mismatch = IsMismatch(kind);
+  const geometry::StereoRig est_rig = sim::EstimatorRig(rig_, MismatchFor(spec, severity).calibration);
   const bool present = !IsNoMarker(kind);
   const auto& poses = kind == DisturbanceKind::kNoMarkerFar ? far_poses_ : poses_;
   const int n = static_cast<int>(poses.size());
 
   struct Acc {
-    std::vector<double> pos_mm, rot_deg;
+    std::vector<double> pos_mm, rot_deg, depth_pct;
     int detected = 0, false_locks = 0;
     double time_s = 0.0;
     long frames = 0;
@@ -440,6 +540,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
   std::vector<Acc> acc(config_.estimators.size());
   double measure_sum = 0.0;
   long measure_count = 0;
+  std::vector<double> pred_pos_mm, pred_depth_pct;
   std::string measure_name;
   switch (kind) {
     case DisturbanceKind::kBubbles: measure_name = "bubble_coverage"; break;
@@ -510,9 +611,16 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       base.occluders = d;
     }
 
+    const marker::MarkerModel est_marker =
+        sim::EstimatorMarker(marker, MismatchFor(spec, severity, MarkerSeed(config_, i)).marker, config_.seed);
+    if (mismatch) {
+      const Isometry3 pred = PredictMismatchedPose(rig_, est_rig, marker, est_marker, H_T_M);
+      pred_pos_mm.push_back(1e3 * (pred.translation() - H_T_M.translation()).norm());
+      pred_depth_pct.push_back(100.0 * (pred.translation().x() - H_T_M.translation().x()) / H_T_M.translation().x());
+    }
     std::vector<estimation::AnyEstimator> estimators;
     for (const auto k : config_.estimators)
-      estimators.push_back(estimation::AnyEstimator::Make(k, rig_, marker, rmga_options, blob_options,
+      estimators.push_back(estimation::AnyEstimator::Make(k, est_rig, est_marker, rmga_options, blob_options,
                                                           config_.seed * 7919ull + static_cast<std::uint64_t>(i)));
     for (auto& e : estimators) e.Reset();
     std::vector<estimation::FrameEstimate> last(estimators.size());
@@ -550,6 +658,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       if (kind == DisturbanceKind::kNoMarkerAway) continue;  // no truth to compare with
       const double pos_mm = 1e3 * (est.H_T_M.translation() - H_T_M.translation()).norm();
       acc[e].pos_mm.push_back(pos_mm);
+      acc[e].depth_pct.push_back(100.0 * (est.H_T_M.translation().x() - H_T_M.translation().x()) / H_T_M.translation().x());
       acc[e].rot_deg.push_back(geometry::RotationAngleBetween(est.H_T_M.rotation(), H_T_M.rotation()) / kDegToRad);
       if (present && pos_mm > config_.false_lock_mm) ++acc[e].false_locks;
     }
@@ -575,6 +684,11 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     r.time_ms = acc[e].frames ? 1e3 * acc[e].time_s / static_cast<double>(acc[e].frames) : NAN;
     r.measure_name = measure_name;
     r.measure = measure_count ? measure_sum / static_cast<double>(measure_count) : NAN;
+    r.depth_rel_median_pct = Quantile(acc[e].depth_pct, 0.5);
+    if (mismatch) {
+      r.pred_pos_median_mm = Quantile(pred_pos_mm, 0.5);
+      r.pred_depth_rel_median_pct = Quantile(pred_depth_pct, 0.5);
+    }
     out.push_back(r);
   }
   return out;
@@ -596,7 +710,7 @@ std::string Cell(double v, int digits) {
 std::string SweepCsvHeader() {
   return "disturbance,kind,severity,estimator,marker_present,poses,detected,detection_rate,"
          "false_detection_rate,false_locks,pos_median_mm,pos_p95_mm,rot_median_deg,rot_p95_deg,"
-         "time_ms,measure_name,measure";
+         "time_ms,measure_name,measure,depth_rel_median_pct,pred_pos_median_mm,pred_depth_rel_median_pct";
 }
 
 std::string SweepCsvRow(const CellResult& r) {
@@ -606,7 +720,8 @@ std::string SweepCsvRow(const CellResult& r) {
      << ',' << r.detected << ',' << Num(r.detection_rate, 4) << ',' << Num(r.false_detection_rate, 4) << ','
      << r.false_locks << ',' << Num(r.pos_median_mm, 3) << ',' << Num(r.pos_p95_mm, 3) << ','
      << Num(r.rot_median_deg, 3) << ',' << Num(r.rot_p95_deg, 3) << ',' << Num(r.time_ms, 3) << ','
-     << r.measure_name << ',' << Num(r.measure, 4);
+     << r.measure_name << ',' << Num(r.measure, 4) << ',' << Num(r.depth_rel_median_pct, 4) << ','
+     << Num(r.pred_pos_median_mm, 3) << ',' << Num(r.pred_depth_rel_median_pct, 4);
   return os.str();
 }
 
@@ -616,18 +731,27 @@ std::string SweepMarkdown(const SweepConfig& config, const std::vector<CellResul
      << config.generations << " generations from a cold start (last frame counts), blob: the last frame. "
      << "Errors over detected poses; position mm, rotation deg; time = mean estimator time per frame.\n";
   std::vector<std::string> order;
-  for (const auto& r : results)
+  bool any_mismatch = false;
+  for (const auto& r : results) {
     if (std::find(order.begin(), order.end(), r.disturbance) == order.end()) order.push_back(r.disturbance);
+    any_mismatch |= IsMismatch(r.kind);
+  }
+  if (any_mismatch)
+    md << "Mismatch cells: depth = signed median of 100 (x_est − x_true) / x_true over detected poses, against the "
+          "true H; predicted = the geometric prediction (report/mismatch_prediction.h) over all poses.\n";
   for (const auto& name : order) {
     std::vector<const CellResult*> rows;
     for (const auto& r : results)
       if (r.disturbance == name) rows.push_back(&r);
     const bool present = rows.front()->marker_present;
     const std::string mname = rows.front()->measure_name;
+    const bool depth = any_mismatch && present, predicted = IsMismatch(rows.front()->kind);
     md << "\n### " << name << "\n\n| severity |" << (mname.empty() ? "" : " " + mname + " |")
        << " estimator | " << (present ? "detected | false lock |" : "false detection |")
-       << " pos median / p95 (mm) | rot median / p95 (°) | ms/frame |\n|---|"
-       << (mname.empty() ? "" : "---|") << "---|---|" << (present ? "---|" : "") << "---|---|---|\n";
+       << " pos median / p95 (mm) | rot median / p95 (°) |" << (depth ? " depth median (%) |" : "")
+       << (predicted ? " predicted pos median (mm) / depth (%) |" : "") << " ms/frame |\n|---|"
+       << (mname.empty() ? "" : "---|") << "---|---|" << (present ? "---|" : "") << "---|---|"
+       << (depth ? "---|" : "") << (predicted ? "---|" : "") << "---|\n";
     for (const CellResult* r : rows) {
       md << "| " << io::FormatDouble(r->severity) << " |";
       if (!mname.empty()) md << " " << Cell(r->measure, 3) << " |";
@@ -637,7 +761,10 @@ std::string SweepMarkdown(const SweepConfig& config, const std::vector<CellResul
       else
         md << r->detected << "/" << r->poses << " (" << Cell(100.0 * r->false_detection_rate, 1) << " %) |";
       md << " " << Cell(r->pos_median_mm, 2) << " / " << Cell(r->pos_p95_mm, 2) << " | "
-         << Cell(r->rot_median_deg, 2) << " / " << Cell(r->rot_p95_deg, 2) << " | " << Cell(r->time_ms, 1) << " |\n";
+         << Cell(r->rot_median_deg, 2) << " / " << Cell(r->rot_p95_deg, 2) << " |";
+      if (depth) md << " " << Cell(r->depth_rel_median_pct, 2) << " |";
+      if (predicted) md << " " << Cell(r->pred_pos_median_mm, 2) << " / " << Cell(r->pred_depth_rel_median_pct, 2) << " |";
+      md << " " << Cell(r->time_ms, 1) << " |\n";
     }
   }
   return md.str();

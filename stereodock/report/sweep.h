@@ -1,10 +1,13 @@
 // Robustness sweep (issue 4): both estimators (RM-GA + refinement, blob baseline) on frames
-// of the pool renderer with known truth, per disturbance and severity. Pure pieces: the
-// config (sweeps/*.yaml), the seeded poses, the image disturbances applied after rendering,
-// one cell's evaluation, and its CSV / markdown rows. `stereodock sweep` (apps/cmd_sweep.cc)
-// runs them and plots with scripts/plot_sweep.py; docs/robustness.md has the results.
+// of the pool renderer with known truth, per disturbance and severity, and per model
+// mismatch (the estimators' calibration or marker model off the truth, docs/mismatch.md).
+// Pure pieces: the config (sweeps/*.yaml), the seeded poses, the image disturbances applied
+// after rendering, one cell's evaluation, and its CSV / markdown rows. `stereodock sweep`
+// (apps/cmd_sweep.cc) runs them and plots with scripts/plot_sweep.py; docs/robustness.md
+// has the results.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -15,6 +18,7 @@
 #include "stereodock/estimation/estimator_select.h"
 #include "stereodock/geometry/stereo_rig.h"
 #include "stereodock/render/scene_renderer.h"
+#include "stereodock/sim/model_mismatch.h"
 #include "stereodock/world/world.h"
 
 namespace stereodock::report {
@@ -33,17 +37,35 @@ enum class DisturbanceKind {
   kMotionBlur,    ///< horizontal linear blur kernel length, px
   kNoMarkerAway,  ///< vehicle turned away (60-120° yaw): no marker; severity = distractor count
   kNoMarkerFar,   ///< marker 1.15-1.6 m ahead, outside the search range; severity = distractor count
+  // Model mismatch (issue 16, docs/mismatch.md): clean frames of the true rig and marker, the
+  // estimators built with perturbed copies (sim/model_mismatch.h). One block, in this order.
+  kMismatchFocal,           ///< focal-length error of `camera` (fx and fy), % (+1 = 1 % longer)
+  kMismatchPrincipalPoint,  ///< principal-point offset Δcx of `camera`, px
+  kMismatchBaseline,        ///< baseline error along T, mm
+  kMismatchRotation,        ///< right camera turned about its vertical axis through its centre, deg (+ = toe-out)
+  kMismatchDistortion,      ///< fraction 0..1 of the lens distortion the estimator ignores (needs a distorted `calibration`)
+  kMismatchSphereCenter,    ///< every sphere centre displaced by this, mm, direction drawn per pose and sphere
+  kMismatchSphereRadius,    ///< sphere radius error, mm
+  kMismatchSphereHue,       ///< sphere hue error, deg
 };
 const char* DisturbanceKindName(DisturbanceKind kind);
 /// True for the kinds whose frames have no marker inside the search range.
 bool IsNoMarker(DisturbanceKind kind);
+/// True for the model-mismatch kinds (kMismatchFocal ... kMismatchSphereHue).
+bool IsMismatch(DisturbanceKind kind);
 
 struct DisturbanceSpec {
   DisturbanceKind kind = DisturbanceKind::kClean;
-  std::string name;    ///< unique label (default: the kind's name, "occlusion_<sphere>")
+  std::string name;    ///< unique label (default: the kind's name, "occlusion_<sphere>", "<kind>_<camera>")
   std::string sphere;  ///< kOcclusion only: a marker sphere's name or "all"
+  /// kMismatchFocal and kMismatchPrincipalPoint only: "left", "right" or "both" cameras.
+  std::string camera = "both";
   std::vector<double> severities{0.0};
 };
+
+/// The estimator's mismatch of a mismatch kind at `severity` (in the kind's unit); zero for
+/// the other kinds. The sphere-centre directions are drawn from `marker_seed`.
+sim::ModelMismatch MismatchFor(const DisturbanceSpec& spec, double severity, std::uint64_t marker_seed = 1);
 
 struct SweepConfig {
   std::uint64_t seed = 1;     ///< poses, estimator seeds, noise, bubbles, distractors
@@ -66,6 +88,9 @@ struct SweepConfig {
   std::vector<estimation::EstimatorKind> estimators{estimation::EstimatorKind::kRmga,
                                                     estimation::EstimatorKind::kBlob};
   std::vector<DisturbanceSpec> disturbances;
+  /// Stereo calibration file of the rig (renderer and, with its mismatch, estimators); empty:
+  /// the SPEC rig. LoadSweepConfig resolves a relative path against the sweep file's folder.
+  std::string calibration;
 
   /// `field` (dotted path) and `why` on failure.
   bool IsValid(std::string* field, std::string* why) const;
@@ -77,6 +102,10 @@ SweepConfig ParseSweepConfig(const std::string& yaml_text, const std::string& so
                              const marker::MarkerModel& marker = marker::MarkerModel::Default());
 SweepConfig LoadSweepConfig(const std::string& path,
                             const marker::MarkerModel& marker = marker::MarkerModel::Default());
+/// Checks the mismatch cells against the rig they will run on: every calibration mismatch
+/// must leave a rig (sim::CalibrationMismatch::FitsRig), and kMismatchDistortion needs a rig
+/// with lens distortion. Throws InputError(source, "disturbances[i]...", reason).
+void CheckSweepFitsRig(const SweepConfig& config, const geometry::StereoRig& rig, const std::string& source);
 
 /// The N marker poses H_T_M of a sweep: x uniform in [marker_min_m, marker_max_m], y and z
 /// uniform with every sphere at least 4 px inside both images and no part of a sphere hidden
@@ -114,6 +143,12 @@ struct CellResult {
   double time_ms = 0.0;        ///< mean estimator time per frame
   std::string measure_name;    ///< what `measure` is ("" if nothing)
   double measure = 0.0;        ///< mean over poses: hidden fraction, bubble coverage, transmittance...
+  /// Signed median over detected poses of 100 (x_est - x_true) / x_true: the depth error in %
+  /// (x of H_T_M, against the true H).
+  double depth_rel_median_pct = 0.0;
+  /// Mismatch kinds (NaN otherwise): the geometric prediction's median position error (mm)
+  /// and signed median depth error (%) over the same poses (report/mismatch_prediction.h).
+  double pred_pos_median_mm = NAN, pred_depth_rel_median_pct = NAN;
 };
 
 /// Evaluates cells: holds the rig, the world and the default renderer. Const, thread-safe.
@@ -126,7 +161,10 @@ class SweepEvaluator {
   /// (same frames for all). Per pose the RM-GA starts cold (a fresh PoseEstimator seeded
   /// with seed and pose index) and gets `frames` frames of the still scene (fresh noise,
   /// bubbles and salt-and-pepper per frame) at `generations` each; its last frame counts.
-  /// The blob estimator gets the last frame only.
+  /// The blob estimator gets the last frame only. Mismatch kinds: the frames are rendered
+  /// with the true rig and marker, both estimators are built with MismatchFor(spec, severity)
+  /// applied to them (the sphere-centre directions drawn per pose), and errors are against
+  /// the true pose in the true H.
   std::vector<CellResult> Evaluate(const DisturbanceSpec& spec, double severity) const;
 
   const std::vector<geometry::Isometry3>& poses() const { return poses_; }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "stereodock/common/errors.h"
 #include "stereodock/marker/marker_view.h"
@@ -83,6 +84,91 @@ TEST(SweepConfigTest, BadFilesNameFileAndField) {
   ExpectError("rmga_partial_pose: maybe\ndisturbances:\n  - kind: clean\n", "rmga_partial_pose", "");
   ExpectError("seed: 1\n", "disturbances", "at least one");
   ExpectError("disturbances: [\n", "", "malformed YAML");
+}
+
+TEST(SweepConfigTest, MismatchKindsParseWithTheirCameraAndUnits) {
+  const SweepConfig c = ParseSweepConfig(
+      "calibration: rigs/distorted.yaml\n"
+      "disturbances:\n"
+      "  - kind: mismatch_focal\n    severities: [-1, 2]\n"
+      "  - kind: mismatch_focal\n    camera: right\n    severities: [1]\n"
+      "  - kind: mismatch_principal_point\n    camera: left\n    severities: [5]\n"
+      "  - kind: mismatch_baseline\n    severities: [1]\n"
+      "  - kind: mismatch_rotation\n    severities: [0.3]\n"
+      "  - kind: mismatch_distortion\n    severities: [1]\n"
+      "  - kind: mismatch_sphere_center\n    severities: [0.5]\n"
+      "  - kind: mismatch_sphere_radius\n    severities: [-1]\n"
+      "  - kind: mismatch_sphere_hue\n    severities: [10]\n",
+      "m.yaml");
+  EXPECT_EQ(c.calibration, "rigs/distorted.yaml");
+  ASSERT_EQ(c.disturbances.size(), 9u);
+  EXPECT_EQ(c.disturbances[0].name, "mismatch_focal");
+  EXPECT_EQ(c.disturbances[1].name, "mismatch_focal_right");
+  EXPECT_EQ(c.disturbances[2].name, "mismatch_principal_point_left");
+  for (const auto& d : c.disturbances) EXPECT_TRUE(IsMismatch(d.kind)) << d.name;
+  EXPECT_FALSE(IsMismatch(DisturbanceKind::kClean));
+  EXPECT_FALSE(IsMismatch(DisturbanceKind::kNoMarkerFar));
+  // Severities in the kinds' units: %, px, mm, deg, fraction, mm, mm, deg.
+  const auto& d = c.disturbances;
+  EXPECT_DOUBLE_EQ(MismatchFor(d[0], 2).calibration.focal_error_rel, 0.02);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[1], 1).calibration.focal_error_right_rel, 0.01);
+  EXPECT_EQ(MismatchFor(d[1], 1).calibration.focal_error_rel, 0.0);
+  EXPECT_EQ(MismatchFor(d[2], 5).calibration.principal_point_error_left_px, geometry::Vec2(5, 0));
+  EXPECT_EQ(MismatchFor(d[2], 5).calibration.principal_point_error_right_px, geometry::Vec2(0, 0));
+  EXPECT_DOUBLE_EQ(MismatchFor(d[3], 1).calibration.baseline_error_m, 0.001);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[4], 0.3).calibration.rotation_error_rad, 0.3 * M_PI / 180.0);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[5], 1).calibration.distortion_ignored_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[6], 0.5).marker.sphere_center_error_m, 0.0005);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[7], -1).marker.sphere_radius_error_m, -0.001);
+  EXPECT_DOUBLE_EQ(MismatchFor(d[8], 10).marker.sphere_hue_error_deg, 10.0);
+  EXPECT_TRUE(MismatchFor(d[0], 0).IsZero());
+
+  ExpectError("disturbances:\n  - kind: mismatch_baseline\n    camera: left\n    severities: [1]\n",
+              "disturbances[0].camera", "only for kinds mismatch_focal and mismatch_principal_point");
+  ExpectError("disturbances:\n  - kind: mismatch_focal\n    camera: middle\n    severities: [1]\n",
+              "disturbances[0].camera", "middle");
+  ExpectError("disturbances:\n  - kind: mismatch_focal\n    severities: [11]\n", "disturbances[0].severities[0]", "-10..10");
+  ExpectError("disturbances:\n  - kind: mismatch_distortion\n    severities: [2]\n", "disturbances[0].severities[0]", "0..1");
+  ExpectError("disturbances:\n  - kind: mismatch_sphere_radius\n    severities: [1, -19]\n",
+              "disturbances[0].severities[1]", "-10..10");
+  marker::MarkerModel small = marker::MarkerModel::Default();
+  for (auto& sp : small.spheres) sp.radius_m = 0.005;
+  try {
+    ParseSweepConfig("disturbances:\n  - kind: mismatch_sphere_radius\n    severities: [-4]\n", "bad.yaml", small);
+    ADD_FAILURE() << "a 5 mm sphere made 1 mm accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "disturbances[0].severities[0]");
+    EXPECT_NE(e.reason().find("at least"), std::string::npos) << e.what();
+  }
+  ExpectError("calibration: ''\ndisturbances:\n  - kind: clean\n", "calibration", "must name");
+}
+
+TEST(SweepConfigTest, TheCalibrationIsFoundBesideTheSweepFileAndMustFitTheMismatch) {
+  const SweepConfig m = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/mismatch.yaml");
+  EXPECT_TRUE(m.calibration.empty()) << "the SPEC rig";
+  for (const auto& d : m.disturbances) EXPECT_TRUE(d.kind == DisturbanceKind::kClean || IsMismatch(d.kind)) << d.name;
+  const SweepConfig dist = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/mismatch_distortion.yaml");
+  EXPECT_EQ(dist.calibration, std::filesystem::path(std::string(STEREODOCK_SOURCE_DIR) + "/../shared/validation/calib.yaml")
+                                  .lexically_normal()
+                                  .string());
+  // The distortion kind on a rig without distortion is an error, not a cell that measures nothing.
+  try {
+    CheckSweepFitsRig(dist, geometry::StereoRig::Default(), "dist.yaml");
+    ADD_FAILURE() << "mismatch_distortion accepted on the SPEC rig";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "dist.yaml");
+    EXPECT_NE(e.field().find(".kind"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("lens distortion"), std::string::npos) << e.what();
+  }
+  SweepConfig narrow = ParseSweepConfig("disturbances:\n  - kind: mismatch_baseline\n    severities: [-45]\n", "n.yaml");
+  geometry::CameraIntrinsics k;
+  try {
+    CheckSweepFitsRig(narrow, geometry::StereoRig(k, k, geometry::Mat3::Identity(), Vec3(-0.05, 0, 0)), "n.yaml");
+    ADD_FAILURE() << "a 45 mm shorter baseline accepted on a 50 mm rig";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "disturbances[0].severities[0]") << e.what();
+  }
+  EXPECT_NO_THROW(CheckSweepFitsRig(narrow, geometry::StereoRig::Default(), "n.yaml"));
 }
 
 TEST(OccluderPlacementTest, HidesTheFractionAskedForSeenFromBothEyes) {
@@ -201,6 +287,34 @@ TEST_F(TinySweep, AllThreeSpheresFullyHiddenIsNotDetected) {
     EXPECT_EQ(r.detected, 0);
     EXPECT_NEAR(r.measure, 1.0, 1e-9);  // hidden fraction
   }
+}
+
+// A mismatch cell runs both estimators on the truth's frames with the perturbed models: at
+// severity 0 it is the clean cell, bit for bit; a focal length 2 % too long puts the marker
+// 2 % farther away, as the prediction says.
+TEST_F(TinySweep, MismatchCellsRunWithThePerturbedModels) {
+  DisturbanceSpec focal;
+  focal.kind = DisturbanceKind::kMismatchFocal;
+  focal.name = "mismatch_focal";
+  const auto clean = evaluator_->Evaluate(config_->disturbances[0], 0.0);
+  const auto zero = evaluator_->Evaluate(focal, 0.0);
+  const auto two = evaluator_->Evaluate(focal, 2.0);
+  ASSERT_EQ(zero.size(), clean.size());
+  ASSERT_EQ(two.size(), clean.size());
+  for (std::size_t e = 0; e < clean.size(); ++e) {
+    SCOPED_TRACE(estimation::EstimatorKindName(clean[e].estimator));
+    EXPECT_EQ(zero[e].detected, clean[e].detected);
+    EXPECT_EQ(zero[e].pos_median_mm, clean[e].pos_median_mm);
+    EXPECT_EQ(zero[e].depth_rel_median_pct, clean[e].depth_rel_median_pct);
+    EXPECT_NEAR(zero[e].pred_pos_median_mm, 0.0, 1e-6);
+    EXPECT_TRUE(std::isnan(clean[e].pred_pos_median_mm));
+    ASSERT_EQ(two[e].detected, 2);
+    EXPECT_NEAR(two[e].depth_rel_median_pct, 2.0, 0.5);
+    EXPECT_NEAR(two[e].pred_depth_rel_median_pct, 2.0, 0.1);
+    EXPECT_GT(two[e].pos_median_mm, 5.0) << "2 % of 0.4-0.9 m";
+  }
+  const std::string md = SweepMarkdown(*config_, two);
+  EXPECT_NE(md.find("predicted pos median"), std::string::npos) << md;
 }
 
 TEST_F(TinySweep, TurnedAwayWithoutDistractorsDetectsNothing) {

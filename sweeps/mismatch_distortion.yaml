@@ -1,0 +1,22 @@
+# Model-mismatch sweep on a distorted rig (docs/mismatch.md): the validation set's rig
+# (../shared/validation/calib.yaml, read in place, never copied: k1 ≈ −0.14, f ≈ 450 px,
+# baseline 140 mm, the right camera toed in by 0.8°). mismatch_distortion = the fraction of the
+# lens distortion the estimators ignore (1: they model pinhole cameras). A 1 % focal error on
+# this rig for comparison with sweeps/mismatch.yaml.
+# `stereodock sweep sweeps/mismatch_distortion.yaml --out out/sweep-mismatch-distortion --threads 2`
+calibration: ../../shared/validation/calib.yaml   # relative to this file
+seed: 1
+poses: 100
+frames: 10
+generations: 30
+marker_distance_m: [0.4, 0.9]
+yaw_abs_deg: 10
+roll_pitch_abs_deg: 2
+false_lock_mm: 20
+estimators: [rmga, blob]
+disturbances:
+  - kind: clean
+  - kind: mismatch_distortion
+    severities: [0.25, 0.5, 1]
+  - kind: mismatch_focal
+    severities: [1]
