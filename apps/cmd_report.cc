@@ -295,8 +295,107 @@ int RunStressReport(const ReportArgs& a) {
   return 0;
 }
 
+// Per run of the mismatch suite: the estimation error per axis against the truth (signed,
+// in the true H) while the pose drove the thrusters, and where the rod ended up.
+struct MismatchRunStats {
+  double bias_mm[3] = {NAN, NAN, NAN};  ///< median of est - true, x y z
+  double bias_yaw_deg = NAN;
+  /// Rod tip from the hole axis while docked (the hold after docking): median and max, mm.
+  double docked_radial_median_mm = NAN, docked_radial_max_mm = NAN;
+};
+MismatchRunStats MismatchStats(const std::vector<sim::TelemetryRow>& rows) {
+  MismatchRunStats st;
+  std::vector<double> d[3], yaw;
+  for (const auto& r : rows) {
+    if (!r.pose_used) continue;
+    const geometry::Vec3 e = r.est_H_T_M.translation() - r.true_H_T_M.translation();
+    for (int k = 0; k < 3; ++k) d[k].push_back(1000 * e[k]);
+    double dy = geometry::RollPitchYaw(r.est_H_T_M.rotation()).z() - geometry::RollPitchYaw(r.true_H_T_M.rotation()).z();
+    yaw.push_back(std::remainder(dy, 2 * M_PI) * 180 / M_PI);
+  }
+  for (int k = 0; k < 3; ++k) st.bias_mm[k] = Median(d[k]);
+  st.bias_yaw_deg = Median(yaw);
+  std::vector<double> radial;
+  for (const auto& r : rows)
+    if (r.state == docking::DockingState::kDocked) radial.push_back(1000 * r.rod.radial_m);
+  st.docked_radial_median_mm = Median(radial);
+  st.docked_radial_max_mm = Max(radial);
+  return st;
+}
+
+// The mismatch suite (issue 16): dock-front and the blob baseline's dock-front, each without
+// and with the typical calibration and marker mismatch (scenarios/dock-front[-blob]-mismatch.yaml),
+// a.seeds seeds each; a table for docs/mismatch.md, written to a.doc.
+int RunMismatchReport(const ReportArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::vector<std::string> names = {"dock-front", "dock-front-mismatch", "dock-front-blob", "dock-front-blob-mismatch"};
+  Jobs jobs;
+  for (const auto& s : names)
+    for (int k = 1; k <= a.seeds; ++k) AddJob(&jobs, a, s, k);
+  RunJobs(jobs, a);
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::map<std::string, std::vector<const Job*>> by;
+  for (const auto& j : jobs) by[j->scenario].push_back(j.get());
+  std::ostringstream md;
+  md << "Written by `stereodock report --suite mismatch` (`build/release/bin/stereodock report --suite mismatch --seeds "
+     << a.seeds << " --out " << a.out << " --doc " << a.doc << "`), " << Today() << ", code at `" << Revision() << "`, on "
+     << CpuModel() << " (" << std::thread::hardware_concurrency() << " cores), " << a.threads << " runs in parallel; "
+     << F(total_s / 60.0) << " min in all. Seeds 1–" << a.seeds << " replace the files' seeds; the directions of the marker's "
+     << "sphere-centre errors follow the run's seed (no `mismatch.marker.seed`), so each run has another built marker. Errors are against the simulator's truth in the true H; "
+     << "bias = median over the periods whose pose drove the thrusters of (estimate − truth), per run, then the median "
+     << "(and the range) over runs. Rod offset: the rod tip's distance from the hole's axis in "
+     << "the periods after docking (the 5 s hold; the hole leaves 27 mm; the paper's on/off sway law keeps cycling "
+     << "there), per run median and max, then the median of the medians and the largest max over runs. RMS e_y / e_z: of the true error while docking, median over runs.\n\n"
+     << "| scenario | docked | time to dock median / max [s] | rod offset from the hole axis, docked, median / max [mm] | "
+        "RMS e_y / e_z docking [mm] | estimation error median / p95 (worst run) [mm] | "
+        "bias x / y / z median (min…max) [mm] | bias yaw median [°] | collisions |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  auto range = [](const std::vector<double>& v) {
+    if (v.empty()) return std::string("–");
+    return F(Median(v)) + " (" + F(*std::min_element(v.begin(), v.end())) + "…" + F(Max(v)) + ")";
+  };
+  for (const auto& name : names) {
+    std::vector<double> t, radial, radial_max, ry, rz, em, ep, bias[3], byaw;
+    int ok = 0, collisions = 0;
+    for (const Job* j : by[name]) {
+      const auto& r = j->summary;
+      ok += r.outcome == "docked";
+      if (r.outcome == "docked") t.push_back(r.time_to_dock_s);
+      collisions += r.collisions;
+      em.push_back(1000 * r.est_position_error_median_m);
+      ep.push_back(1000 * r.est_position_error_p95_m);
+      const MismatchRunStats st = MismatchStats(j->rows);
+      if (std::isfinite(st.docked_radial_median_mm)) {
+        radial.push_back(st.docked_radial_median_mm);
+        radial_max.push_back(st.docked_radial_max_mm);
+      }
+      const auto [y, z] = DockingRms(r);
+      if (std::isfinite(y)) {
+        ry.push_back(y);
+        rz.push_back(z);
+      }
+      for (int k = 0; k < 3; ++k)
+        if (std::isfinite(st.bias_mm[k])) bias[k].push_back(st.bias_mm[k]);
+      if (std::isfinite(st.bias_yaw_deg)) byaw.push_back(st.bias_yaw_deg);
+    }
+    md << "| " << name << " | " << ok << "/" << by[name].size() << " | " << F(Median(t)) << " / " << F(Max(t)) << " | "
+       << F(Median(radial)) << " / " << F(Max(radial_max)) << " | " << F(Median(ry)) << " / " << F(Median(rz)) << " | "
+       << F(Median(em), 2) << " / " << F(Max(ep)) << " | " << range(bias[0]) << " / " << range(bias[1]) << " / "
+       << range(bias[2]) << " | " << F(Median(byaw), 2) << " | " << collisions << " |\n";
+  }
+  md << "\nRaw runs: `" << a.out << "/<scenario>/seed_<n>/` (telemetry.csv, events.log, summary.json; plots for seed 1).\n";
+  const fs::path doc(a.doc);
+  fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
+  std::ofstream out(doc);
+  if (!out) throw InputError(a.doc, "--doc", "cannot write");
+  out << md.str();
+  std::cout << "wrote " << a.doc << " (" << F(total_s / 60.0) << " min)\n";
+  return 0;
+}
+
 int RunReport(const ReportArgs& a) {
   if (a.suite == "stress") return RunStressReport(a);
+  if (a.suite == "mismatch") return RunMismatchReport(a);
   const auto t_start = std::chrono::steady_clock::now();
   Jobs jobs;
   auto add = [&](const std::string& scenario, std::uint64_t seed) { AddJob(&jobs, a, scenario, seed); };
@@ -519,8 +618,9 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--threads", args->threads, "runs in parallel")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--suite", args->suite,
                   "paper: the paper's experiments (docs/results.md); stress: docking at the worst severities that still "
-                  "dock, scenarios/stress/ (docs/stress.md)")
-      ->check(CLI::IsMember({"paper", "stress"}))
+                  "dock, scenarios/stress/ (docs/stress.md); mismatch: dock-front with and without the typical "
+                  "calibration and marker mismatch, --seeds seeds each (docs/mismatch.md)")
+      ->check(CLI::IsMember({"paper", "stress", "mismatch"}))
       ->capture_default_str();
   sub->add_option("--stress-seeds", args->stress_seeds, "seeds per stress scenario")
       ->check(CLI::Range(1, 1000))
@@ -528,6 +628,7 @@ Command AddReportCommand(CLI::App& app) {
   return {sub, [args, sub] {
             ReportArgs a = *args;
             if (a.suite == "stress" && sub->count("--doc") == 0) a.doc = "docs/stress.md";
+            if (a.suite == "mismatch" && sub->count("--doc") == 0) a.doc = (fs::path(a.out) / "mismatch.md").string();
             return RunReport(a);
           }};
 }
