@@ -383,6 +383,27 @@ int RunMismatchReport(const ReportArgs& a) {
        << F(Median(em), 2) << " / " << F(Max(ep)) << " | " << range(bias[0]) << " / " << range(bias[1]) << " / "
        << range(bias[2]) << " | " << F(Median(byaw), 2) << " | " << collisions << " |\n";
   }
+  // The sway loop against the yaw bias: a yaw bias turns part of the surge into a push across
+  // the marker's axis, which the on/off sway law answers with its limit cycle.
+  md << "\nRuns by the size of their yaw bias (the median over the periods whose pose drove the thrusters):\n\n"
+     << "| scenario | \\|bias yaw\\| | runs | RMS e_y docking median / max [mm] | docking attempts max | time to dock max [s] |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const auto& name : names) {
+    for (const bool large : {false, true}) {
+      std::vector<double> ry, att, t;
+      for (const Job* j : by[name]) {
+        const MismatchRunStats st = MismatchStats(j->rows);
+        if ((std::abs(st.bias_yaw_deg) >= 0.2) != large) continue;
+        const auto [y, z] = DockingRms(j->summary);
+        if (std::isfinite(y)) ry.push_back(y);
+        att.push_back(j->summary.docking_attempts);
+        if (j->summary.outcome == "docked") t.push_back(j->summary.time_to_dock_s);
+      }
+      if (att.empty()) continue;
+      md << "| " << name << " | " << (large ? "≥ 0.2°" : "< 0.2°") << " | " << att.size() << " | " << F(Median(ry)) << " / "
+         << F(Max(ry)) << " | " << F(Max(att), 0) << " | " << F(Max(t)) << " |\n";
+    }
+  }
   md << "\nRaw runs: `" << a.out << "/<scenario>/seed_<n>/` (telemetry.csv, events.log, summary.json; plots for seed 1).\n";
   const fs::path doc(a.doc);
   fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());

@@ -6,11 +6,14 @@
 #include "stereodock/sim/model_mismatch.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "stereodock/estimation/estimator_select.h"
+#include "stereodock/io/scenario_io.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/report/mismatch_prediction.h"
 #include "stereodock/world/world.h"
@@ -227,6 +230,29 @@ TEST(ModelMismatchTest, FocalTwoPercentLongMakesTheEstimatedDepthTwoPercentLarge
     // far from it.
     EXPECT_NEAR(testing::Quantile(ratio[e], 0.5), 1.02, 0.004);
     for (double r : ratio[e]) EXPECT_NEAR(r, 1.02, 0.01);
+  }
+}
+
+// scenarios/dock-front-mismatch.yaml is one consistent error set of a real calibration
+// (tests/vision/calibration_uncertainty_test.cc): its parameters are each about 1σ off, but
+// together they move the triangulated depth by little more than the 0.11-0.12 % (1σ) a
+// real calibration's depth has. Printed for docs/mismatch.md.
+TEST(ModelMismatchTest, TheTypicalCalibrationMismatchKeepsTheDepthWithinTwoSigma) {
+  const Scenario s = io::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/dock-front-mismatch.yaml");
+  const StereoRig rig = StereoRig::Default();
+  const StereoRig est = EstimatorRig(rig, s.mismatch.calibration);
+  const marker::MarkerModel m = marker::MarkerModel::Default();
+  for (const double x : {0.35, 0.6, 1.0}) {
+    const Isometry3 T = geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(x, 0.0, -0.067));
+    const Isometry3 P = report::PredictMismatchedPose(rig, est, m, m, T);
+    const Vec3 d_mm = 1e3 * (P.translation() - T.translation());
+    const double depth_pct = 100.0 * (P.translation().x() - x) / x;
+    std::printf("dock-front-mismatch, marker ahead at x %.2f m: depth %+.3f %%, error (%+.2f, %+.2f, %+.2f) mm, yaw %+.3f deg\n",
+                x, depth_pct, d_mm.x(), d_mm.y(), d_mm.z(), geometry::RollPitchYaw(P.rotation()).z() / kDeg);
+    if (x < 0.9) {
+      EXPECT_LT(std::abs(depth_pct), 0.25) << x;  // docking distances: within 2σ
+    }
+    EXPECT_LT(d_mm.norm(), 3.0) << x;
   }
 }
 
