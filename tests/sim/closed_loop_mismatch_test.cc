@@ -22,7 +22,7 @@ std::string RegulateText() { return io::ReadFileBytes(std::string(STEREODOCK_SOU
 
 Scenario Parse(const std::string& text) {
   Scenario s = io::ParseScenario(text, "inline.yaml");
-  s.duration_s = 2.0;
+  s.duration_s = 1.5;  // 45 periods: enough detections for the depth ratio, seconds under the sanitizers
   return s;
 }
 
