@@ -325,10 +325,12 @@ MismatchRunStats MismatchStats(const std::vector<sim::TelemetryRow>& rows) {
 
 // The mismatch suite (issue 16): dock-front and the blob baseline's dock-front, each without
 // and with the typical calibration and marker mismatch (scenarios/dock-front[-blob]-mismatch.yaml),
-// a.seeds seeds each; a table for docs/mismatch.md, written to a.doc.
+// and the RM-GA's with the damped sway law (dock-front-mismatch-pd), a.seeds seeds each; a
+// table for docs/mismatch.md, written to a.doc.
 int RunMismatchReport(const ReportArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
-  const std::vector<std::string> names = {"dock-front", "dock-front-mismatch", "dock-front-blob", "dock-front-blob-mismatch"};
+  const std::vector<std::string> names = {"dock-front", "dock-front-mismatch", "dock-front-mismatch-pd", "dock-front-blob",
+                                           "dock-front-blob-mismatch"};
   Jobs jobs;
   for (const auto& s : names)
     for (int k = 1; k <= a.seeds; ++k) AddJob(&jobs, a, s, k);
