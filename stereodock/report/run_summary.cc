@@ -20,7 +20,75 @@ double Quantile(std::vector<double> v, double q) {
 
 const char* kAxes[] = {"x", "y", "z", "yaw"};
 
+// The first time from `from_s` on (and before `until_s`) at which `inside` starts to hold
+// and then holds for every row over `settle_s`; -1 if never.
+template <typename Inside>
+double SettledFrom(const std::vector<sim::TelemetryRow>& rows, double from_s, double until_s, double settle_s,
+                   Inside inside) {
+  double inside_since = -1.0;
+  for (const auto& r : rows) {
+    if (r.t_s < from_s) continue;
+    if (r.t_s >= until_s) break;
+    if (!inside(r)) {
+      inside_since = -1.0;
+      continue;
+    }
+    if (inside_since < 0) inside_since = r.t_s;
+    if (r.t_s - inside_since >= settle_s) return inside_since;
+  }
+  return -1.0;
+}
+
 }  // namespace
+
+PushRecovery RecoverFromPush(const sim::PushParams& push, const std::vector<sim::TelemetryRow>& rows,
+                             double until_s, const SummaryOptions& o) {
+  PushRecovery pr;
+  const int pushed = static_cast<int>(push.axis);
+  pr.axis = kAxes[pushed];
+  pr.start_s = push.start_s;
+  pr.end_s = push.end_s();
+  const AxisArray tol = {o.tolerance_m, o.tolerance_m, o.tolerance_m, o.tolerance_yaw_rad};
+  for (const auto& r : rows) {
+    if (r.t_s < push.start_s) continue;
+    if (r.t_s >= until_s || r.t_s > push.end_s() + 10.0) break;
+    const AxisArray e = ErrorOf(r.true_error);
+    for (int a = 0; a < 4; ++a) pr.peak_errors[a] = std::max(pr.peak_errors[a], std::abs(e[a]));
+  }
+  pr.peak_error = pr.peak_errors[pushed];
+
+  // Each axis on its own, then all at once; recovery counts from the push's end on.
+  AxisArray settled_at;
+  for (int a = 0; a < 4; ++a) {
+    settled_at[a] = SettledFrom(rows, push.end_s(), until_s, o.settle_s, [&](const sim::TelemetryRow& r) {
+      return std::abs(ErrorOf(r.true_error)[a]) <= tol[a];
+    });
+    pr.axis_recovered[a] = settled_at[a] >= 0.0;
+    pr.axis_recovery_s[a] = pr.axis_recovered[a] ? settled_at[a] - push.start_s : 0.0;
+  }
+  pr.recovered = pr.axis_recovered[pushed];
+  pr.recovery_s = pr.axis_recovery_s[pushed];
+  const double all_at = SettledFrom(rows, push.end_s(), until_s, o.settle_s, [&](const sim::TelemetryRow& r) {
+    const AxisArray e = ErrorOf(r.true_error);
+    for (int a = 0; a < 4; ++a)
+      if (!(std::abs(e[a]) <= tol[a])) return false;
+    return true;
+  });
+  pr.all_recovered = all_at >= 0.0;
+  pr.all_recovery_s = pr.all_recovered ? all_at - push.start_s : 0.0;
+
+  // The last axis to settle: the pushed one unless another settles strictly later.
+  int last = pushed;
+  auto later = [&](int a, int b) {  // a settles strictly later than b
+    const double ta = settled_at[a] < 0 ? INFINITY : settled_at[a];
+    const double tb = settled_at[b] < 0 ? INFINITY : settled_at[b];
+    return ta > tb;
+  };
+  for (int a = 0; a < 4; ++a)
+    if (a != pushed && later(a, last)) last = a;
+  pr.last_axis = kAxes[last];
+  return pr;
+}
 
 RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::TelemetryRow>& rows,
                      const std::vector<sim::Event>& events, sim::Outcome outcome,
@@ -111,32 +179,12 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
     if (e.kind == "docked" && s.docked_at_s < 0) s.docked_at_s = e.t_s;
   if (outcome == sim::Outcome::kDocked && first_detection_s >= 0.0) s.time_to_dock_s = s.docked_at_s - first_detection_s;
 
-  // Pushes: peak error on the push's axis and the time until it stays within tolerance.
+  // Pushes: each is searched up to the next push's start.
   for (const auto& push : scenario.disturbances.pushes) {
-    PushRecovery pr;
-    const int a = static_cast<int>(push.axis);
-    pr.axis = kAxes[a];
-    pr.start_s = push.start_s;
-    pr.end_s = push.end_s();
-    const double tol = a == 3 ? o.tolerance_yaw_rad : o.tolerance_m;
-    double inside_since = -1.0;
-    for (const auto& r : rows) {
-      if (r.t_s < push.start_s) continue;
-      const double e = std::abs(ErrorOf(r.true_error)[a]);
-      if (r.t_s <= push.end_s() + 10.0) pr.peak_error = std::max(pr.peak_error, e);
-      if (r.t_s < push.end_s()) continue;
-      if (e <= tol) {
-        if (inside_since < 0) inside_since = r.t_s;
-        if (r.t_s - inside_since >= o.settle_s) {
-          pr.recovered = true;
-          pr.recovery_s = inside_since - push.start_s;
-          break;
-        }
-      } else {
-        inside_since = -1.0;
-      }
-    }
-    s.pushes.push_back(pr);
+    double until_s = INFINITY;
+    for (const auto& other : scenario.disturbances.pushes)
+      if (other.start_s > push.start_s) until_s = std::min(until_s, other.start_s);
+    s.pushes.push_back(RecoverFromPush(push, rows, until_s, o));
   }
   return s;
 }
@@ -181,6 +229,17 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
     }
     pj["recovered"] = p.recovered;
     pj["recovery_s"] = p.recovered ? ordered_json(p.recovery_s) : ordered_json(nullptr);
+    pj["recovered_all_axes"] = p.all_recovered;
+    pj["recovery_all_axes_s"] = p.all_recovered ? ordered_json(p.all_recovery_s) : ordered_json(nullptr);
+    pj["last_axis"] = p.last_axis;
+    ordered_json peaks, recoveries;
+    for (int a = 0; a < 4; ++a) {
+      const bool yaw = a == 3;
+      peaks[std::string(kAxes[a]) + (yaw ? "_deg" : "_mm")] = (yaw ? 180.0 / M_PI : 1000.0) * p.peak_errors[a];
+      recoveries[kAxes[a]] = p.axis_recovered[a] ? ordered_json(p.axis_recovery_s[a]) : ordered_json(nullptr);
+    }
+    pj["peak_errors"] = peaks;
+    pj["axis_recovery_s"] = recoveries;
     pushes.push_back(pj);
   }
   j["pushes"] = pushes;

@@ -23,12 +23,25 @@ struct PhaseStats {
   AxisArray rms{}, max_abs{};  ///< of the true error (desired - true)
 };
 
+/// Recovery after one push (paper §6.4). A push moves the pushed axis, but the others move
+/// too (a yaw push swings the marker sideways in H), so recovery is measured on every axis:
+/// an axis is inside when |true error| ≤ the tolerance (SummaryOptions: x, y, z within
+/// ±20 mm, yaw within ±2°). Everything is searched from the push's start (recovery from its
+/// end) up to the next push's start or the end of the run.
 struct PushRecovery {
-  std::string axis;            ///< x, y, z or yaw
+  std::string axis;            ///< the pushed axis: x, y, z or yaw
   double start_s = 0.0, end_s = 0.0;
-  double peak_error = 0.0;     ///< largest |true error| on the push's axis (m or rad)
-  bool recovered = false;
-  double recovery_s = 0.0;     ///< from the push's start until back within tolerance for 2 s
+  double peak_error = 0.0;     ///< largest |true error| on the pushed axis (m or rad), up to 10 s after the end
+  bool recovered = false;      ///< the pushed axis alone came back (the measure before every axis counted)
+  double recovery_s = 0.0;     ///< from the push's start until the pushed axis stays inside for settle_s
+  AxisArray peak_errors{};     ///< largest |true error| of each axis, same window as peak_error
+  std::array<bool, 4> axis_recovered{};  ///< each axis on its own
+  AxisArray axis_recovery_s{};           ///< each axis on its own, as recovery_s (0 when not recovered)
+  bool all_recovered = false;  ///< every axis inside at once, and staying so for settle_s
+  double all_recovery_s = 0.0; ///< from the push's start until then (0 when not recovered)
+  /// The axis that settles last on its own (one that never does counts as last; ties go to
+  /// the pushed axis, then x, y, z, yaw): what holds up the recovery of every axis.
+  std::string last_axis;
 };
 
 struct RunSummary {
@@ -55,10 +68,16 @@ struct RunSummary {
 
 /// Tolerances used for the recovery times.
 struct SummaryOptions {
+  /// Recovery band of x, y, z (m) and of yaw (rad), and how long an error must stay inside it.
   double tolerance_m = 0.020;
   double tolerance_yaw_rad = 2.0 * M_PI / 180.0;
   double settle_s = 2.0;
 };
+
+/// Recovery after `push`, from `rows` (in time order) with t < `until_s` (the next push's
+/// start, or infinity).
+PushRecovery RecoverFromPush(const sim::PushParams& push, const std::vector<sim::TelemetryRow>& rows,
+                             double until_s, const SummaryOptions& options = {});
 
 RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::TelemetryRow>& rows,
                      const std::vector<sim::Event>& events, sim::Outcome outcome,
