@@ -24,6 +24,11 @@
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/optim/full_search.h"
 #include "stereodock/render/scene_renderer.h"
+#include "stereodock/report/experiment_stats.h"
+#include "stereodock/report/order_statistics.h"
+#include "stereodock/report/paper_differences.h"
+#include "stereodock/report/paper_method.h"
+#include "stereodock/report/pooled_error.h"
 #include "stereodock/report/run_summary.h"
 #include "stereodock/sim/closed_loop.h"
 
@@ -44,44 +49,54 @@ struct ReportArgs {
   int stress_seeds = 20;
 };
 
+// Regulation statistics are over t >= this (after settling).
+constexpr double kRegulationSettleS = 15.0;
+
 struct Job {
   std::string scenario;
+  bool paper_method = false;  ///< the paper's estimator alone (report::WithPaperEstimatorAlone)
   std::uint64_t seed = 1;
   fs::path dir;
   bool plots = false;
   report::RunSummary summary;
-  std::vector<sim::TelemetryRow> rows;
+  report::EstimationSamples samples;   ///< for the pooled estimation error
+  report::RegulationStats regulation;  ///< t >= kRegulationSettleS
 };
+
+// The key runs are grouped by: the scenario, under "paper-method/" for the paper's method alone.
+std::string KeyOf(const std::string& scenario, bool paper_method) {
+  return (paper_method ? "paper-method/" : "") + scenario;
+}
 
 void RunJob(Job* job, const std::string& scenarios_dir) {
   sim::Scenario s = io::LoadScenario(scenarios_dir + "/" + job->scenario + ".yaml");
+  if (job->paper_method) s = report::WithPaperEstimatorAlone(s);
   s.seed = job->seed;
   s.disturbances.current.seed = s.seed * 7919 + 1;
   fs::create_directories(job->dir);
   sim::ClosedLoop loop(s, geometry::StereoRig::Default());
   std::ofstream csv(job->dir / "telemetry.csv");
   csv << sim::CsvHeader() << '\n';
+  std::vector<sim::TelemetryRow> rows;
   const auto t0 = std::chrono::steady_clock::now();
   while (!loop.Finished()) {
-    job->rows.push_back(loop.Step());
-    csv << sim::FormatCsvRow(job->rows.back()) << '\n';
+    rows.push_back(loop.Step());
+    csv << sim::FormatCsvRow(rows.back()) << '\n';
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   csv.close();
   std::ofstream ev(job->dir / "events.log");
   for (const auto& e : loop.events()) ev << std::fixed << std::setprecision(3) << e.t_s << "  " << e.kind << ": " << e.text << '\n';
-  job->summary = report::Summarize(s, job->rows, loop.events(), loop.outcome(),
+  job->summary = report::Summarize(s, rows, loop.events(), loop.outcome(),
                                    loop.state_machine().first_detection_time_s(), wall);
+  job->samples = report::CollectEstimationSamples(rows);
+  job->regulation = report::SummarizeRegulation(rows, kRegulationSettleS);
   std::ofstream(job->dir / "summary.json") << report::ToJson(job->summary).dump(2) << '\n';
-  if (job->plots) RunPlotScript("plot_run.py", {job->dir.string(), "--title", s.name});
+  if (job->plots) RunPlotScript("plot_run.py", {job->dir.string(), "--title", s.name + (job->paper_method ? " (paper's method alone)" : "")});
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+using report::Max;
+using report::Median;
 
 std::string F(double v, int digits = 1) {
   if (!std::isfinite(v)) return "–";
@@ -99,29 +114,6 @@ std::pair<double, double> DockingRms(const report::RunSummary& s) {
   for (const auto& p : s.phases)
     if (p.phase == "docking") return {1000 * p.rms[1], 1000 * p.rms[2]};
   return {NAN, NAN};
-}
-
-// Regulation statistics after settling (t >= settle): max |e| per axis and min fitness.
-struct RegStats {
-  double rms[4] = {0, 0, 0, 0}, max[4] = {0, 0, 0, 0}, min_f = 1.0, mean_f = 0.0;
-};
-RegStats Regulation(const std::vector<sim::TelemetryRow>& rows, double settle) {
-  RegStats r;
-  int n = 0;
-  for (const auto& row : rows) {
-    if (row.t_s < settle) continue;
-    const double e[4] = {row.true_error.x_m, row.true_error.y_m, row.true_error.z_m, row.true_error.yaw_rad};
-    for (int a = 0; a < 4; ++a) {
-      r.rms[a] += e[a] * e[a];
-      r.max[a] = std::max(r.max[a], std::abs(e[a]));
-    }
-    r.min_f = std::min(r.min_f, row.fitness);
-    r.mean_f += row.fitness;
-    ++n;
-  }
-  for (double& v : r.rms) v = std::sqrt(v / std::max(1, n));
-  r.mean_f /= std::max(1, n);
-  return r;
 }
 
 // RM-GA against the full search (paper Fig. 31) on pool-scene frames at servoing poses.
@@ -168,14 +160,15 @@ FullSearchComparison CompareWithFullSearch(int n) {
   return c;
 }
 
-// Generations of 60 that fit in one 33 ms frame, on a pool-scene frame, one core.
-double GenerationsPer33ms() {
+// Generations of 60 that fit in one 33 ms frame (the budget includes the refinement when
+// it is on), on a pool-scene frame, one core.
+double GenerationsPer33ms(bool refine) {
   const auto rig = geometry::StereoRig::Default();
   const world::World w = world::DefaultWorld();
   const render::SceneRenderer renderer(rig, w, render::SceneRenderOptions{});
   const auto im = renderer.Render(renderer.VehiclePoseFor(geometry::MakeIsometry(geometry::Mat3::Identity(), geometry::Vec3(0.6, 0, -0.067))), {});
   estimation::EstimatorOptions o;
-  o.refine_enabled = false;
+  o.refine_enabled = refine;
   estimation::PoseEstimator est(rig, w.marker, o, 1);
   std::vector<int> g;
   for (int f = 0; f < 60; ++f) g.push_back(est.ProcessFrame(im.image[0], im.image[1], estimation::FrameBudget::Seconds(0.033)).generations);
@@ -188,11 +181,12 @@ double GenerationsPer33ms() {
 
 using Jobs = std::vector<std::unique_ptr<Job>>;
 
-void AddJob(Jobs* jobs, const ReportArgs& a, const std::string& scenario, std::uint64_t seed) {
+void AddJob(Jobs* jobs, const ReportArgs& a, const std::string& scenario, std::uint64_t seed, bool paper_method = false) {
   auto j = std::make_unique<Job>();
   j->scenario = scenario;
+  j->paper_method = paper_method;
   j->seed = seed;
-  j->dir = fs::path(a.out) / scenario / ("seed_" + std::to_string(seed));
+  j->dir = fs::path(a.out) / KeyOf(scenario, paper_method) / ("seed_" + std::to_string(seed));
   j->plots = seed == 1;
   jobs->push_back(std::move(j));
 }
@@ -206,7 +200,8 @@ void RunJobs(const Jobs& jobs, const ReportArgs& a) {
     for (std::size_t i = next++; i < jobs.size(); i = next++) {
       RunJob(jobs[i].get(), a.scenarios);
       std::lock_guard<std::mutex> lock(print);
-      std::cerr << "[" << i + 1 << "/" << jobs.size() << "] " << jobs[i]->scenario << " seed " << jobs[i]->seed << ": "
+      std::cerr << "[" << i + 1 << "/" << jobs.size() << "] " << KeyOf(jobs[i]->scenario, jobs[i]->paper_method)
+                << " seed " << jobs[i]->seed << ": "
                 << jobs[i]->summary.outcome << "\n";
     }
   };
@@ -279,37 +274,134 @@ int RunStressReport(const ReportArgs& a) {
   return 0;
 }
 
+// Text for a markdown table cell: a '|' (as in |e_x|) would end the cell.
+std::string Cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// Runs grouped by KeyOf(scenario, paper_method).
+using JobsByKey = std::map<std::string, std::vector<const Job*>>;
+
+std::vector<const report::RunSummary*> SummariesOf(const std::vector<const Job*>& jobs) {
+  std::vector<const report::RunSummary*> v;
+  for (const Job* j : jobs) v.push_back(&j->summary);
+  return v;
+}
+
+report::PooledEstimationError PooledOf(const std::vector<const Job*>& jobs) {
+  std::vector<report::EstimationSamples> v;
+  for (const Job* j : jobs) v.push_back(j->samples);
+  return report::PoolEstimationError(v);
+}
+
+std::string Percent(double fraction) { return std::isfinite(fraction) ? F(100.0 * fraction, 2) + " %" : "–"; }
+
+// "median a, p95 b, max c mm over N frames with a pose (R runs); no pose in M of T frames (x %)".
+std::string ErrorCell(const report::PooledEstimationError& p) {
+  return "median " + F(1000 * p.position_m.median, 2) + ", p95 " + F(1000 * p.position_m.p95, 2) + ", max " +
+         F(1000 * p.position_m.max) + " mm over " + std::to_string(p.with_pose) + " frames with a pose (" +
+         std::to_string(p.runs) + " runs); no pose in " + std::to_string(p.missed) + " of " + std::to_string(p.frames) +
+         " frames (" + Percent(p.miss_rate) + ")";
+}
+
+// The outcomes other than docked, e.g. "12 timeout, 3 aborted"; "" if all docked.
+std::string OtherOutcomes(const report::DockingStats& d) {
+  std::string out;
+  for (const auto& [name, n] : d.outcomes) {
+    if (name == "docked") continue;
+    out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  }
+  return out;
+}
+
+// The regulation cell of the side-by-side table for one run.
+std::string RegulationCell(const report::RegulationStats& r) {
+  return "after " + F(kRegulationSettleS, 0) + " s: max abs error x " + F(1000 * r.max_abs[0]) + ", y " +
+         F(1000 * r.max_abs[1]) + ", z " + F(1000 * r.max_abs[2]) + " mm, yaw " + F(r.max_abs[3] * 180 / M_PI, 2) +
+         "°; fitness min " + F(r.fitness_min, 2) + ", mean " + F(r.fitness_mean, 2);
+}
+
+// The push cell of the side-by-side table: per pushed axis the worst of its pushes, every
+// axis counted, then the pushed axis alone (the measure before every axis counted).
+std::string PushCell(const JobsByKey& by, bool paper_method) {
+  std::string all, alone;
+  for (const char* s : {"regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"}) {
+    const auto it = by.find(KeyOf(s, paper_method));
+    if (it == by.end()) continue;
+    const auto& ps = it->second.front()->summary.pushes;
+    if (ps.empty()) continue;
+    // The worst push: the latest every-axis recovery, one that never recovers counting as last.
+    auto every_axis_s = [](const report::PushRecovery& p) { return p.all_recovered ? p.all_recovery_s : INFINITY; };
+    const report::PushRecovery* worst = &ps.front();
+    bool all_ok = true, alone_ok = true;
+    double alone_s = 0.0;
+    for (const auto& p : ps) {
+      all_ok &= p.all_recovered;
+      alone_ok &= p.recovered;
+      alone_s = std::max(alone_s, p.recovery_s);
+      if (every_axis_s(p) > every_axis_s(*worst)) worst = &p;
+    }
+    all += ps.front().axis + " push " + (all_ok ? F(worst->all_recovery_s) + " s" : std::string("NOT recovered")) +
+           " (last: " + worst->last_axis + "); ";
+    alone += ps.front().axis + " " + (alone_ok ? F(alone_s) + " s" : std::string("not recovered")) + ", ";
+  }
+  if (alone.size() >= 2) alone.resize(alone.size() - 2);
+  return "every axis back within ±20 mm / ±2° for 2 s: " + all + "worst of 2 pushes each; the pushed axis alone: " + alone;
+}
+
+// One push of the regulation table.
+std::string PushDetail(const report::PushRecovery& p) {
+  const std::string peak = p.axis == "yaw" ? F(p.peak_error * 180 / M_PI) + "°" : F(1000 * p.peak_error) + " mm";
+  return "t=" + F(p.start_s, 0) + " s: " + peak + "; every axis " +
+         (p.all_recovered ? F(p.all_recovery_s) + " s" : std::string("not recovered")) + " (last: " + p.last_axis + "), " +
+         p.axis + " alone " + (p.recovered ? F(p.recovery_s) + " s" : std::string("not recovered"));
+}
+
 int RunReport(const ReportArgs& a) {
   if (a.suite == "stress") return RunStressReport(a);
   const auto t_start = std::chrono::steady_clock::now();
   Jobs jobs;
-  auto add = [&](const std::string& scenario, std::uint64_t seed) { AddJob(&jobs, a, scenario, seed); };
   const std::vector<std::string> starts = {"dock-front", "dock-left", "dock-right"};
   const std::vector<std::string> regulation = {"regulate", "regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"};
   const std::vector<std::string> disturbed = {"dock-front-current", "dock-front-bubbles", "dock-front-occluded",
                                               "dock-front-lighting", "dock-front-turbid", "dock-front-lost", "dock-front-drops",
                                               "dock-front-distractors"};
-  for (const auto& s : starts)
-    for (int k = 1; k <= a.seeds; ++k) add(s, k);
-  for (const auto& s : regulation) add(s, 1);
+  // Ours and the paper's method alone on the same starts and seeds.
+  for (bool paper : {false, true}) {
+    for (const auto& s : starts)
+      for (int k = 1; k <= a.seeds; ++k) AddJob(&jobs, a, s, k, paper);
+    for (const auto& s : regulation) AddJob(&jobs, a, s, 1, paper);
+  }
   for (const auto& s : disturbed)
-    for (int k = 1; k <= a.disturbed_seeds; ++k) add(s, k);
+    for (int k = 1; k <= a.disturbed_seeds; ++k) AddJob(&jobs, a, s, k);
   RunJobs(jobs, a);
   std::cerr << "comparing the RM-GA with the full search...\n";
   const FullSearchComparison fsc = CompareWithFullSearch(10);
-  const double gens = GenerationsPer33ms();
+  const double gens_refined = GenerationsPer33ms(true);
+  const double gens_ga = GenerationsPer33ms(false);
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
-  std::map<std::string, std::vector<const Job*>> by;
-  for (const auto& j : jobs) by[j->scenario].push_back(j.get());
+  JobsByKey by;
+  for (const auto& j : jobs) by[KeyOf(j->scenario, j->paper_method)].push_back(j.get());
+  auto all_starts = [&](bool paper) {
+    std::vector<const Job*> v;
+    for (const auto& s : starts) v.insert(v.end(), by[KeyOf(s, paper)].begin(), by[KeyOf(s, paper)].end());
+    return v;
+  };
+  const sim::Scenario dock_front = io::LoadScenario(a.scenarios + "/dock-front.yaml");
 
   // Copy the representative plots next to the document.
   const fs::path doc(a.doc);
   const fs::path fig_dir = doc.parent_path() / "results";
   fs::create_directories(fig_dir);
-  auto copy_plot = [&](const std::string& scenario, const std::string& name) {
-    const fs::path src = fs::path(a.out) / scenario / "seed_1" / (name + ".png");
-    const fs::path dst = fig_dir / (scenario + "_" + name + ".png");
+  auto copy_plot = [&](const std::string& scenario, const std::string& name, bool paper = false) {
+    const fs::path src = fs::path(a.out) / KeyOf(scenario, paper) / "seed_1" / (name + ".png");
+    const fs::path dst = fig_dir / ((paper ? "paper-method_" : "") + scenario + "_" + name + ".png");
     std::error_code ec;
     if (fs::exists(src)) fs::copy_file(src, dst, fs::copy_options::overwrite_existing, ec);
     return "results/" + dst.filename().string();
@@ -321,132 +413,167 @@ int RunReport(const ReportArgs& a) {
      << "`), " << Today() << ", code at `" << Revision() << "`, on " << CpuModel() << " (" << std::thread::hardware_concurrency()
      << " cores), " << a.threads << " runs in parallel, one core each; " << F(total_s / 60.0) << " min in all. "
      << "Every number below comes from that command; the raw runs (telemetry.csv, events.log, summary.json, plots) "
-     << "are in `" << a.out << "/<scenario>/seed_<n>/`.\n\n"
+     << "are in `" << a.out << "/<scenario>/seed_<n>/`, those of the paper's method alone in `" << a.out
+     << "/paper-method/<scenario>/seed_<n>/`.\n\n"
      << "The estimator sees only the rendered stereo images (render/scene_renderer.h, docs/rendering.md); "
      << "errors are against the simulator's truth. The paper's results are from a real ROV in a pool; ours are "
      << "from the simulated vehicle of docs/vehicle.md with the controller of docs/control.md. "
      << "The GA runs the paper's 9 generations of 60 per 33 ms frame in every run (`estimator.generations: 9`), "
-     << "with one frame of latency.\n\n";
+     << "with one frame of latency.\n\n"
+     << "**Ours** is the system as it ships, with every default on (the list of what that adds to the paper is at the end). "
+     << "**The paper's method alone** is the same runs, same starts and seeds, with the estimator reduced to the paper's "
+     << "RM-GA: no refinement (so no colour edges, no partial pose and no 0.85 rule for unconfirmed poses, which are parts of "
+     << "it) and no motion prediction (`estimator.refine: false`, `estimator.motion_prediction: false`; "
+     << "report/paper_method.h). Its colour masks, controller, state machine and vehicle are ours, so the two differ in the "
+     << "pose estimate only.\n\n";
 
   // --- side-by-side table ----------------------------------------------------------------------
-  std::vector<double> dock_t, dock_y, dock_z;
-  int docked = 0, total = 0;
-  std::map<std::string, std::pair<int, int>> per_start;
-  std::vector<double> est_median, est_p95, est_max;
-  for (const auto& s : starts) {
-    for (const Job* j : by[s]) {
-      ++total;
-      const bool ok = j->summary.outcome == "docked";
-      docked += ok;
-      per_start[s].first += ok;
-      per_start[s].second += 1;
-      if (ok) dock_t.push_back(j->summary.time_to_dock_s);
-      const auto [ry, rz] = DockingRms(j->summary);
-      if (std::isfinite(ry)) {
-        dock_y.push_back(ry);
-        dock_z.push_back(rz);
-      }
-      est_median.push_back(1000 * j->summary.est_position_error_median_m);
-      est_p95.push_back(1000 * j->summary.est_position_error_p95_m);
-      est_max.push_back(1000 * j->summary.est_position_error_max_m);
+  const report::PooledEstimationError err_ours = PooledOf(all_starts(false));
+  const report::PooledEstimationError err_paper = PooledOf(all_starts(true));
+  const report::DockingStats dock_ours = report::SummarizeDocking(SummariesOf(all_starts(false)));
+  const report::DockingStats dock_paper = report::SummarizeDocking(SummariesOf(all_starts(true)));
+  const report::RegulationStats reg = by["regulate"].front()->regulation;
+  const report::RegulationStats reg_paper = by[KeyOf("regulate", true)].front()->regulation;
+  auto docked_cell = [&](bool paper) {
+    const report::DockingStats d = report::SummarizeDocking(SummariesOf(all_starts(paper)));
+    std::string c = std::to_string(d.docked) + "/" + std::to_string(d.runs) + " docked (";
+    const char* names[] = {"front", "left", "right"};
+    for (int i = 0; i < 3; ++i) {
+      const report::DockingStats ds = report::SummarizeDocking(SummariesOf(by[KeyOf(starts[i], paper)]));
+      c += std::string(i ? ", " : "") + names[i] + " " + std::to_string(ds.docked) + "/" + std::to_string(ds.runs);
     }
-  }
-  const RegStats reg = Regulation(by["regulate"].front()->rows, 15.0);
+    c += ")";
+    const std::string other = OtherOutcomes(d);
+    if (!other.empty()) c += "; not docked: " + other;
+    return c;
+  };
+  auto time_cell = [&](const report::DockingStats& d) {
+    if (d.docked == 0) return std::string("– (none docked)");
+    return "median " + F(d.time_to_dock_median_s) + " s, max " + F(d.time_to_dock_max_s) + " s from the first detection (" +
+           std::to_string(d.docked) + " docked runs)";
+  };
+  auto docking_error_cell = [&](const report::DockingStats& d) {
+    if (d.runs_reaching_docking == 0) return std::string("– (never in the docking state)");
+    return "RMS e_y / e_z in the docking state " + F(1000 * d.rms_y_docking_median_m) + " / " +
+           F(1000 * d.rms_z_docking_median_m) + " mm (median over the " + std::to_string(d.runs_reaching_docking) +
+           " runs that reached it); " + std::to_string(d.collisions) + " collisions";
+  };
   md << "## Side by side (SPEC §9)\n\n"
-     << "| experiment | paper | ours (simulation) |\n|---|---|---|\n"
-     << "| RM-GA pose vs full search (Fig. 31) | max difference 5 mm (y–z) | max " << F(fsc.max_yz_mm) << " mm in y–z, "
-     << F(fsc.max_3d_ga_mm) << " mm in 3D (GA alone, 9 generations, 30 frames, " << fsc.poses
-     << " pool-scene frames); refined estimate within " << F(fsc.max_3d_refined_mm) << " mm of the full search |\n"
-     << "| pose estimation error (Fig. 16) | < 5 mm | while docking (" << total << " runs): median " << F(Median(est_median), 2)
-     << " mm, p95 " << F(Median(est_p95), 2) << " mm (median over runs), worst frame " << F(Max(est_max)) << " mm |\n"
-     << "| regulating without disturbance (Fig. 17) | within ±20 mm; fitness kept high | after 15 s: max abs error x "
-     << F(1000 * reg.max[0]) << ", y " << F(1000 * reg.max[1]) << ", z " << F(1000 * reg.max[2]) << " mm, yaw "
-     << F(reg.max[3] * 180 / M_PI, 2) << "°; fitness min " << F(reg.min_f, 2) << ", mean " << F(reg.mean_f, 2) << " |\n";
-  md << "| regulating with pushes (Figs. 19–22) | restored within a few to several tens of seconds | ";
-  for (const auto& s : {"regulate-push-x", "regulate-push-y", "regulate-push-z", "regulate-push-yaw"}) {
-    const auto& ps = by[s].front()->summary.pushes;
-    std::vector<double> rec;
-    bool all = true;
-    for (const auto& p : ps) {
-      all &= p.recovered;
-      rec.push_back(p.recovery_s);
+     << "| experiment | paper | ours (simulation) | the paper's method alone (simulation) |\n|---|---|---|---|\n"
+     << "| RM-GA pose vs full search (Fig. 31) | max difference 5 mm (y–z) | refined estimate within "
+     << F(fsc.max_3d_refined_mm) << " mm of the full search's best in 3D | GA's best within " << F(fsc.max_yz_mm)
+     << " mm of the full search's in y–z, " << F(fsc.max_3d_ga_mm) << " mm in 3D (9 generations, 30 frames, " << fsc.poses
+     << " pool-scene frames) |\n"
+     << "| pose estimation error (Fig. 16) | < 5 mm | " << ErrorCell(err_ours) << " | " << ErrorCell(err_paper) << " |\n"
+     << "| regulating without disturbance (Fig. 17) | within ±20 mm; fitness kept high | " << RegulationCell(reg) << " | "
+     << RegulationCell(reg_paper) << " |\n"
+     << "| regulating with pushes (Figs. 19–22) | restored within a few to several tens of seconds | " << PushCell(by, false)
+     << " | " << PushCell(by, true) << " |\n"
+     << "| docking from front, left, right (Figs. 23–30) | docked from all three | " << docked_cell(false) << " | "
+     << docked_cell(true) << " |\n"
+     << "| docking time by visual servoing | under 80 s (compared work: 99 s) | " << time_cell(dock_ours) << " | "
+     << time_cell(dock_paper) << " |\n"
+     << "| errors while docking (Figs. 25, 28–30) | plotted, no figure given; docking needs \\|e_y\\|, \\|e_z\\| ≤ 20 mm | "
+     << docking_error_cell(dock_ours) << " | " << docking_error_cell(dock_paper) << " |\n"
+     << "| real-time rate | 9 generations × 60 per 33 ms on an i7-3770 | " << F(gens_refined, 0)
+     << " generations × 60 per 33 ms with the refinement in the same 33 ms, one core of this machine | " << F(gens_ga, 0)
+     << " generations × 60 per 33 ms, one core (" << F(gens_ga / 9.0) << "× the paper's 9) |\n\n"
+     << "**Estimation error and misses** (the pose estimation row, and the columns of the docking tables below) are pooled "
+        "over frames, per experiment: the frames are the control periods of all its runs in which the vehicle was servoing, "
+        "docking or docked (states entered only after the first detection, in which it acts on the poses) and whose frame "
+        "reached the estimator (frame guard verdict `fresh`: a dropped or frozen frame is the camera's miss, not the "
+        "estimator's). The error is |p_est − p_true| (3-D, in H) over those frames that reported a pose (detected, finite), "
+        "all runs together: median, nearest-rank p95 and maximum; *no pose* is the fraction of the frames that reported none "
+        "(report/pooled_error.h).\n\n";
+
+  // --- per-axis estimation error ---------------------------------------------------------------
+  md << "### Estimation error per axis (the three starts pooled)\n\n"
+     << "| estimator | frames with a pose | no pose | \\|x\\| median / p95 / max [mm] | \\|y\\| median / p95 / max [mm] | "
+        "\\|z\\| median / p95 / max [mm] | \\|yaw\\| median / p95 / max [deg] |\n|---|---|---|---|---|---|---|\n";
+  for (bool paper : {false, true}) {
+    const report::PooledEstimationError& p = paper ? err_paper : err_ours;
+    md << "| " << (paper ? "the paper's method alone" : "ours") << " | " << p.with_pose << " | " << Percent(p.miss_rate);
+    for (int ax = 0; ax < 4; ++ax) {
+      const double k = ax == 3 ? 180.0 / M_PI : 1000.0;
+      const int digits = ax == 3 ? 3 : 2;
+      md << " | " << F(k * p.axis[ax].median, digits) << " / " << F(k * p.axis[ax].p95, digits) << " / "
+         << F(k * p.axis[ax].max, ax == 3 ? 2 : 1);
     }
-    md << ps.front().axis << ": " << (all ? F(Max(rec)) + " s" : std::string("NOT recovered")) << "; ";
+    md << " |\n";
   }
-  md << "(worst of 2 pushes each) |\n"
-     << "| docking from front, left, right (Figs. 23–30) | docked from all three | " << docked << "/" << total
-     << " docked (front " << per_start["dock-front"].first << "/" << per_start["dock-front"].second << ", left "
-     << per_start["dock-left"].first << "/" << per_start["dock-left"].second << ", right " << per_start["dock-right"].first
-     << "/" << per_start["dock-right"].second << ") |\n"
-     << "| docking time by visual servoing | under 80 s (compared work: 99 s) | median " << F(Median(dock_t))
-     << " s, max " << F(Max(dock_t)) << " s from the first detection |\n"
-     << "| real-time rate | 9 generations × 60 per 33 ms on an i7-3770 | " << F(gens, 0)
-     << " generations × 60 per 33 ms on one core of this machine (" << F(gens / 9.0) << "× the paper's 9; refinement off) |\n\n";
+  md << "\nx is along the line of sight (depth), y across, z down, in H.\n\n";
 
   // --- docking ---------------------------------------------------------------------------------
   md << "## Docking from the paper's three starts (" << a.seeds << " seeds each)\n\n"
-     << "| start | docked | time to dock median / max [s] | RMS e_y / e_z while docking [mm] | collisions | docking attempts (mean) |\n|---|---|---|---|---|---|\n";
+     << "| start | estimator | docked | time to dock median / max [s] | RMS e_y / e_z while docking [mm] | collisions | "
+        "docking attempts (mean) | estimation error median / p95 / max [mm] | no pose |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::string not_docked;
   for (const auto& s : starts) {
-    std::vector<double> t, ry, rz, att;
-    int ok = 0, col = 0;
-    for (const Job* j : by[s]) {
-      ok += j->summary.outcome == "docked";
-      if (j->summary.outcome == "docked") t.push_back(j->summary.time_to_dock_s);
-      const auto [y, z] = DockingRms(j->summary);
-      if (std::isfinite(y)) {
-        ry.push_back(y);
-        rz.push_back(z);
-      }
-      col += j->summary.collisions;
-      att.push_back(j->summary.docking_attempts);
+    for (bool paper : {false, true}) {
+      const auto& runs = by[KeyOf(s, paper)];
+      const report::DockingStats d = report::SummarizeDocking(SummariesOf(runs));
+      const report::PooledEstimationError e = PooledOf(runs);
+      md << "| " << s << " | " << (paper ? "paper's alone" : "ours") << " | " << d.docked << "/" << d.runs << " | "
+         << F(d.time_to_dock_median_s) << " / " << F(d.time_to_dock_max_s) << " | " << F(1000 * d.rms_y_docking_median_m)
+         << " / " << F(1000 * d.rms_z_docking_median_m) << " | " << d.collisions << " | " << F(d.docking_attempts_mean)
+         << " | " << F(1000 * e.position_m.median, 2) << " / " << F(1000 * e.position_m.p95, 2) << " / "
+         << F(1000 * e.position_m.max) << " | " << Percent(e.miss_rate) << " |\n";
+      const std::string other = OtherOutcomes(d);
+      if (!other.empty())
+        not_docked += "- " + s + (paper ? ", the paper's method alone" : ", ours") + ": " + other + " (of " +
+                      std::to_string(d.runs) + ")\n";
     }
-    double mean_att = 0;
-    for (double v : att) mean_att += v / att.size();
-    md << "| " << s << " | " << ok << "/" << by[s].size() << " | " << F(Median(t)) << " / " << F(Max(t)) << " | "
-       << F(Median(ry)) << " / " << F(Median(rz)) << " | " << col << " | " << F(mean_att) << " |\n";
   }
-  md << "\nStart poses (camera frame H in the pool frame W; the marker is at (1.25, 0, 0.35) m): front (−0.15, 0, 0.42) m, yaw 0°; "
+  md << "\n";
+  if (!not_docked.empty())
+    md << "Runs that did not dock (outcomes as in docs/docking.md; each run's events.log says why):\n\n" << not_docked << "\n";
+  md << "Start poses (camera frame H in the pool frame W; the marker is at (1.25, 0, 0.35) m): front (−0.15, 0, 0.42) m, yaw 0°; "
         "left (−0.10, −0.35, 0.42) m, yaw 12°; right (−0.10, 0.35, 0.42) m, yaw −12° (scenarios/dock-*.yaml).\n\n";
   for (const auto& s : starts) {
     md << "### " << s << " (seed 1)\n\n![fitness](" << copy_plot(s, "fitness") << ")\n![position](" << copy_plot(s, "position")
        << ")\n![thrust](" << copy_plot(s, "thrust") << ")\n![trajectory xy](" << copy_plot(s, "trajectory_xy")
        << ") ![trajectory xz](" << copy_plot(s, "trajectory_xz") << ")\n\n";
   }
+  md << "### dock-front with the paper's method alone (seed 1)\n\n![fitness](" << copy_plot("dock-front", "fitness", true)
+     << ")\n![position](" << copy_plot("dock-front", "position", true) << ")\n\n";
 
   // --- regulation ------------------------------------------------------------------------------
-  md << "## Regulation (paper §6.3–6.4)\n\n| scenario | RMS x / y / z [mm] | max x / y / z [mm] | RMS / max yaw [deg] | pushes: peak error, recovery |\n|---|---|---|---|---|\n";
+  md << "## Regulation (paper §6.3–6.4)\n\n| scenario | estimator | RMS x / y / z [mm] | max x / y / z [mm] | RMS / max yaw [deg] | "
+        "pushes: peak error on the pushed axis; recovery of every axis (the last to settle); the pushed axis alone |\n"
+        "|---|---|---|---|---|---|\n";
   for (const auto& s : regulation) {
-    const Job* j = by[s].front();
-    const RegStats r = Regulation(j->rows, 15.0);
-    md << "| " << s << " | " << F(1000 * r.rms[0]) << " / " << F(1000 * r.rms[1]) << " / " << F(1000 * r.rms[2]) << " | "
-       << F(1000 * r.max[0]) << " / " << F(1000 * r.max[1]) << " / " << F(1000 * r.max[2]) << " | " << F(r.rms[3] * 180 / M_PI, 2)
-       << " / " << F(r.max[3] * 180 / M_PI, 2) << " | ";
-    for (const auto& p : j->summary.pushes)
-      md << "t=" << F(p.start_s, 0) << " s: " << (p.axis == "yaw" ? F(p.peak_error * 180 / M_PI) + "°" : F(1000 * p.peak_error) + " mm")
-         << ", " << (p.recovered ? F(p.recovery_s) + " s" : std::string("not recovered")) << "; ";
-    md << " |\n";
+    for (bool paper : {false, true}) {
+      const Job* j = by[KeyOf(s, paper)].front();
+      const report::RegulationStats& r = j->regulation;
+      md << "| " << s << " | " << (paper ? "paper's alone" : "ours") << " | " << F(1000 * r.rms[0]) << " / " << F(1000 * r.rms[1])
+         << " / " << F(1000 * r.rms[2]) << " | " << F(1000 * r.max_abs[0]) << " / " << F(1000 * r.max_abs[1]) << " / "
+         << F(1000 * r.max_abs[2]) << " | " << F(r.rms[3] * 180 / M_PI, 2) << " / " << F(r.max_abs[3] * 180 / M_PI, 2) << " | ";
+      std::string pushes;
+      for (const auto& p : j->summary.pushes) pushes += (pushes.empty() ? "" : "; ") + PushDetail(p);
+      md << pushes << " |\n";
+    }
   }
-  md << "\nRegulation statistics are over t ≥ 15 s (after settling); for the push scenarios they include the pushes. "
-        "Recovery: from the push's start until the error on its axis stays within ±20 mm (±2° for yaw) for 2 s.\n\n";
+  md << "\nRegulation statistics are over t ≥ " << F(kRegulationSettleS, 0)
+     << " s (after settling); for the push scenarios they include the pushes. "
+        "Recovery: from the push's start until the errors stay inside the band for 2 s, counted from the push's end "
+        "and searched up to the next push. *Every axis*: x, y and z within ±20 mm and yaw within ±2°, all at once (a yaw "
+        "push swings the marker sideways in H, so the y error is what takes longest there); *the last to settle* is the axis "
+        "that settles last on its own; *alone*: the pushed axis only. "
+        "The sway loop's limit cycle reaches about ±20 mm without any push (the first row), so the every-axis recovery waits "
+        "for a quiet stretch of that cycle.\n\n";
   for (const auto& s : regulation)
     md << "![" << s << " errors](" << copy_plot(s, "errors") << ")\n";
   md << "\n";
 
   // --- disturbed dockings ----------------------------------------------------------------------
-  md << "## Docking under disturbances (beyond the paper, " << a.disturbed_seeds << " seeds each)\n\n"
-     << "| scenario | docked | time to dock median / max [s] | lost-marker time median [s] | estimation error median / worst [mm] |\n|---|---|---|---|---|\n";
+  md << "## Docking under disturbances (beyond the paper, " << a.disturbed_seeds << " seeds each, ours only)\n\n"
+     << "| scenario | docked | time to dock median / max [s] | lost-marker time median [s] | estimation error median / p95 / max [mm] | no pose |\n|---|---|---|---|---|---|\n";
   for (const auto& s : disturbed) {
-    std::vector<double> t, lost, em, ew;
-    int ok = 0;
-    for (const Job* j : by[s]) {
-      ok += j->summary.outcome == "docked";
-      if (j->summary.outcome == "docked") t.push_back(j->summary.time_to_dock_s);
-      lost.push_back(j->summary.lost_marker_s);
-      em.push_back(1000 * j->summary.est_position_error_median_m);
-      ew.push_back(1000 * j->summary.est_position_error_max_m);
-    }
-    md << "| " << s << " | " << ok << "/" << by[s].size() << " | " << F(Median(t)) << " / " << F(Max(t)) << " | "
-       << F(Median(lost)) << " | " << F(Median(em), 2) << " / " << F(Max(ew)) << " |\n";
+    const report::DockingStats d = report::SummarizeDocking(SummariesOf(by[s]));
+    const report::PooledEstimationError e = PooledOf(by[s]);
+    md << "| " << s << " | " << d.docked << "/" << d.runs << " | " << F(d.time_to_dock_median_s) << " / " << F(d.time_to_dock_max_s)
+       << " | " << F(d.lost_marker_median_s) << " | " << F(1000 * e.position_m.median, 2) << " / " << F(1000 * e.position_m.p95, 2)
+       << " / " << F(1000 * e.position_m.max) << " | " << Percent(e.miss_rate) << " |\n";
   }
   md << "\n";
 
@@ -465,23 +592,30 @@ int RunReport(const ReportArgs& a) {
   md << "## Where ours differs from the paper, and why\n\n"
      << "- **A simulated vehicle, not the Kowa ROV.** The paper gives no hydrodynamic data. Our default vehicle "
         "(docs/vehicle.md) has the BlueROV2-scaled masses with the damping of a boxy tethered frame; with the "
-        "BlueROV2-scaled damping alone, the paper's P laws do not settle in simulation (docs/control.md).\n"
+        "BlueROV2-scaled damping alone, the paper's P laws do not settle in simulation (docs/control.md). Its thrusters "
+        "lag by 0.15 s and saturate 0.3 V before 0 and 5 V; every command acts one frame (33 ms) after its image.\n"
      << "- **Gains and the sway on-level are ours.** The paper gives no gains. Its on/off sway law (eq. 2) is kept, but "
-        "its full 0 V / 5 V (4.9 N) levels limit-cycle beyond ±20 mm in simulation; the on-level is 0.8 V past "
-        "neutral before dead-band compensation (≈ 1.8 N). The retries after leaving the tolerance, visible as "
-        "several docking attempts, come from that limit cycle.";
-  if (reg.max[1] > 0.020)
-    md << " Even so, the cycle in y reaches " << F(1000 * reg.max[1]) << " mm at its peak while regulating (RMS "
-       << F(1000 * reg.rms[1]) << " mm): " << F(1000 * (reg.max[1] - 0.020)) << " mm past the paper's ±20 mm. "
+        "its full 0 V / 5 V (4.9 N) levels limit-cycle beyond ±20 mm in simulation; the on-level is "
+     << F(dock_front.controller.sway_on_offset_v) << " V past neutral before dead-band compensation (≈ 1.8 N). The retries "
+        "after leaving the tolerance, visible as several docking attempts, come from that limit cycle.";
+  if (reg.max_abs[1] > 0.020)
+    md << " Even so, the cycle in y reaches " << F(1000 * reg.max_abs[1]) << " mm at its peak while regulating (RMS "
+       << F(1000 * reg.rms[1]) << " mm): " << F(1000 * (reg.max_abs[1] - 0.020)) << " mm past the paper's ±20 mm. "
        << "The damped sway law (`controller.sway_law: pd`, docs/control.md) holds it within 10 mm; the default "
           "stays the paper's law.";
   md << "\n"
-     << "- **The refinement is beyond the paper.** It turns the GA's few-millimetre estimate into a sub-millimetre one; "
-        "the paper's GA alone is reported in the full-search comparison and in docs/benchmarks.md.\n"
-     << "- **Docking starts only once |e_x| ≤ 30 mm too** (the paper checks y and z only), so that the x_d ramp does not start "
-        "while the vehicle is still far out; the lost-marker safety branch is beyond the paper.\n"
      << "- **Time to dock** counts from the first detection to the docked state; the paper's 80 s is its whole visual-servoing "
-        "phase on a real vehicle with a tether in the pool.\n";
+        "phase on a real vehicle with a tether in the pool.\n"
+     << "- **The fitness** samples the exact elliptical silhouette of each sphere (docs/fitness.md §2; SPEC §4); the paper "
+        "does not say how it projects its spheres.\n\n"
+     << "Every addition of ours to the paper's system, and whether the shipped docking scenarios (all at the defaults; "
+        "read from `scenarios/dock-front.yaml` as loaded, report/paper_differences.h) have it on. The paper's method alone "
+        "above switches off the estimation items (refinement with its colour edges, partial pose and 0.85 rule; motion "
+        "prediction) and keeps the rest.\n\n"
+     << "| area | addition | on by default | the paper | where |\n|---|---|---|---|---|\n";
+  for (const auto& add : report::AdditionsToThePaper(dock_front))
+    md << "| " << add.area << " | " << Cell(add.name) << " | " << (add.on ? "**on**" : "off") << " | " << Cell(add.paper)
+       << " | " << Cell(add.where) << " |\n";
 
   fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
   std::ofstream out(doc);
