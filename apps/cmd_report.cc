@@ -309,12 +309,17 @@ std::string ErrorCell(const report::PooledEstimationError& p) {
          " frames (" + Percent(p.miss_rate) + ")";
 }
 
-// The outcomes other than docked, e.g. "12 timeout, 3 aborted"; "" if all docked.
+// The outcomes other than docked with the abort causes, e.g. "2 timeout, 3 aborted (3:
+// docking suspended 20 times)"; "" if all docked.
 std::string OtherOutcomes(const report::DockingStats& d) {
   std::string out;
   for (const auto& [name, n] : d.outcomes) {
     if (name == "docked") continue;
     out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+    if (name != "aborted" || d.abort_causes.empty()) continue;
+    std::string causes;
+    for (const auto& [cause, m] : d.abort_causes) causes += (causes.empty() ? "" : "; ") + std::to_string(m) + ": " + cause;
+    out += " (" + causes + ")";
   }
   return out;
 }
@@ -526,7 +531,20 @@ int RunReport(const ReportArgs& a) {
   }
   md << "\n";
   if (!not_docked.empty())
-    md << "Runs that did not dock (outcomes as in docs/docking.md; each run's events.log says why):\n\n" << not_docked << "\n";
+    md << "Runs that did not dock (outcomes and abort causes as in docs/docking.md; each run's events.log has the "
+          "transitions):\n\n" << not_docked << "\n";
+  if (dock_paper.docked < dock_paper.runs) {
+    // The paper's method alone does not dock every run: say how its estimates differ from ours.
+    md << "**The paper's method alone docked " << dock_paper.docked << " of " << dock_paper.runs << " runs** (ours "
+       << dock_ours.docked << " of " << dock_ours.runs << "). Over its frames with a pose while servoing and docking, its "
+       << "yaw error has a median of " << F(err_paper.axis[3].median * 180 / M_PI) << "° (p95 "
+       << F(err_paper.axis[3].p95 * 180 / M_PI) << "°; ours " << F(err_ours.axis[3].median * 180 / M_PI, 2) << "° and "
+       << F(err_ours.axis[3].p95 * 180 / M_PI, 2) << "°), its depth error a p95 of " << F(1000 * err_paper.axis[0].p95)
+       << " mm (ours " << F(1000 * err_ours.axis[0].p95, 2) << " mm), and " << Percent(err_paper.miss_rate)
+       << " of its frames gave no pose (ours " << Percent(err_ours.miss_rate) << "); the controller acts on every fresh pose, "
+       << "and docking was started " << F(dock_paper.docking_attempts_mean) << " times per run on average (ours "
+       << F(dock_ours.docking_attempts_mean) << "). Its seed-1 run from the front is plotted below.\n\n";
+  }
   md << "Start poses (camera frame H in the pool frame W; the marker is at (1.25, 0, 0.35) m): front (−0.15, 0, 0.42) m, yaw 0°; "
         "left (−0.10, −0.35, 0.42) m, yaw 12°; right (−0.10, 0.35, 0.42) m, yaw −12° (scenarios/dock-*.yaml).\n\n";
   for (const auto& s : starts) {

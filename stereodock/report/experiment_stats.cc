@@ -8,12 +8,21 @@
 
 namespace stereodock::report {
 
+std::string AbortCauseKind(const std::string& abort_cause) {
+  std::string k = abort_cause.substr(0, abort_cause.find('('));
+  const std::string tail = ": aborted";
+  if (k.size() >= tail.size() && k.compare(k.size() - tail.size(), tail.size(), tail) == 0) k.resize(k.size() - tail.size());
+  while (!k.empty() && (k.back() == ' ' || k.back() == ':')) k.pop_back();
+  return k;
+}
+
 DockingStats SummarizeDocking(const std::vector<const RunSummary*>& runs) {
   DockingStats d;
   std::vector<double> times, rms_y, rms_z, attempts, lost;
   for (const RunSummary* r : runs) {
     ++d.runs;
     ++d.outcomes[r->outcome];
+    if (!r->abort_cause.empty()) ++d.abort_causes[AbortCauseKind(r->abort_cause)];
     if (r->outcome == "docked") {
       ++d.docked;
       times.push_back(r->time_to_dock_s);

@@ -19,6 +19,9 @@ struct DockingStats {
   int runs = 0;
   int docked = 0;                        ///< outcome `docked`
   std::map<std::string, int> outcomes;   ///< runs per outcome name (docked, timeout, aborted, ...)
+  /// Aborted runs per cause, the run's abort_cause without its figures in brackets and its
+  /// trailing ": aborted" (e.g. "docking suspended 20 times", "no progress towards docking for 30 s").
+  std::map<std::string, int> abort_causes;
   double time_to_dock_median_s = 0.0, time_to_dock_max_s = 0.0;  ///< over the docked runs
   int runs_reaching_docking = 0;         ///< runs that entered the docking state at least once
   /// Median over the runs that reached the docking state of each run's RMS true e_y, e_z in
@@ -28,6 +31,9 @@ struct DockingStats {
   double docking_attempts_mean = 0.0;
   double lost_marker_median_s = 0.0;
 };
+
+/// An abort cause as counted in DockingStats::abort_causes.
+std::string AbortCauseKind(const std::string& abort_cause);
 
 DockingStats SummarizeDocking(const std::vector<const RunSummary*>& runs);
 

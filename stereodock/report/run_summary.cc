@@ -175,8 +175,12 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
   s.est_position_error_max_m = pos_err.empty() ? 0.0 : *std::max_element(pos_err.begin(), pos_err.end());
   s.est_yaw_error_median_rad = Quantile(yaw_err, 0.5);
 
-  for (const auto& e : events)
+  const std::string into_aborted = std::string("-> ") + docking::DockingStateName(docking::DockingState::kAborted) + ": ";
+  for (const auto& e : events) {
     if (e.kind == "docked" && s.docked_at_s < 0) s.docked_at_s = e.t_s;
+    const std::size_t k = e.kind == "transition" ? e.text.find(into_aborted) : std::string::npos;
+    if (k != std::string::npos && s.abort_cause.empty()) s.abort_cause = e.text.substr(k + into_aborted.size());
+  }
   if (outcome == sim::Outcome::kDocked && first_detection_s >= 0.0) s.time_to_dock_s = s.docked_at_s - first_detection_s;
 
   // Pushes: each is searched up to the next push's start.
@@ -246,6 +250,7 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
   j["lost_marker_s"] = s.lost_marker_s;
   j["collisions"] = s.collisions;
   j["docking_attempts"] = s.docking_attempts;
+  j["abort_cause"] = s.abort_cause.empty() ? ordered_json(nullptr) : ordered_json(s.abort_cause);
   j["frames"] = s.frames;
   j["frames_estimated"] = s.frames_estimated;
   j["frames_dropped"] = s.frames_dropped;

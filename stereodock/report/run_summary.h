@@ -58,6 +58,9 @@ struct RunSummary {
   double lost_marker_s = 0.0;    ///< time after the first detection without a detection
   int collisions = 0;            ///< contact episodes of the rod with the station face
   int docking_attempts = 0;      ///< entries into the docking state
+  /// The cause the state machine gave for entering the aborted state (docs/docking.md,
+  /// e.g. "docking suspended 20 times: aborted"); empty if it never did.
+  std::string abort_cause;
   int frames = 0, frames_estimated = 0, frames_dropped = 0, frames_frozen = 0;
   double mean_generations = 0.0, mean_estimator_ms = 0.0;
   /// |estimate - truth| while the pose was used: position (m) and yaw (rad).

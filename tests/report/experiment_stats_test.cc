@@ -44,6 +44,20 @@ TEST(ExperimentStatsTest, DockingCountsOutcomesAndTakesTimesFromDockedRunsOnly) 
   EXPECT_DOUBLE_EQ(d.docking_attempts_mean, (2 + 6 + 2 + 6 + 2) / 5.0);
 }
 
+TEST(ExperimentStatsTest, AbortCausesAreCountedWithoutTheirFigures) {
+  EXPECT_EQ(AbortCauseKind("docking suspended 20 times: aborted"), "docking suspended 20 times");
+  EXPECT_EQ(AbortCauseKind("no progress towards docking for 30 s (alignment error 23.4 mm): aborted"),
+            "no progress towards docking for 30 s");
+  RunSummary a, b, c;
+  a.outcome = b.outcome = c.outcome = "aborted";
+  a.abort_cause = "no progress towards docking for 30 s (alignment error 23.4 mm): aborted";
+  b.abort_cause = "no progress towards docking for 30 s (alignment error 31.0 mm): aborted";
+  c.abort_cause = "docking suspended 20 times: aborted";
+  const DockingStats d = SummarizeDocking({&a, &b, &c});
+  EXPECT_EQ(d.abort_causes.at("no progress towards docking for 30 s"), 2);
+  EXPECT_EQ(d.abort_causes.at("docking suspended 20 times"), 1);
+}
+
 TEST(ExperimentStatsTest, NoDockedRunGivesNoTime) {
   RunSummary timeout;
   timeout.outcome = "timeout";

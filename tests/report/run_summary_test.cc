@@ -51,6 +51,16 @@ TEST(RunSummaryTest, DockingAttemptsAndCollisionsCountEntriesAndEpisodes) {
   EXPECT_EQ(s.collisions, 2);
 }
 
+TEST(RunSummaryTest, TheAbortCauseIsTheTransitionIntoAborted) {
+  const std::vector<sim::Event> events = {
+      {10.0, "transition", "servoing -> docking: |e_y|, |e_z| <= tolerance (and |e_x| <= 30 mm) for 5 periods"},
+      {83.8, "transition", "docking -> aborted: docking suspended 20 times: aborted"},
+      {88.8, "outcome", "aborted"}};
+  const RunSummary s = Summarize(sim::Scenario{}, Rows(10), events, sim::Outcome::kAborted, 0.0, 1.0);
+  EXPECT_EQ(s.abort_cause, "docking suspended 20 times: aborted");
+  EXPECT_TRUE(SummaryOf(Rows(10)).abort_cause.empty());
+}
+
 }  // namespace
 }  // namespace stereodock::report
 
