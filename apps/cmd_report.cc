@@ -525,8 +525,8 @@ int RunReport(const ReportArgs& a) {
          << F(1000 * e.position_m.max) << " | " << Percent(e.miss_rate) << " |\n";
       const std::string other = OtherOutcomes(d);
       if (!other.empty())
-        not_docked += "- " + s + (paper ? ", the paper's method alone" : ", ours") + ": " + other + " (of " +
-                      std::to_string(d.runs) + ")\n";
+        not_docked += "- " + s + (paper ? ", the paper's method alone" : ", ours") + ", " +
+                      std::to_string(d.runs - d.docked) + " of " + std::to_string(d.runs) + ": " + other + "\n";
     }
   }
   md << "\n";
@@ -536,7 +536,7 @@ int RunReport(const ReportArgs& a) {
   if (dock_paper.docked < dock_paper.runs) {
     // The paper's method alone does not dock every run: say how its estimates differ from ours.
     md << "**The paper's method alone docked " << dock_paper.docked << " of " << dock_paper.runs << " runs** (ours "
-       << dock_ours.docked << " of " << dock_ours.runs << "). Over its frames with a pose while servoing and docking, its "
+       << dock_ours.docked << " of " << dock_ours.runs << "). Over its frames with a pose while servoing, docking or docked, its "
        << "yaw error has a median of " << F(err_paper.axis[3].median * 180 / M_PI) << "° (p95 "
        << F(err_paper.axis[3].p95 * 180 / M_PI) << "°; ours " << F(err_ours.axis[3].median * 180 / M_PI, 2) << "° and "
        << F(err_ours.axis[3].p95 * 180 / M_PI, 2) << "°), its depth error a p95 of " << F(1000 * err_paper.axis[0].p95)
