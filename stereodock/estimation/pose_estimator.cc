@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <omp.h>
 
@@ -90,14 +91,17 @@ EstimatorOptions Validated(const EstimatorOptions& o) {
 }  // namespace
 
 PoseEstimator::PoseEstimator(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-                             const EstimatorOptions& options, std::uint64_t seed)
+                             const EstimatorOptions& options, std::uint64_t seed, optim::TimeSource clock)
     : rig_(rig),
       marker_(marker),
       options_(Validated(options)),
       ideal_(rig, options.ideal_view),
       fitness_(ideal_.rig(), marker, options.fitness),
       ga_(options.space.Box(), options.ga, seed),
-      masker_(marker, options.mask) {}
+      masker_(marker, options.mask),
+      clock_(std::move(clock)) {}
+
+Clock::time_point PoseEstimator::Now() const { return clock_ ? clock_() : Clock::now(); }
 
 void PoseEstimator::Reset() {
   ga_.Randomize();
@@ -141,7 +145,7 @@ void PoseEstimator::EvaluateCandidates(const double* params, int count, double* 
 
 FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                                           const FrameBudget& budget, double time_s) {
-  const auto t0 = Clock::now();
+  const auto t0 = Now();
   FrameEstimate out;
   // The frame's time: given, or one nominal period after the previous frame's.
   if (!std::isfinite(time_s))
@@ -173,15 +177,16 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   }
   masker_.ComputeStereo(left_bgr, right_bgr, &codes_);  // adapts the gates to the frame
   if (ideal_.active()) {
-    const auto t_remap = Clock::now();
+    const auto t_remap = Now();
     ideal_.Remap(codes_, &ideal_codes_);
-    out.remap_s = std::chrono::duration<double>(Clock::now() - t_remap).count();
+    out.remap_s = std::chrono::duration<double>(Now() - t_remap).count();
     out.ideal_view = true;
   }
-  const auto t_mask = Clock::now();
+  const auto t_mask = Now();
   out.mask_s = std::chrono::duration<double>(t_mask - t0).count();
 
   optim::StopRule stop;
+  stop.clock = clock_;
   if (budget.generations > 0) {
     stop.max_generations = budget.generations;
   } else {
@@ -195,7 +200,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   };
   out.predicted = InjectPrediction(time_s);
   const optim::RmgaSummary ga = ga_.Step(objective, stop);
-  const auto t_ga = Clock::now();
+  const auto t_ga = Now();
   out.ga_s = std::chrono::duration<double>(t_ga - t_mask).count();
   out.generations = ga.generations;
   out.evaluations = ga.evaluations;
@@ -247,7 +252,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     } else {
       out.message = r.ok ? "refinement rejected: outside the search space" : r.why_failed;
     }
-    const auto t_ref = Clock::now();
+    const auto t_ref = Now();
     out.refine_s = std::chrono::duration<double>(t_ref - t_ga).count();
     refine_reserve_s_ = refine_reserve_s_ == 0.0 ? out.refine_s
                                                  : 0.8 * refine_reserve_s_ + 0.2 * out.refine_s;
@@ -281,7 +286,7 @@ FrameEstimate PoseEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   }
   if (out.on_boundary && out.message.empty()) out.message = "best pose on the search box's edge";
   out.status = FrameStatus::kOk;
-  out.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.total_s = std::chrono::duration<double>(Now() - t0).count();
   return out;
 }
 

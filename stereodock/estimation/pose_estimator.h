@@ -136,9 +136,12 @@ struct FrameEstimate {
 
 class PoseEstimator {
  public:
-  /// Throws std::invalid_argument when options, rig or marker are invalid.
+  /// Throws std::invalid_argument when options, rig or marker are invalid. `clock`: where a
+  /// FrameBudget::Seconds budget and the timings of FrameEstimate are read (empty: the real
+  /// std::chrono::steady_clock); the same clock decides when the GA stops
+  /// (optim::StopRule::clock). Tests pass a fake clock to make a time budget exact.
   PoseEstimator(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
-                const EstimatorOptions& options, std::uint64_t seed);
+                const EstimatorOptions& options, std::uint64_t seed, optim::TimeSource clock = {});
 
   /// Process one stereo frame (BGR, CV_8UC3, the rig's size). `time_s`: when the frame was
   /// captured, in any clock that increases (s); used only by the motion prediction. Without
@@ -175,6 +178,7 @@ class PoseEstimator {
   vision::HueMasker masker_;
   vision::StereoCodes codes_;        ///< the cameras' own
   vision::StereoCodes ideal_codes_;  ///< remapped into the ideal views (distorted rigs)
+  optim::TimeSource clock_;         ///< empty: std::chrono::steady_clock::now
   double refine_reserve_s_ = 0.0;  ///< running estimate of the refinement's duration
   /// The last two detections (index 1 the newer) with their frame times, for the prediction;
   /// `history_size_` of them are valid (counted from index 1).
@@ -187,6 +191,8 @@ class PoseEstimator {
   double last_time_s_ = std::numeric_limits<double>::quiet_NaN();  ///< previous frame's time
   /// Put the predicted pose for a frame at `time_s` into the population; true if it did.
   bool InjectPrediction(double time_s);
+  /// The current time on `clock_`.
+  std::chrono::steady_clock::time_point Now() const;
 };
 
 /// The pose at `t` of a marker seen at `a` (time t_a) and `b` (t_b > t_a), moving with the

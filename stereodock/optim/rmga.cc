@@ -136,17 +136,22 @@ RmgaSummary Rmga::Step(const BatchObjective& objective, const StopRule& stop) {
   STEREODOCK_CHECK_MSG(stop.max_generations > 0 || stop.deadline.has_value(),
                        "a stop rule needs a generation count or a deadline");
   using Clock = std::chrono::steady_clock;
+  const auto now = [&stop] { return stop.clock ? stop.clock() : Clock::now(); };
+  const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
   const int n = options_.population_size;
   const int n_sel = options_.num_selected();
   const int n_elite = options_.elitism ? 1 : 0;
 
   RmgaSummary summary;
-  auto t0 = Clock::now();
+  const auto t0 = now();
   // The images changed: every carried individual is scored again.
   Evaluate(objective, 0, n);
   summary.evaluations += n;
   SortByFitness();
-  double mean_gen_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  // One reading per boundary: the end of one part is the start of the next, so the
+  // measured durations leave nothing out (StopRule::deadline).
+  auto t_end = now();
+  double mean_gen_s = seconds(t_end - t0);
 
   std::uniform_int_distribution<int> parent(0, n_sel - 1);
   std::bernoulli_distribution mutate(options_.mutation_rate);
@@ -157,14 +162,13 @@ RmgaSummary Rmga::Step(const BatchObjective& objective, const StopRule& stop) {
     }
     if (stop.deadline) {
       const auto expected_end =
-          Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(mean_gen_s));
+          t_end + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mean_gen_s));
       if (expected_end > *stop.deadline) {
         summary.reason = StopReason::kDeadline;
         break;
       }
     }
-    const auto tg = Clock::now();
+    const auto t_start = t_end;
     // Breed from the selected (fittest) fraction; population_ is sorted, best first.
     for (int i = 0; i < n_elite; ++i) next_[i] = population_[i];
     for (int i = n_elite; i < n_sel; ++i) {
@@ -180,8 +184,8 @@ RmgaSummary Rmga::Step(const BatchObjective& objective, const StopRule& stop) {
     summary.evaluations += n - n_elite;
     SortByFitness();
     ++summary.generations;
-    const double dt = std::chrono::duration<double>(Clock::now() - tg).count();
-    mean_gen_s += (dt - mean_gen_s) / summary.generations;
+    t_end = now();
+    mean_gen_s += (seconds(t_end - t_start) - mean_gen_s) / summary.generations;
   }
   summary.best = Decode(population_.front());
   summary.best_fitness = population_.front().fitness;

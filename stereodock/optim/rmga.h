@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <random>
@@ -31,13 +32,27 @@ struct RmgaOptions {
   int num_selected() const;
 };
 
+/// Where a deadline's "now" comes from: a function returning the current time of
+/// std::chrono::steady_clock. Empty: std::chrono::steady_clock::now (the real clock). Tests
+/// pass a fake clock whose time moves only as they say (e.g. a fixed step per fitness
+/// evaluation), so that what a time budget allows is exact and independent of the machine.
+/// Called only on the thread that runs the step.
+using TimeSource = std::function<std::chrono::steady_clock::time_point()>;
+
 /// When one frame's evolution stops. The first condition reached ends it.
 struct StopRule {
   /// Fixed generation count (reproducible runs); <= 0 means "no limit, use the deadline".
   int max_generations = 9;
-  /// Wall-clock deadline. A generation starts only if it is expected to finish before it
-  /// (expected duration = the running mean of this run's generations).
+  /// Wall-clock deadline, read on `clock`. A generation starts only if it is expected to
+  /// end by the deadline: now + expected duration <= deadline, where the expected duration
+  /// is the mean of this step's generations so far (before the first: the duration of the
+  /// rescoring of the carried population). The clock is read once before the rescoring and
+  /// once at the end of each part (rescoring, every generation), so a generation's measured
+  /// duration is everything between two readings. With generations of constant duration the
+  /// step therefore ends by the deadline, and less than one generation before it.
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// The clock of `deadline` (empty: the real steady clock).
+  TimeSource clock;
 };
 
 /// Why a frame's evolution stopped.

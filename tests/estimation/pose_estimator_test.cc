@@ -5,6 +5,8 @@
 #include "stereodock/estimation/pose_estimator.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -368,16 +370,42 @@ TEST(PoseEstimatorTest, SameSeedSameEstimateAnyThreadCount) {
   EXPECT_EQ(a.generations, 30);
 }
 
+// A time budget on a fake clock that moves a fixed step at every reading (time passes only
+// between the estimator's steps, one step each; a generation of the GA is one step, as its
+// clock is read once per generation): the frame's GA stops at the last generation boundary
+// before the budget, less the refinement's reserve, would be passed, and the estimator's
+// reading after the GA is one step later. Exact on any machine: no timed test.
 TEST(PoseEstimatorTest, TimeBudgetStopsTheGa) {
   const auto rig = geometry::StereoRig::Default();
   const auto marker = marker::MarkerModel::Default();
   const Isometry3 T = geometry::MakeIsometry(geometry::Mat3::Identity(), Vec3(0.6, 0.0, -0.067));
   const auto im = render::MarkerRenderer(rig, {}).Render(marker, T);
-  PoseEstimator est(rig, marker, EstimatorOptions{}, 8);
-  const FrameEstimate r = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Seconds(0.010));
-  EXPECT_EQ(r.status, FrameStatus::kOk);
-  EXPECT_GE(r.generations, 0);
-  EXPECT_EQ(r.evaluations, 60 + 59L * r.generations);
+  // 100.5 steps: half a step off the readings, so that no generation ends on the deadline.
+  constexpr double kStep_s = 1e-4, kBudget_s = 0.01005, kTol_s = 1e-9;
+  std::chrono::steady_clock::time_point now{};
+  const optim::TimeSource clock = [&now] {
+    const auto t = now;
+    now += std::chrono::microseconds(100);
+    return t;
+  };
+  PoseEstimator est(rig, marker, EstimatorOptions{}, 8, clock);
+  const FrameEstimate a = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Seconds(kBudget_s));
+  EXPECT_EQ(a.status, FrameStatus::kOk);
+  // First frame, no reserve yet: masks + GA end within one step past the budget.
+  EXPECT_GT(a.mask_s + a.ga_s, kBudget_s + kTol_s);
+  EXPECT_LE(a.mask_s + a.ga_s, kBudget_s + kStep_s + kTol_s);
+  EXPECT_GT(a.generations, 90);  // of the budget's 100 steps, the masks and the rescoring take a few
+  EXPECT_EQ(a.evaluations, 60 + 59L * a.generations);
+  ASSERT_GT(a.refine_s, 0.0) << "the refinement did not run: no reserve to check";
+  // Second frame: the refinement's duration on the first is held back from the GA's time.
+  const FrameEstimate b = est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Seconds(kBudget_s));
+  const double reserve_s = a.refine_s;
+  EXPECT_GT(b.mask_s + b.ga_s, kBudget_s - reserve_s + kTol_s);
+  EXPECT_LE(b.mask_s + b.ga_s, kBudget_s - reserve_s + kStep_s + kTol_s);
+  EXPECT_EQ(b.generations, a.generations - std::lround(reserve_s / kStep_s));
+  EXPECT_EQ(b.evaluations, 60 + 59L * b.generations);
+  // A fixed generation count ignores the clock.
+  EXPECT_EQ(est.ProcessFrame(im.image[0], im.image[1], FrameBudget::Generations(7)).generations, 7);
 }
 
 }  // namespace

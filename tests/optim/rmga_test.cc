@@ -1,10 +1,14 @@
 // RM-GA behaviour: encoding, determinism, elitism, convergence on a static objective,
-// tracking a moving optimum across frames (the "multi-step" property), re-seeding.
+// tracking a moving optimum across frames (the "multi-step" property), re-seeding, and the
+// deadline's stop rule on a fake clock (exact on any machine: no timed test).
 #include "stereodock/optim/rmga.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -193,6 +197,112 @@ TEST(RmgaTest, DeadlineInThePastRunsNoGeneration) {
   EXPECT_EQ(s.generations, 0);
   EXPECT_EQ(s.reason, StopReason::kDeadline);
   EXPECT_EQ(s.evaluations, 60);  // the carried population is still rescored
+}
+
+// A fake steady clock whose time moves only when the objective is called: each call (the
+// rescoring, then one per generation) costs what `cost` says. What a deadline allows is then
+// exact, whatever the machine's load.
+struct FakeClock {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point now{};
+  int calls = 0;
+  TimeSource Source() {
+    return [this] { return now; };
+  }
+  // `inner` scored, then the clock advanced by cost(call index).
+  BatchObjective Costing(BatchObjective inner, std::function<Clock::duration(int)> cost) {
+    return [this, inner, cost](const double* p, int n, double* f) {
+      inner(p, n, f);
+      now += cost(calls++);
+    };
+  }
+};
+
+TEST(RmgaTest, ADeadlineRunsExactlyTheGenerationsExpectedToEndByIt) {
+  // 1 ms per call: the rescoring ends at 1 ms, generation k at (k + 1) ms. A deadline at
+  // (m + 0.5) ms admits generation k while (k + 1) ms <= (m + 0.5) ms: m - 1 generations.
+  using std::chrono::microseconds;
+  const std::vector<double> target = {0.5, 0, 0, 0, 0, 0};
+  for (const int budget_us : {500, 1500, 2500, 3500, 10500, 33500}) {
+    FakeClock clock;
+    Rmga ga(Box6(), {}, 11);
+    StopRule stop;
+    stop.max_generations = 0;
+    stop.deadline = clock.now + microseconds(budget_us);
+    stop.clock = clock.Source();
+    const RmgaSummary s = ga.Step(clock.Costing(Peak(&target, 0.1), [](int) { return microseconds(1000); }), stop);
+    const int expected = std::max(0, budget_us / 1000 - 1);
+    EXPECT_EQ(s.generations, expected) << "budget " << budget_us << " us";
+    EXPECT_EQ(s.reason, StopReason::kDeadline);
+    EXPECT_EQ(s.evaluations, 60 + 59L * expected);
+    EXPECT_EQ(clock.calls, 1 + expected);
+    // It ended by the deadline (except a rescoring longer than the budget), and the next
+    // generation would have passed it.
+    if (expected > 0) {
+      EXPECT_LE(clock.now, *stop.deadline);
+    }
+    EXPECT_GT(clock.now + microseconds(1000), *stop.deadline);
+  }
+}
+
+TEST(RmgaTest, ADeadlineStopsWhenTheMeanGenerationWouldPassIt) {
+  // Calls of 1-5 ms drawn at random; the stop rule of StopRule::deadline computed here in
+  // exact integer nanoseconds: generation k + 1 starts iff end_k + mean <= deadline, where
+  // mean is the mean of generations 1..k (for k = 0, the rescoring's duration). Deadlines lie
+  // 1 ns past a whole millisecond, so that no case hangs on rounding.
+  using std::chrono::nanoseconds;
+  const std::vector<double> target = {0.5, 0, 0, 0, 0, 0};
+  std::mt19937_64 rng(2024);
+  std::uniform_int_distribution<int> cost_ms(1, 5), budget_ms(0, 80);
+  int several = 0, overran = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<long long> cost_ns(200);
+    for (auto& c : cost_ns) c = 1'000'000LL * cost_ms(rng);
+    const long long deadline_ns = 1'000'000LL * budget_ms(rng) + 1;
+    // The expected count.
+    long long end_ns = cost_ns[0], sum_ns = cost_ns[0], count = 1;
+    int expected = 0;
+    while (end_ns * count + sum_ns <= deadline_ns * count) {  // end + sum / count <= deadline
+      const long long c = cost_ns[expected + 1];
+      end_ns += c;
+      if (expected == 0) sum_ns = count = 0;  // from the first generation on, generations only
+      sum_ns += c;
+      ++count;
+      ++expected;
+    }
+    FakeClock clock;
+    Rmga ga(Box6(), {}, 100 + trial);
+    StopRule stop;
+    stop.max_generations = 0;
+    stop.deadline = clock.now + nanoseconds(deadline_ns);
+    stop.clock = clock.Source();
+    const auto f = clock.Costing(Peak(&target, 0.1), [&](int k) { return nanoseconds(cost_ns[k]); });
+    const RmgaSummary s = ga.Step(f, stop);
+    ASSERT_EQ(s.generations, expected) << "trial " << trial << ", deadline " << deadline_ns << " ns";
+    EXPECT_EQ(clock.now.time_since_epoch(), nanoseconds(end_ns)) << "trial " << trial;
+    EXPECT_EQ(s.reason, StopReason::kDeadline);
+    several += expected >= 3;
+    overran += expected > 0 && end_ns > deadline_ns;
+  }
+  EXPECT_GT(several, 30);  // the trials were not all degenerate
+  EXPECT_GT(overran, 0);   // a generation slower than the mean may pass the deadline, as documented
+}
+
+TEST(RmgaTest, AGenerationCountEndsTheStepBeforeTheDeadline) {
+  // Both limits: whichever comes first (1 ms per call, 20.5 ms allow 19 generations).
+  const std::vector<double> target = {0.5, 0, 0, 0, 0, 0};
+  for (const int max_generations : {5, 19, 40}) {
+    FakeClock clock;
+    Rmga ga(Box6(), {}, 12);
+    StopRule stop;
+    stop.max_generations = max_generations;
+    stop.deadline = clock.now + std::chrono::microseconds(20500);
+    stop.clock = clock.Source();
+    const RmgaSummary s =
+        ga.Step(clock.Costing(Peak(&target, 0.1), [](int) { return std::chrono::milliseconds(1); }), stop);
+    EXPECT_EQ(s.generations, std::min(max_generations, 19));
+    EXPECT_EQ(s.reason, max_generations <= 19 ? StopReason::kGenerations : StopReason::kDeadline);
+  }
 }
 
 TEST(RmgaTest, StopRuleWithoutLimitIsAnInvariantError) {
