@@ -1,10 +1,83 @@
-# The stereodock library: one folder per module, dependencies pointing one way (docs/architecture.md).
-file(GLOB_RECURSE STEREODOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(stereodock STATIC ${STEREODOCK_SOURCES})
+# The stereodock library: one static library per module folder (stereodock_<module>), each
+# linking the modules and packages its files include, PUBLIC where its headers include them.
+# A module links only modules declared above it, so this order is the layering; the build
+# fails when a module includes a module it does not link (cmake/StereodockModules.cmake,
+# docs/architecture.md, whose module graph is generated from these declarations).
+include(${PROJECT_SOURCE_DIR}/cmake/StereodockModules.cmake)
+set(STEREODOCK_MODULE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
-target_include_directories(stereodock PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stereodock
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads
-  PRIVATE stereodock_warnings)
-target_compile_definitions(stereodock PUBLIC
+stereodock_module(common)
+stereodock_module(geometry
+  PUBLIC Eigen3::Eigen)
+stereodock_module(marker
+  PUBLIC stereodock_geometry)
+stereodock_module(vision
+  PUBLIC stereodock_geometry stereodock_marker opencv_core
+  PRIVATE stereodock_common opencv_imgproc opencv_calib3d)
+stereodock_module(optim
+  PRIVATE stereodock_common)
+stereodock_module(estimation
+  PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
+  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX)
+stereodock_module(control
+  PUBLIC stereodock_geometry)
+stereodock_module(docking
+  PUBLIC stereodock_control)
+stereodock_module(world
+  PUBLIC stereodock_geometry stereodock_marker)
+stereodock_module(render
+  PUBLIC stereodock_geometry stereodock_marker stereodock_world opencv_core
+  PRIVATE stereodock_common)
+stereodock_module(sim
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
+         stereodock_marker stereodock_render stereodock_world Eigen3::Eigen
+  PRIVATE stereodock_common)
+# io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
+stereodock_module(io
+  PUBLIC stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
+         opencv_core yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE stereodock_common opencv_imgcodecs opencv_videoio Threads::Threads)
+stereodock_module(report
+  PUBLIC stereodock_estimation stereodock_geometry stereodock_io stereodock_marker
+         stereodock_render stereodock_sim stereodock_world opencv_core nlohmann_json::nlohmann_json
+  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc)
+# The real-camera runtime is configured with sim::Scenario for now (issue 17 changes it).
+stereodock_module(runtime
+  PUBLIC stereodock_docking stereodock_estimation stereodock_io stereodock_sim)
+
+get_property(STEREODOCK_MODULE_NAMES GLOBAL PROPERTY STEREODOCK_MODULES)
+foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
+  get_target_property(type stereodock_${m} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    target_link_libraries(stereodock_${m} PRIVATE stereodock_warnings)
+  endif()
+endforeach()
+
+# Every module, with the packages apps/, tests/, bench/ and fuzz/ use directly.
+add_library(stereodock INTERFACE)
+foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
+  target_link_libraries(stereodock INTERFACE stereodock_${m})
+endforeach()
+target_link_libraries(stereodock INTERFACE
+  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)
+target_compile_definitions(stereodock INTERFACE
   STEREODOCK_SOURCE_DIR="${STEREODOCK_SOURCE_DIR}")
+
+# Every module library as one build target (an INTERFACE library is none), for
+# scripts/compare-render.sh.
+add_custom_target(stereodock_libraries)
+foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
+  get_target_property(type stereodock_${m} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    add_dependencies(stereodock_libraries stereodock_${m})
+  endif()
+endforeach()
+
+# Rewrites the module graph of docs/architecture.md from these declarations (the test
+# layering.doc fails while it differs).
+add_custom_target(stereodock_module_graph_doc
+  COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.cmake
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DMODE=write
+          -P ${PROJECT_SOURCE_DIR}/cmake/module_graph_doc.cmake
+  COMMENT "Writing the module graph into docs/architecture.md"
+  VERBATIM)
