@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Compares the scene renderer of git revision REV with the working tree's, image for image,
 # on the fixed set of stereo pairs of bench/render_check/render_check.cc (docs/rendering.md).
-# Builds REV's library in build/compare-render-<sha>/ (from `git archive`, tests and
-# benchmarks off) and the check driver against it; the working tree's driver is
-# build/release/bin/stereodock_render_check (scripts/build.sh). Prints, per image, how many
-# pixels differ and by how much (DN), and exits 1 if any does.
+# Builds REV's library (one, or one per module) in build/compare-render-<sha>/ (from
+# `git archive`, tests and benchmarks off) and the check driver against it; the working
+# tree's driver is build/release/bin/stereodock_render_check (scripts/build.sh). Prints, per
+# image, how many pixels differ and by how much (DN), and exits 1 if any does.
 # Usage: scripts/compare-render.sh REV [out_dir]   (default out/compare-render)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,9 +19,13 @@ if [ ! -x "$wt/render_check" ]; then
   git archive "$sha" | tar -x -C "$wt/src"
   cmake -S "$wt/src" -B "$wt/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DSTEREODOCK_BUILD_TESTS=OFF -DSTEREODOCK_BUILD_BENCH=OFF >/dev/null
-  cmake --build "$wt/build" --target stereodock -j "${STEREODOCK_JOBS:-$(nproc)}" >/dev/null
+  # One library (libstereodock.a) before the modules became libraries of their own
+  # (libstereodock_<module>.a, built by stereodock_libraries).
+  target=stereodock
+  git cat-file -e "$sha:cmake/StereodockModules.cmake" 2>/dev/null && target=stereodock_libraries
+  cmake --build "$wt/build" --target "$target" -j "${STEREODOCK_JOBS:-$(nproc)}" >/dev/null
   c++ -std=c++20 -O2 -fopenmp -I"$wt/src" -isystem /usr/include/eigen3 -isystem /usr/include/opencv4 \
-    bench/render_check/render_check.cc "$wt/build/stereodock/libstereodock.a" \
+    bench/render_check/render_check.cc -Wl,--start-group "$wt"/build/stereodock/libstereodock*.a -Wl,--end-group \
     -lopencv_calib3d -lopencv_videoio -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -lyaml-cpp \
     -o "$wt/render_check"
 fi
