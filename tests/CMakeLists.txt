@@ -14,3 +14,18 @@ if(STEREODOCK_SANITIZE)
 endif()
 add_dependencies(stereodock_tests stereodock_cli)
 gtest_discover_tests(stereodock_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The layering (docs/architecture.md): the build's include check fails on a fixture that
+# breaks it and passes on the library; the doc's module graph is the declared one.
+add_test(NAME layering.fixture
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/layering_fixture
+          -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/run_fixture.cmake)
+add_test(NAME layering.modules
+  COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.cmake
+          -DROOT=${PROJECT_SOURCE_DIR}/stereodock -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering.doc
+  COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.cmake
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DMODE=check
+          -P ${PROJECT_SOURCE_DIR}/cmake/module_graph_doc.cmake)
+set_tests_properties(layering.fixture layering.modules layering.doc PROPERTIES TIMEOUT 120)
