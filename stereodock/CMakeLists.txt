@@ -73,6 +73,21 @@ foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
   endif()
 endforeach()
 
+# Links each module library whole into an empty program, so that a module whose code needs
+# a library it does not link (a module or a package) fails to link, which the programs of
+# apps/ and tests/, linking every module, cannot show:
+# `cmake --build build/release --target stereodock_module_link_check`.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_check_main.cc CONTENT "int main() { return 0; }\n")
+add_custom_target(stereodock_module_link_check)
+foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
+  get_target_property(type stereodock_${m} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    add_executable(stereodock_${m}_link_check EXCLUDE_FROM_ALL ${CMAKE_CURRENT_BINARY_DIR}/link_check_main.cc)
+    target_link_libraries(stereodock_${m}_link_check PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,stereodock_${m}>")
+    add_dependencies(stereodock_module_link_check stereodock_${m}_link_check)
+  endif()
+endforeach()
+
 # Rewrites the module graph of docs/architecture.md from these declarations (the test
 # layering.doc fails while it differs).
 add_custom_target(stereodock_module_graph_doc

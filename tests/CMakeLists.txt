@@ -16,7 +16,8 @@ add_dependencies(stereodock_tests stereodock_cli)
 gtest_discover_tests(stereodock_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # The layering (docs/architecture.md): the build's include check fails on a fixture that
-# breaks it and passes on the library; the doc's module graph is the declared one.
+# breaks it and passes on the library; each module library links whole with only what it
+# declares (stereodock/CMakeLists.txt); the doc's module graph is the declared one.
 add_test(NAME layering.fixture
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/layering_fixture
           -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
@@ -24,8 +25,10 @@ add_test(NAME layering.fixture
 add_test(NAME layering.modules
   COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.cmake
           -DROOT=${PROJECT_SOURCE_DIR}/stereodock -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering.links
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target stereodock_module_link_check)
 add_test(NAME layering.doc
   COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.cmake
           -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DMODE=check
           -P ${PROJECT_SOURCE_DIR}/cmake/module_graph_doc.cmake)
-set_tests_properties(layering.fixture layering.modules layering.doc PROPERTIES TIMEOUT 120)
+set_tests_properties(layering.fixture layering.modules layering.links layering.doc PROPERTIES TIMEOUT 300)
