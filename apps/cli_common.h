@@ -97,7 +97,7 @@ estimation::FrameBudget MakeBudget(const EstimatorArgs& args);
 EstimationRun RunEstimation(const Inputs& inputs, const EstimatorArgs& args,
                             estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga);
 
-/// The SPEC §3 pose JSON of the run, with frames, generations_total, evaluations (all
+/// The pose JSON of the run (docs/files.md), with frames, generations_total, evaluations (all
 /// frames), time_ms, seed, dof.
 nlohmann::ordered_json RunToJson(const EstimationRun& run, const EstimatorArgs& args);
 

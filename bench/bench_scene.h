@@ -1,6 +1,7 @@
-// Shared, fixed-seed inputs of the benchmarks (docs/benchmarks.md): a rig (the SPEC §3 pinhole
-// rig, or one of three distorted rigs), the marker, one rendered 640x480 stereo pair at a
-// servoing-like pose through that rig's lenses, and its colour codes.
+// Shared, fixed-seed inputs of the benchmarks (docs/benchmarks.md): a rig (the default
+// pinhole rig of docs/parameters.md, or one of three distorted rigs), the marker, one
+// rendered 640x480 stereo pair at a servoing-like pose through that rig's lenses, and its
+// colour codes.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -14,8 +15,8 @@ namespace stereodock::bench {
 
 /// The rigs the benchmarks run on (benchmark argument `rig`).
 enum class BenchRig {
-  kPinhole = 0,    ///< SPEC §3: f = 400 px, no distortion
-  kRadTan5 = 1,    ///< the validation rig's calibration (../shared/validation/calib.yaml): plumb_bob, k1 -0.14 / -0.155
+  kPinhole = 0,    ///< the default rig: f = 400 px, no distortion
+  kRadTan5 = 1,    ///< the validation set's rig (docs/validation.md): plumb_bob, k1 -0.14 / -0.155
   kRational8 = 2,  ///< rational_polynomial (8 coefficients), barrel of about k1 -0.15
   kFisheye = 3,    ///< equidistant (cv::fisheye), f = 340 px, 65° off the axis in the corners
 };

@@ -1,4 +1,4 @@
-# stereodock default marker (SPEC §3): three coloured spheres of 40 mm diameter on arms at
+# stereodock default marker (docs/files.md): three coloured spheres of 40 mm diameter on arms at
 # 120 deg. Lengths in metres in the marker frame M, hues in degrees (HSV), gates in 0..1.
 # Every key is required; unknown keys are errors.
 spheres:

@@ -1,5 +1,5 @@
 %YAML:1.0
-# stereodock default stereo rig (SPEC §3), OpenCV cv::FileStorage stereo format:
+# stereodock default stereo rig (docs/files.md), OpenCV cv::FileStorage stereo format:
 # image size in px; K1, K2 pinhole matrices (px); D1, D2 distortion k1 k2 p1 p2 k3;
 # X_right = R * X_left + T with T in metres (baseline 0.16 m, cameras parallel).
 ---

@@ -1,6 +1,6 @@
 # Docking from the front (as dock-front) with the estimator's models off the truth as a real
 # checkerboard calibration and a built marker are (docs/mismatch.md "A typical calibration").
-# The renderer keeps the true SPEC rig and marker; the estimator gets these errors.
+# The renderer keeps the true default rig and marker; the estimator gets these errors.
 # Calibration: one typical error of a real stereo calibration with its correlations, from
 # OpenCV's own stereo photographs (13 pairs, RMS 0.215 px): the leave-one-out calibration of
 # median depth error, its deviations from the full calibration x sqrt(12), principal points

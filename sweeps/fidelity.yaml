@@ -1,6 +1,6 @@
 # Renderer fidelity (issue 16 part 3, docs/robustness.md "Renderer fidelity"):
-# `stereodock sweep sweeps/fidelity.yaml --out DIR`. What an independent renderer (POV-Ray,
-# ../shared/validation) showed the estimators and our default scene does not. Same header as
+# `stereodock sweep sweeps/fidelity.yaml --out DIR`. What an independent renderer (POV-Ray;
+# the independent validation set of docs/validation.md, here at ../shared/validation) showed the estimators and our default scene does not. Same header as
 # sweeps/default.yaml. Severity units per kind (report/sweep_fidelity.h):
 # key_light = share of the marker face's light from a key light up-left-front (0 = flat,
 # ambient only); shadows / hard_shadows = the same share, with a grey backing plate behind the

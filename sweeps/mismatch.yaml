@@ -1,5 +1,5 @@
 # Model-mismatch sweep (docs/mismatch.md): clean frames rendered with the true rig and marker,
-# both estimators built with a perturbed copy (sim/model_mismatch.h). The SPEC rig (f = 400 px,
+# both estimators built with a perturbed copy (sim/model_mismatch.h). The default rig (f = 400 px,
 # baseline 160 mm, no distortion); the distortion kind is in sweeps/mismatch_distortion.yaml.
 # Severity units: mismatch_focal = % of fx and fy (`camera`: both, left or right);
 # mismatch_principal_point = Δcx in px (`camera`); mismatch_baseline = mm along T;

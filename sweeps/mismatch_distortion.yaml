@@ -1,5 +1,6 @@
-# Model-mismatch sweep on a distorted rig (docs/mismatch.md): the validation set's rig
-# (../shared/validation/calib.yaml, read in place, never copied: k1 ≈ −0.14, f ≈ 450 px,
+# Model-mismatch sweep on a distorted rig (docs/mismatch.md): the independent validation set's rig
+# (docs/validation.md; not part of this repository, read in place from
+# ../shared/validation/calib.yaml, never copied: k1 ≈ −0.14, f ≈ 450 px,
 # baseline 140 mm, the right camera toed in by 0.8°). mismatch_distortion = the fraction of the
 # lens distortion the estimators ignore (1: they model pinhole cameras). A 1 % focal error on
 # this rig for comparison with sweeps/mismatch.yaml.

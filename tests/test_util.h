@@ -12,7 +12,7 @@
 
 namespace stereodock::testing {
 
-/// Ranges of random poses (SPEC-sized defaults from the estimator issue).
+/// Ranges of random poses (defaults sized to the search space of docs/fitness.md §3).
 struct PoseRanges {
   double x_min_m = 0.3, x_max_m = 0.9;
   double y_abs_m = 0.4, z_abs_m = 0.2;

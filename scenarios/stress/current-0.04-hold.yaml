@@ -1,6 +1,6 @@
 # Beyond the paper (docs/control.md "Sway and yaw hold during the approach"): dock-front with
 # a lateral water current of 0.04 m/s ± 0.01 m/s (40 s period), one step above
-# current-0.03.yaml, which does not dock as the paper's approach (no sway thrust, SPEC §7):
+# current-0.03.yaml, which does not dock as the paper's approach (no sway thrust, docs/docking.md):
 # the current carries the vehicle ~0.24 m sideways before the first detection and the
 # marker leaves the view in servoing. Here the approach hold steers sway and yaw from every
 # fresh pose with F >= 0.2 while the approach's forward thrust continues, and the damped

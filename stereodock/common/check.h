@@ -1,4 +1,4 @@
-// Always-on invariant checks (STYLE.md "Errors"): a violated internal invariant is a bug,
+// Always-on invariant checks (docs/style.md "Errors"): a violated internal invariant is a bug,
 // reported with the condition, file and line. Bad *user input* never goes through here;
 // it raises stereodock::InputError (common/errors.h) instead.
 #pragma once

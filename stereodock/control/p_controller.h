@@ -1,5 +1,5 @@
 // Proportional visual-servo controller with the paper's voltage interface (paper §5.5,
-// SPEC §6): 0..5 V per axis, 2.5 V = zero thrust, on/off sway with a ±5 mm band, yaw by
+// docs/control.md): 0..5 V per axis, 2.5 V = zero thrust, on/off sway with a ±5 mm band, yaw by
 // the two horizontal thrusters turning in opposite directions, and compensation of the
 // thrusters' dead band around 2.5 V (paper Fig. 15).
 //

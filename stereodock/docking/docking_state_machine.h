@@ -1,4 +1,4 @@
-// The docking strategy of paper §5.1/§6.5 and Fig. 9 (SPEC §7), one control period at a
+// The docking strategy of paper §5.1/§6.5 and Fig. 9 (docs/docking.md), one control period at a
 // time: approach -> visual servoing -> docking -> docked, with the paper's retry (leaving
 // the ±20 mm tolerance suspends docking) and, beyond the paper, a marker-lost branch:
 // lost for longer than a timeout -> safe (zero thrust) -> back off -> approach again.

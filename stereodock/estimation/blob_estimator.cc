@@ -238,7 +238,7 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     return X_H->allFinite();
   };
   // Triangulation with the perspective-bias correction: the blob centre is the centre of
-  // the silhouette ellipse, not the projection of the sphere centre (SPEC §4); the offset
+  // the silhouette ellipse, not the projection of the sphere centre (docs/fitness.md §2); the offset
   // depends on the (unknown) centre, so iterate: triangulate, predict the offset at that
   // centre, subtract it from the measurement, triangulate again. Then plausibility: in
   // front of both cameras, reprojecting onto both blobs.

@@ -3,7 +3,7 @@
 // with its epipolar match in the right, their centres, the perspective bias of a sphere's
 // image centre corrected, stereo triangulation; the combination that keeps the marker's
 // geometry best, then the least-squares rigid fit (Umeyama) of the model centres. Same per-frame shape as
-// PoseEstimator (docs/baseline.md); reports the SPEC §4 model fitness at its pose so the
+// PoseEstimator (docs/baseline.md); reports the model fitness (docs/fitness.md §2) at its pose so the
 // two are judged by the same F >= 0.5 detection rule.
 #pragma once
 
@@ -66,7 +66,7 @@ struct BlobEstimatorOptions {
   /// Largest accepted RMS of the Umeyama fit (model centres vs triangulated), m.
   double max_fit_rms_m = 0.006;
   double detection_threshold = 0.5;  ///< F >= this (and the checks above) means "detected"
-  FitnessOptions fitness;            ///< the SPEC §4 fitness reported at the blob pose
+  FitnessOptions fitness;            ///< the model fitness (docs/fitness.md §2) reported at the blob pose
   /// The colour masks, as the RM-GA's (EstimatorOptions::mask): adaptive by default, so
   /// that a comparison of the two estimators compares methods, not colour models.
   /// AnyEstimator::Make gives both estimators the RM-GA options' masks.

@@ -1,4 +1,4 @@
-// Choosing the pose estimator of a run: the paper's RM-GA (PoseEstimator, SPEC §5) or the
+// Choosing the pose estimator of a run: the paper's RM-GA (PoseEstimator, docs/fitness.md §3) or the
 // classical blob + triangulation baseline (BlobEstimator, docs/baseline.md). AnyEstimator
 // holds either behind the one per-frame call, so that the simulator and the CLI can switch
 // with a name from the command line or a scenario file.
@@ -62,7 +62,7 @@ class AnyEstimator {
   EstimatorKind kind() const { return kind_; }
   /// F >= this means detected (EstimatorOptions or BlobEstimatorOptions).
   double detection_threshold() const;
-  /// The model fitness both report (same SPEC §4 function).
+  /// The model fitness both report (the same function, docs/fitness.md §2).
   const FitnessFunction& fitness() const;
   /// Colour codes of the last valid frame.
   const vision::StereoCodes& codes() const;

@@ -374,7 +374,7 @@ void FitnessFunction::CountMatches(const cv::Mat& code, int c, int i, const Vec3
   switch (plan.mode) {
     case PairMode::kEmpty: return;
     case PairMode::kReference:
-      // Lens model per point (SPEC §3), or a degenerate footprint.
+      // Lens model per point (docs/frames.md "Pixels"), or a degenerate footprint.
       internal::CountMatchesReference(*this, code, geometry::kSides[c], i, center_C, inner,
                                       outer);
       return;

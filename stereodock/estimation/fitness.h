@@ -1,4 +1,4 @@
-// The 3D-model-to-2D fitness of SPEC §4 (paper §4.2.3, Fig. 7): for a candidate pose, each
+// The 3D-model-to-2D fitness (paper §4.2.3, Fig. 7; docs/fitness.md §2): for a candidate pose, each
 // sphere's exact silhouette (an ellipse) is projected into both cameras; a fixed pattern of
 // points is read from that sphere's colour mask in the inner area (the silhouette) and in
 // the outer ring around it;
@@ -80,7 +80,7 @@ class FitnessFunction {
 
 namespace internal {
 
-/// The slow, obvious SPEC §4 fitness, kept as the reference of the fast path (tests and
+/// The slow, obvious fitness of docs/fitness.md §2, kept as the reference of the fast path (tests and
 /// benchmarks only): every step in double through the generic geometry API
 /// (SphereSilhouette, PinholeCamera::NormalizedToPixel, InImage), one point at a time.
 double EvaluateReference(const FitnessFunction& fitness, const vision::StereoCodes& codes,

@@ -1,7 +1,7 @@
 // The per-frame pose estimator: colour codes of a stereo pair, then the RM-GA on the
 // fitness (population kept between frames), then the optional refinement. Fed one
 // stereo frame at a time; never sees ground truth; never throws on a bad frame (it
-// returns a status the caller acts on, STYLE.md "Errors").
+// returns a status the caller acts on, docs/style.md "Errors").
 #pragma once
 
 #include <array>
@@ -43,7 +43,7 @@ struct EstimatorOptions {
   FitnessOptions fitness;
   RefineOptions refine;
   /// Colour masks: adapted to the water once per frame by default (docs/colour.md);
-  /// mask.adaptive = false keeps the marker's fixed gates (SPEC §3).
+  /// mask.adaptive = false keeps the marker file's fixed gates (docs/files.md).
   vision::MaskOptions mask;
   bool refine_enabled = true;
   double detection_threshold = 0.5;  ///< F >= this means "detected" (paper §6.2)

@@ -1,4 +1,4 @@
-// Refinement after the RM-GA (SPEC §5 "Beyond the paper"), per sphere:
+// Refinement after the RM-GA (beyond the paper; why, in docs/fitness.md §4), per sphere:
 //  1. acquisition: if the sphere's own fitness at the GA's pose is low (the GA sits on a
 //     side peak), a multi-resolution grid search of that sphere's 3D centre alone in a box
 //     around the GA's prediction;

@@ -1,4 +1,4 @@
-// Fixed sample patterns of the fitness (SPEC §4): points in the unit disk (inner area) and
+// Fixed sample patterns of the fitness (docs/fitness.md §2): points in the unit disk (inner area) and
 // in the ring 1 < rho <= outer_scale (outer area), expressed in the silhouette ellipse's own
 // axes so that they scale and stretch with the projected sphere.
 #pragma once

@@ -1,4 +1,4 @@
-// The pose search space of the RM-GA in the vehicle frame H (paper Table 2, SPEC §5) and
+// The pose search space of the RM-GA in the vehicle frame H (paper Table 2, docs/fitness.md §3) and
 // the mapping between a GA candidate vector and a pose H_T_M.
 // 6-DoF candidates are (x, y, z, ε1, ε2, ε3); 4-DoF candidates are (x, y, z, ε3) with
 // ε1 = ε2 = 0 (roll and pitch assumed level, as the paper's controller does).

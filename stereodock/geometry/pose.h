@@ -1,4 +1,4 @@
-// Rigid poses and the paper's orientation parameters (paper §4.2.2, SPEC §2).
+// Rigid poses and the paper's orientation parameters (paper §4.2.2, docs/frames.md).
 // Convention (Sophus/Drake style): A_T_B maps coordinates in frame B to frame A,
 // p_A = A_T_B * p_B. All lengths in metres, all angles in radians.
 #pragma once

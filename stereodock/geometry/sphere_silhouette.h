@@ -1,5 +1,5 @@
 // Exact perspective silhouette of a sphere: the tangent cone from the camera centre cut by
-// the normalized image plane z = 1 is an ellipse (SPEC §4). Its centre is NOT the
+// the normalized image plane z = 1 is an ellipse (docs/fitness.md §2). Its centre is NOT the
 // projection of the sphere centre, and its major axis points away from the principal point.
 #pragma once
 

@@ -30,7 +30,7 @@ StereoRig::StereoRig(const CameraIntrinsics& left, const CameraIntrinsics& right
 }
 
 StereoRig StereoRig::Default() {
-  CameraIntrinsics k;  // defaults are SPEC §3
+  CameraIntrinsics k;  // defaults: docs/parameters.md "Hardware and files"
   return StereoRig(k, k, Mat3::Identity(), Vec3(-0.16, 0.0, 0.0));
 }
 

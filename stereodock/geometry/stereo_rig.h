@@ -1,5 +1,5 @@
 // Stereo rig: two calibrated cameras and the vehicle frame H defined from the calibration.
-// OpenCV stereo convention: X_R = R * X_L + T (SPEC §3). H (the paper's Σ_H) has the left
+// OpenCV stereo convention: X_R = R * X_L + T (docs/files.md). H (the paper's Σ_H) has the left
 // camera's axes relabelled to x forward, y starboard, z down (x_H = z_L, y_H = x_L,
 // z_H = y_L) and its origin at the midpoint of the two camera centres.
 #pragma once
@@ -25,7 +25,7 @@ class StereoRig {
   StereoRig(const CameraIntrinsics& left, const CameraIntrinsics& right, const Mat3& R_R_L,
             const Vec3& t_R_L);
 
-  /// SPEC §3 defaults: 640x480, f = 400 px, principal point (319.5, 239.5), no distortion,
+  /// The default rig (docs/parameters.md): 640x480, f = 400 px, principal point (319.5, 239.5), no distortion,
   /// parallel cameras, baseline 0.16 m (T = (-0.16, 0, 0)).
   static StereoRig Default();
 

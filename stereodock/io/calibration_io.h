@@ -1,4 +1,4 @@
-// Stereo calibration files in OpenCV's cv::FileStorage YAML stereo format (SPEC §3):
+// Stereo calibration files in OpenCV's cv::FileStorage YAML stereo format (docs/files.md):
 // `%YAML:1.0`, image_width, image_height, an optional distortion_model (ROS names) and
 // opencv-matrix nodes K1, D1, K2, D2, R, T with OpenCV's meaning X_right = R * X_left + T
 // (T in metres). io/ turns them into StereoRig.

@@ -1,4 +1,4 @@
-// Marker files (SPEC §3): YAML with a `spheres` list (name, hue_deg, hue_tol_deg, center_m,
+// Marker files (docs/files.md): YAML with a `spheres` list (name, hue_deg, hue_tol_deg, center_m,
 // radius_m) and the colour gates saturation_min, value_min. Read strictly with yaml-cpp:
 // every field is required and unknown keys are errors, so a typo never goes unnoticed.
 #pragma once

@@ -1,5 +1,5 @@
 // Poses at the edges: the CLI's "x,y,z,roll_deg,pitch_deg,yaw_deg" string and the pose JSON
-// of SPEC §3 ({"position_m": [...], "quaternion_wxyz": [...], "yaw_deg": ..., "fitness": ...,
+// of docs/files.md ({"position_m": [...], "quaternion_wxyz": [...], "yaw_deg": ..., "fitness": ...,
 // "detected": ..., "generations": ...}). Metres and radians inside, degrees only here.
 #pragma once
 
@@ -31,7 +31,7 @@ Eigen::Vector4d QuaternionWxyz(const geometry::Mat3& R);
 /// "yaw_deg"} of H_T_M (w >= 0; angles of geometry::RollPitchYaw).
 nlohmann::ordered_json PoseToJson(const geometry::Isometry3& H_T_M);
 
-/// The SPEC §3 pose JSON of one estimator result, keys in this order: position_m,
+/// The pose JSON (docs/files.md) of one estimator result, keys in this order: position_m,
 /// quaternion_wxyz, yaw_deg, fitness, detected, generations, then roll_deg, pitch_deg,
 /// refined, evaluations, and the RM-GA's own best before refinement (ga_fitness,
 /// ga_position_m, ga_quaternion_wxyz). Callers append more keys (frames, time_ms, ...).

@@ -1,4 +1,4 @@
-// The truth file of a validation set (`truth.json`, e.g. ../shared/validation/): per case
+// The truth file of a validation set (`truth.json`; layout and conventions in docs/validation.md): per case
 // its id (the folder holding left.png and right.png), condition, tags and the true marker
 // pose H_T_M. Only what `stereodock validate` uses is read and checked; everything else in
 // the file (image-level truth, scene parameters, conventions) is left alone.

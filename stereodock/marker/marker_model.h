@@ -1,5 +1,5 @@
 // The passive 3D marker: coloured spheres at known positions in the marker frame M
-// (SPEC §3). The colour gates (hue window, saturation and value minima) live here because
+// (docs/files.md). The colour gates (hue window, saturation and value minima) live here because
 // they describe the physical marker; vision/ turns them into masks.
 #pragma once
 
@@ -27,7 +27,7 @@ struct MarkerModel {
   double saturation_min = 0.35;  ///< 0..1; below it a pixel matches no sphere
   double value_min = 0.15;       ///< 0..1
 
-  /// SPEC §3 default: red, green, blue spheres of 40 mm diameter on arms at 120°.
+  /// The default marker (docs/files.md): red, green, blue spheres of 40 mm diameter on arms at 120°.
   static MarkerModel Default();
 
   /// Checks counts, unique names, finite values, positive radii, hue in [0, 360],

@@ -1,4 +1,4 @@
-// Real-time Multi-step GA (paper §4.2, Table 2; SPEC §5): a small binary-coded GA that
+// Real-time Multi-step GA (paper §4.2, Table 2; docs/fitness.md §3): a small binary-coded GA that
 // runs as many generations as fit in one video frame and keeps its population from frame
 // to frame, so that the search tracks a moving optimum. Generic: maximises any
 // BatchObjective over a SearchBox.

@@ -1,4 +1,4 @@
-// Realistic stereo renderer of the pool scene for the simulator and tests (SPEC §8): tiled
+// Realistic stereo renderer of the pool scene for the simulator and tests (docs/rendering.md): tiled
 // pool, water surface from below, docking station with the marker, the vehicle's rod, water
 // attenuation and backscatter, sky light and the vehicle's LEDs, bubbles, occluders, noise.
 // About 2 ms per 640x480 stereo pair on one core with AVX2; the model is in docs/rendering.md.

@@ -101,7 +101,7 @@ struct SweepConfig {
                                                     estimation::EstimatorKind::kBlob};
   std::vector<DisturbanceSpec> disturbances;
   /// Stereo calibration file of the rig (renderer and, with its mismatch, estimators); empty:
-  /// the SPEC rig. LoadSweepConfig resolves a relative path against the sweep file's folder.
+  /// the default rig. LoadSweepConfig resolves a relative path against the sweep file's folder.
   std::string calibration;
 
   /// `field` (dotted path) and `why` on failure.

@@ -1,4 +1,4 @@
-// The docking loop on real images (SPEC §1): every stereo frame from a recording or live
+// The docking loop on real images (docs/cameras.md): every stereo frame from a recording or live
 // cameras (io/stereo_source.h) goes through the frame guard, the pose estimator, the
 // docking state machine and the P controller, the same classes with the same options the
 // simulator runs (sim/closed_loop.h); out come the thruster voltages to send. No vehicle

@@ -1,6 +1,6 @@
-// The closed loop of SPEC §1 in simulation: every 33 ms control period the stereo pair is
-// rendered at the vehicle's true pose (with the scenario's image disturbances and camera
-// faults), checked by the frame guard, fed to the pose estimator (which sees only the
+// The closed loop in simulation (docs/architecture.md "Data flow of one control period"):
+// every 33 ms control period the stereo pair is rendered at the vehicle's true pose (with
+// the scenario's image disturbances and camera faults), checked by the frame guard, fed to the pose estimator (which sees only the
 // images, and models rig and marker with its own, possibly mismatched, copies), the docking
 // state machine and P controller decide the voltages, and the thrusters and vehicle
 // dynamics integrate to the next period with contact, pushes and current. The same

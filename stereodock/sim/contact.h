@@ -1,7 +1,8 @@
-// Contact of the vehicle with its surroundings (SPEC §8): penalty spring-dampers that keep the
-// docking rod out of the station's block face outside the hole, inside the hole's radial
-// clearance and off the hole's bottom, and keep the vehicle's body box inside the pool
-// (walls, floor, surface). Reports the force in V and the flags the runner logs and judges.
+// Contact of the vehicle with its surroundings (docs/docking.md "Docked", docs/vehicle.md):
+// penalty spring-dampers that keep the docking rod out of the station's block face outside
+// the hole, inside the hole's radial clearance and off the hole's bottom, and keep the
+// vehicle's body box inside the pool (walls, floor, surface). Reports the force in V and the
+// flags the runner logs and judges.
 #pragma once
 
 #include <array>
@@ -47,7 +48,7 @@ struct ContactResult {
   bool rod_in_hole = false;
   bool rod_wall_contact = false;    ///< the rod presses on the hole wall (tip or mouth)
   bool rod_bottom_contact = false;  ///< the tip presses on the hole's bottom
-  /// rod_in_hole and the tip at least the station's insertion depth past the face (SPEC §8).
+  /// rod_in_hole and the tip at least the station's insertion depth past the face (docs/docking.md).
   bool docked = false;
   bool wall_contact = false;        ///< body or rod tip against a pool wall, floor or surface
   double rod_penetration_m = 0.0;   ///< deepest rod penetration this state

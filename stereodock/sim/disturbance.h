@@ -1,4 +1,4 @@
-// Physical disturbances of the simulator (SPEC §8, paper §6.4): the hand pushes of the
+// Physical disturbances of the simulator (docs/vehicle.md, paper §6.4): the hand pushes of the
 // paper's stability experiments, reproduced as a stiff spring-damper that drags the vehicle
 // along a smooth displacement profile whatever its thrusters do, and the water current
 // (steady, sinusoidal or a seeded first-order Gauss-Markov random walk), in W.

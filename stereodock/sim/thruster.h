@@ -1,4 +1,4 @@
-// The ROV's thrusters (SPEC §8, paper Table 1 and Fig. 15): command voltage 0..5 V in, thrust
+// The ROV's thrusters (docs/vehicle.md "Thrusters", paper Table 1 and Fig. 15): command voltage 0..5 V in, thrust
 // out, with a dead band around 2.5 V, linear range, saturation and a first-order lag; and the
 // four-thruster layout that turns control::ThrusterVoltages into a generalised force τ in V.
 //

@@ -1,4 +1,4 @@
-// Rigid-body hydrodynamics of the ROV (SPEC §8; Fossen 2011, Handbook of Marine Craft
+// Rigid-body hydrodynamics of the ROV (docs/vehicle.md; Fossen 2011, Handbook of Marine Craft
 // Hydrodynamics and Motion Control, ch. 6-8 and 10): M ν̇ + C(ν)ν + D(ν_r)ν_r + g(η) = τ in the
 // body frame V, integrated by fixed-step RK4. Thrusters, disturbances and contact are separate
 // files that produce τ; this file only turns forces into motion (docs/vehicle.md).
@@ -69,7 +69,7 @@ struct VehicleParams {
   /// Quadratic damping, positive: (−X_|u|u, …) N·s²/m², (−K_|p|p, …) N·m·s²/rad².
   Vec6 quadratic_damping = (Vec6() << 18.381, 21.981, 25.480, 1.3175, 1.3224, 0.8976).finished();
   double gravity_m_per_s2 = 9.81;
-  /// Buoyancy, N. Default = weight (neutrally buoyant, SPEC §3).
+  /// Buoyancy, N. Default = weight (neutrally buoyant: our choice, docs/vehicle.md).
   double buoyancy_n = 15.0 * 9.81;
   /// Centre of buoyancy relative to the CG, in V, m. BG = 0.02 m above the CG makes roll
   /// and pitch self-righting (paper §5.3; the same BG as Wu 2018's BlueROV2).

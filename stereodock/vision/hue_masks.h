@@ -1,4 +1,4 @@
-// Per-sphere colour masks from a BGR image (SPEC §4): hue window with wrap-around at 360°,
+// Per-sphere colour masks from a BGR image (docs/fitness.md §1): hue window with wrap-around at 360°,
 // gated by minimum saturation and value. Computed once per frame with a lookup table;
 // the fitness then reads one byte per sample point, never converting colours itself.
 // Optionally adapted to the water once per frame (docs/colour.md): a white balance that
@@ -39,7 +39,7 @@ struct StereoCodes {
 /// marker's saturation_min; the value gate becomes min(value_min, value_fraction × median V).
 /// Hue windows stay the marker's.
 struct MaskOptions {
-  bool adaptive = true;             ///< false: the marker's fixed gates (SPEC §3), no white balance
+  bool adaptive = true;             ///< false: the marker file's fixed gates (docs/files.md), no white balance
   int stats_step_px = 8;            ///< statistics from every n-th pixel in x and y
   double white_balance_strength = 0.85;  ///< exponent of the gains (0: none, 1: water exactly grey)
   double max_gain = 1.6;            ///< gains limited to [1 / max_gain, max_gain]

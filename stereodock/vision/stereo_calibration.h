@@ -4,7 +4,7 @@
 // model with cv::CALIB_RATIONAL_MODEL, for a fisheye lens cv::fisheye::calibrate and
 // cv::fisheye::stereoCalibrate instead. The result is the
 // StereoRig that io::SaveStereoCalibration writes in the calibration-file format the rest of
-// stereodock reads (SPEC §3; OpenCV's X_right = R * X_left + T, T in metres).
+// stereodock reads (docs/files.md; OpenCV's X_right = R * X_left + T, T in metres).
 #pragma once
 
 #include <optional>

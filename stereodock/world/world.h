@@ -1,4 +1,4 @@
-// The physical scene the vehicle docks in (SPEC §3, §8): the pool, the docking station
+// The physical scene the vehicle docks in (docs/parameters.md "World", docs/docking.md): the pool, the docking station
 // (the marker on its arms, the block with the docking hole) and the vehicle's own geometry
 // (cameras' frame H, centre of gravity, the docking rod, LEDs). Shared by the renderer (what
 // it looks like) and the simulator (where contact and docking success are judged).
@@ -45,7 +45,7 @@ struct VehicleGeometry {
   geometry::Vec3 cg_H{-0.19, 0.0, 0.05};     ///< centre of gravity (body frame V origin)
   geometry::Vec3 rod_base_H{-0.05, 0.20, 0.0};  ///< docking rod on the right side
   geometry::Vec3 rod_tip_H{0.25, 0.20, 0.0};
-  double rod_radius_m = 0.008;              ///< SPEC §3
+  double rod_radius_m = 0.008;              ///< ours (docs/parameters.md "World")
   geometry::Vec3 body_min_H{-0.38, -0.14, -0.10};  ///< 0.38 L x 0.28 W x 0.31 H box
   geometry::Vec3 body_max_H{0.0, 0.14, 0.21};
   geometry::Vec3 led_left_H{0.0, -0.10, -0.06};   ///< two 5.8 W LEDs (paper Table 1)

@@ -1,5 +1,5 @@
 // The fast fitness path (float, SIMD, footprint culling) against the obvious double
-// implementation internal::EvaluateReference (SPEC §4): the same match counts except for
+// implementation internal::EvaluateReference (docs/fitness.md §2): the same match counts except for
 // points within float rounding (~1e-5 px) of a pixel boundary, so
 // |F_fast - F_ref| <= 2 / inner_points always and F_fast == F_ref in >= 99 % of cases.
 #include <cmath>
@@ -35,7 +35,7 @@ Isometry3 Near(const Isometry3& truth, double pos_m, double eps, std::mt19937_64
   return geometry::ToIsometry(p);
 }
 
-// A candidate uniform over the GA's search space (SPEC §5).
+// A candidate uniform over the GA's search space (docs/fitness.md §3).
 Isometry3 RandomInSpace(std::mt19937_64& rng) {
   const SearchSpace space;
   const optim::SearchBox box = space.Box();

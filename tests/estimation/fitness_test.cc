@@ -1,4 +1,4 @@
-// Fitness (SPEC §4): maximal at the true pose of rendered images and falling off around
+// Fitness (docs/fitness.md §2): maximal at the true pose of rendered images and falling off around
 // it over many random poses; limiting cases of the inner/outer terms.
 #include "stereodock/estimation/fitness.h"
 
@@ -55,7 +55,7 @@ TEST_F(FitnessTest, TruePoseScoresNearOneInBothCameras) {
 TEST_F(FitnessTest, FallsOffAroundTheTruePoseOverRandomPoses) {
   // Moves of one sphere radius across the line of sight, 60 mm along it, and 8° of roll
   // all lose fitness, for every random pose. Yaw moves the side spheres mostly along the
-  // line of sight, where the fitness is weak (SPEC §5): 15° of yaw still loses some.
+  // line of sight, where the fitness is weak (docs/fitness.md §4): 15° of yaw still loses some.
   std::mt19937_64 rng(21);
   for (int k = 0; k < 30; ++k) {
     const Isometry3 T = testing::RandomVisiblePose(rig_, marker_, {}, rng);

@@ -2,7 +2,7 @@
 // ideal cameras cover their image's footprint; the remap table is OpenCV's
 // cv::initUndistortRectifyMap / cv::fisheye::initUndistortRectifyMap; the remap copies the
 // nearest camera pixel; and the fitness scored through the ideal view agrees with the exact
-// reference fitness (SPEC §4 through the lens model, internal::EvaluateReference) on frames
+// reference fitness (docs/fitness.md §2 through the lens model, internal::EvaluateReference) on frames
 // rendered through each lens model.
 #include "stereodock/estimation/ideal_view.h"
 

@@ -1,4 +1,4 @@
-// Stereo rig: the vehicle frame H derived from an OpenCV calibration (SPEC §2-§3).
+// Stereo rig: the vehicle frame H derived from an OpenCV calibration (docs/frames.md, docs/files.md).
 #include "stereodock/geometry/stereo_rig.h"
 
 #include <random>

@@ -1,5 +1,5 @@
 // Tests of io/pose_io: the "x,y,z,roll_deg,pitch_deg,yaw_deg" string (good and malformed)
-// and the SPEC §3 pose JSON.
+// and the pose JSON of docs/files.md.
 #include "stereodock/io/pose_io.h"
 
 #include <gtest/gtest.h>

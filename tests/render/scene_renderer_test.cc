@@ -24,7 +24,7 @@ using geometry::Side;
 using geometry::Vec2;
 using geometry::Vec3;
 
-// Marker poses in H: the paper's servoing and docked set points (SPEC §3), with a small
+// Marker poses in H: the paper's servoing and docked set points (paper §5.4.2), with a small
 // offset and yaw so that nothing is symmetric by accident.
 Isometry3 MarkerPose(double x, double y = 0.01, double z = -0.067, double yaw = 0.04) {
   return geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0.0, 0.0, yaw), Vec3(x, y, z));

@@ -145,7 +145,7 @@ TEST(SweepConfigTest, MismatchKindsParseWithTheirCameraAndUnits) {
 
 TEST(SweepConfigTest, TheCalibrationIsFoundBesideTheSweepFileAndMustFitTheMismatch) {
   const SweepConfig m = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/mismatch.yaml");
-  EXPECT_TRUE(m.calibration.empty()) << "the SPEC rig";
+  EXPECT_TRUE(m.calibration.empty()) << "the default rig";
   for (const auto& d : m.disturbances) EXPECT_TRUE(d.kind == DisturbanceKind::kClean || IsMismatch(d.kind)) << d.name;
   const SweepConfig dist = LoadSweepConfig(std::string(STEREODOCK_SOURCE_DIR) + "/sweeps/mismatch_distortion.yaml");
   EXPECT_EQ(dist.calibration, std::filesystem::path(std::string(STEREODOCK_SOURCE_DIR) + "/../shared/validation/calib.yaml")
@@ -154,7 +154,7 @@ TEST(SweepConfigTest, TheCalibrationIsFoundBesideTheSweepFileAndMustFitTheMismat
   // The distortion kind on a rig without distortion is an error, not a cell that measures nothing.
   try {
     CheckSweepFitsRig(dist, geometry::StereoRig::Default(), "dist.yaml");
-    ADD_FAILURE() << "mismatch_distortion accepted on the SPEC rig";
+    ADD_FAILURE() << "mismatch_distortion accepted on the default rig";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "dist.yaml");
     EXPECT_NE(e.field().find(".kind"), std::string::npos) << e.what();

@@ -54,7 +54,7 @@ TEST(ClosedLoopTest, RegulationHoldsTheServoingPoseWithinTwentyMillimetres) {
   EXPECT_EQ(r.outcome, Outcome::kCompleted);
   EXPECT_EQ(r.summary.lost_marker_s, 0.0);
   // settled after 15 s: within the docking tolerance in y and z, and close in x and yaw. The
-  // paper's on/off sway law (SPEC §6) cycles at the tolerance's edge in y: max |e_y| after
+  // paper's on/off sway law (paper eq. (2), docs/control.md) cycles at the tolerance's edge in y: max |e_y| after
   // 15 s was 19.3-20.7 mm over seeds 1-6 of `regulate` (20.7 mm for this seed 1), its RMS
   // 13-14 mm; the pd law below halves it.
   EXPECT_LE(MaxError(r, 1, 15.0, 40.0), 0.021);

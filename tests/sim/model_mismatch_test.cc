@@ -129,7 +129,7 @@ TEST(ModelMismatchTest, EachCalibrationErrorChangesWhatItSays) {
 
 TEST(ModelMismatchTest, AnImpossibleBaselineIsRefusedNamingTheField) {
   CalibrationMismatch m;
-  m.baseline_error_m = -0.045;  // leaves 0.115 m of the SPEC rig's 0.16 m
+  m.baseline_error_m = -0.045;  // leaves 0.115 m of the default rig's 0.16 m
   std::string field, why;
   EXPECT_TRUE(m.FitsRig(StereoRig::Default(), &field, &why)) << why;
   m.baseline_error_m = -0.05;  // leaves 0.01 m of a 0.06 m rig: below a quarter of it

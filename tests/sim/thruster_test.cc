@@ -171,7 +171,7 @@ TEST(ThrusterSetTest, DifferentialThrustGivesTheFullYawTorque) {
 
 TEST(ThrusterSetTest, EveryControllerLoopPushesToReduceItsError) {
   // For each axis alone, the P controller's command, through mixing and the thrusters, must
-  // produce a force that drives the relative pose towards the setpoint (SPEC §6):
+  // produce a force that drives the relative pose towards the setpoint (docs/control.md "Sign convention"):
   // e_x < 0 (marker too far) → +x; e_y < 0 → +y; e_z < 0 → +z; e_yaw < 0 → +yaw.
   // Errors large enough that kp·e clears the 0.3 V dead band even without compensation,
   // so the check holds whether or not the controller compensates before mixing.

@@ -145,7 +145,7 @@ TEST(CalibrationUncertaintyTest, OpenCvsStereoPhotographsGiveTheTypicalCalibrati
   // The pair, on all views and leaving each view out in turn.
   const Stereo full = Calibrate(left, right, corners, size);
   std::vector<double> fx[2], cx[2], cy[2], base, toe, tilt, roll, angle, depth_near, depth_far;
-  // Depths with the disparity of the SPEC rig (f 400 px, b 0.16 m) at 0.35 m (docked) and
+  // Depths with the disparity of the default rig (f 400 px, b 0.16 m) at 0.35 m (docked) and
   // 0.6 m (servoing): d = f b / z, so z here = f_here b_here / d.
   const double fb = full.K1.at<double>(0, 0) * cv::norm(full.T);
   const double z_near = fb / (400.0 * 0.16 / 0.35), z_far = fb / (400.0 * 0.16 / 0.6);
@@ -179,7 +179,7 @@ TEST(CalibrationUncertaintyTest, OpenCvsStereoPhotographsGiveTheTypicalCalibrati
               JackknifeSigma(cx[1]), JackknifeSigma(cy[0]), JackknifeSigma(cy[1]), 100.0 * JackknifeSigma(base) / b,
               1e3 * JackknifeSigma(base), deg * JackknifeSigma(toe), deg * JackknifeSigma(tilt), deg * JackknifeSigma(roll));
   std::printf("jackknife sigma of the triangulated depth (all errors together): %.3f %% at %.3f m and %.3f %% at %.3f m "
-              "(the disparities of the SPEC rig at 0.35 m and 0.6 m: %.0f and %.0f px)\n",
+              "(the disparities of the default rig at 0.35 m and 0.6 m: %.0f and %.0f px)\n",
               100.0 * JackknifeSigma(depth_near), z_near, 100.0 * JackknifeSigma(depth_far), z_far, 400.0 * 0.16 / 0.35,
               400.0 * 0.16 / 0.6);
 
