@@ -1,7 +1,7 @@
 // `stereodock estimate`: the pose of the marker in one stereo pair, fed as consecutive
 // frames of a still scene to one estimator: the RM-GA PoseEstimator (default; so the GA
 // converges as it would while tracking) or, with --estimator blob, the classical baseline
-// BlobEstimator (docs/baseline.md). Prints the pose, or only the SPEC §3 pose JSON with --json.
+// BlobEstimator (docs/baseline.md). Prints the pose, or only the pose JSON (docs/files.md) with --json.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -126,7 +126,7 @@ Command AddEstimateCommand(CLI::App& app) {
                   "write the side-by-side overlay of the model at the estimated pose (PNG)")
       ->type_name("FILE");
   sub->add_flag("--json", args->json,
-                "print only the pose JSON object on stdout (SPEC §3), nothing else");
+                "print only the pose JSON object on stdout (docs/files.md), nothing else");
   return {sub, [args] { return RunEstimate(*args); }};
 }
 

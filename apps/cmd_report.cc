@@ -1,4 +1,4 @@
-// `stereodock report`: runs the paper's experiments (SPEC §9) in simulation and writes
+// `stereodock report`: runs the paper's experiments (paper §6, Figs. 16–31) in simulation and writes
 // docs/results.md with a side-by-side table against the paper, plus the plots of one
 // representative run of each experiment. Runs are independent and spread over threads.
 #include <algorithm>
@@ -588,7 +588,7 @@ int RunReport(const ReportArgs& a) {
            F(1000 * d.rms_z_docking_median_m) + " mm (median over the " + std::to_string(d.runs_reaching_docking) +
            " runs that reached it); " + std::to_string(d.collisions) + " collisions";
   };
-  md << "## Side by side (SPEC §9)\n\n"
+  md << "## Side by side with the paper's results\n\n"
      << "| experiment | paper | ours (simulation) | the paper's method alone (simulation) |\n|---|---|---|---|\n"
      << "| RM-GA pose vs full search (Fig. 31) | max difference 5 mm (y–z) | refined estimate within "
      << F(fsc.max_3d_refined_mm) << " mm of the full search's best in 3D | GA's best within " << F(fsc.max_yz_mm)
@@ -749,7 +749,7 @@ int RunReport(const ReportArgs& a) {
   md << "\n"
      << "- **Time to dock** counts from the first detection to the docked state; the paper's 80 s is its whole visual-servoing "
         "phase on a real vehicle with a tether in the pool.\n"
-     << "- **The fitness** samples the exact elliptical silhouette of each sphere (docs/fitness.md §2; SPEC §4); the paper "
+     << "- **The fitness** samples the exact elliptical silhouette of each sphere (docs/fitness.md §2); the paper "
         "does not say how it projects its spheres.\n\n"
      << "Every addition of ours to the paper's system, and whether the shipped docking scenarios (all at the defaults; "
         "read from `scenarios/dock-front.yaml` as loaded, report/paper_differences.h) have it on. The paper's method alone "

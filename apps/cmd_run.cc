@@ -101,7 +101,7 @@ int RunCameras(const RunArgs& a) {
   csv << runtime::CameraCsvHeader() << '\n' << std::flush;
   std::ofstream ev = OpenForWrite(out / "events.log");
   Event(ev, 0.0, "start", source.Describe());
-  Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of SPEC §3 (no --calib)") : a.calib));
+  Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of docs/parameters.md (no --calib)") : a.calib));
 
   // The command stream a vehicle driver reads: one line per frame, flushed.
   std::ofstream cmd_file;
@@ -284,7 +284,7 @@ Command AddRunCommand(CLI::App& app) {
   auto* sbs = sub->add_option("--sbs", args->sbs, "one side-by-side stream (left half | right half) instead");
   sbs->excludes(l)->excludes(r);
   sub->add_option("--out", args->out, "output directory (created)")->required();
-  sub->add_option("--calib", args->calib, "stereo calibration, OpenCV FileStorage YAML (default: the SPEC rig)");
+  sub->add_option("--calib", args->calib, "stereo calibration, OpenCV FileStorage YAML (default: the built-in rig, as config/stereo_calib.yaml)");
   sub->add_option("--marker", args->marker, "marker model YAML (default: the scenario's marker)");
   sub->add_option("--scenario", args->scenario,
                   "scenario YAML whose estimator, controller, docking and mode are used (default: built-in)");

@@ -69,7 +69,7 @@ int RunSimulation(const SimulateArgs& a) {
                                       ? geometry::StereoRig::Default()
                                       : WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });
   if (std::string field, why; !s.mismatch.calibration.FitsRig(rig, &field, &why))
-    throw InputError(a.scenario, "mismatch.calibration." + field, why + " (rig of " + (a.calib.empty() ? "the SPEC" : a.calib) + ")");
+    throw InputError(a.scenario, "mismatch.calibration." + field, why + " (rig of " + (a.calib.empty() ? "the default calibration" : a.calib) + ")");
   namespace fs = std::filesystem;
   const fs::path out = MakeOutputDir(a.out);
   {
@@ -190,7 +190,7 @@ Command AddSimulateCommand(CLI::App& app) {
                               "to the simulated clock)")
                   ->check(CLI::PositiveNumber);
   gen->excludes(bud);
-  sub->add_option("--calib", args->calib, "stereo calibration (default: the SPEC rig)");
+  sub->add_option("--calib", args->calib, "stereo calibration (default: the built-in rig, as config/stereo_calib.yaml)");
   sub->add_option("--estimator", args->estimator, "override the scenario's estimator.kind")
       ->check(CLI::IsMember({"rmga", "blob"}));
   sub->add_flag("--video", args->video, "also write video.mp4 of both cameras with the estimate overlaid");

@@ -36,7 +36,7 @@ int RunSweep(const SweepArgs& a) {
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec) throw InputError(a.out, "--out", "cannot create the directory: " + ec.message());
-  // The rig of the sweep file's `calibration` (path relative to the sweep file), else the SPEC rig.
+  // The rig of the sweep file's `calibration` (path relative to the sweep file), else the default rig.
   const geometry::StereoRig rig =
       config.calibration.empty()
           ? geometry::StereoRig::Default()
@@ -81,7 +81,7 @@ int RunSweep(const SweepArgs& a) {
   for (const auto& r : all) csv += report::SweepCsvRow(r) + "\n";
   io::WriteFileBytes((out / "sweep.csv").string(), csv, "--out");
   std::string md = "# Robustness sweep\n\nConfig: `" + a.config + "`" +
-                   (config.calibration.empty() ? std::string(" (SPEC rig)") : ", rig `" + config.calibration + "`") +
+                   (config.calibration.empty() ? std::string(" (default rig)") : ", rig `" + config.calibration + "`") +
                    ", " + std::to_string(jobs.size()) +
                    " cells, " + std::to_string(static_cast<int>(wall)) + " s wall on " +
                    std::to_string(a.threads) + " thread(s).\n\n" + report::SweepMarkdown(config, all);

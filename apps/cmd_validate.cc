@@ -1,6 +1,7 @@
 // `stereodock validate --set DIR`: one estimator on every stereo pair of a validation set with
-// known truth (DIR/truth.json, calib.yaml, marker.yaml, <id>/left.png and right.png; e.g.
-// ../shared/validation, docs/validation.md). Each pair is fed as --frames frames of a still
+// known truth (DIR/truth.json, calib.yaml, marker.yaml, <id>/left.png and right.png; layout and
+// conventions in docs/validation.md; e.g. the independent set outside this repository at
+// ../shared/validation). Each pair is fed as --frames frames of a still
 // scene to a fresh estimator exactly as `stereodock estimate` feeds it (RunEstimation,
 // apps/cli_common.h); the last frame's pose is scored against the truth (report/validation.h).
 // Prints the per-condition table; with --out writes validation.csv and validation.md.

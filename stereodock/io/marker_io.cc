@@ -144,7 +144,7 @@ std::string FormatMarker(const marker::MarkerModel& m) {
   std::string why;
   if (!m.IsValid(&why)) throw std::invalid_argument("marker model: " + why);
   YAML::Emitter e;
-  e << YAML::Comment("stereodock marker model (SPEC §3); lengths in m, hues in deg");
+  e << YAML::Comment("stereodock marker model (docs/files.md); lengths in m, hues in deg");
   e << YAML::BeginMap;
   e << YAML::Key << "spheres" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : m.spheres) {

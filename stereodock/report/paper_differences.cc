@@ -28,7 +28,7 @@ std::vector<Addition> AdditionsToThePaper(const sim::Scenario& s) {
   v.push_back({"estimation", "a best pose at the search box's edge is not a detection", rmga && e.boundary_margin_fraction > 0,
                "F ≥ 0.5 anywhere in the box", "docs/parameters.md (boundary_margin_fraction)"});
   v.push_back({"colour masks", "masks adapted to the water every frame (white balance, chroma and value gates)",
-               e.mask.adaptive, "fixed hue windows in HSV (SPEC §3's fixed saturation and value gates)", "docs/colour.md"});
+               e.mask.adaptive, "fixed hue windows in HSV (the marker file's fixed saturation and value gates, docs/files.md)", "docs/colour.md"});
   v.push_back({"colour masks", "grey-surface rule (a grey area larger than a sphere keeps the grey-hue windows strict)",
                e.mask.adaptive && e.mask.grey_surface_area_fraction < 1.0, "none (fixed masks)",
                "docs/colour.md, \"Grey surfaces in clear water\""});
