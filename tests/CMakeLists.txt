@@ -14,3 +14,9 @@ if(STEREODOCK_SANITIZE)
 endif()
 add_dependencies(stereodock_tests stereodock_cli)
 gtest_discover_tests(stereodock_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The repository stands alone: no tracked file refers to files outside it (the independent
+# validation set at ../shared/validation excepted: a data input; scripts/check-standalone.sh).
+add_test(NAME RepositoryStandsAlone
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-standalone.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(RepositoryStandsAlone PROPERTIES TIMEOUT 60)
