@@ -32,3 +32,9 @@ add_test(NAME layering.doc
           -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DMODE=check
           -P ${PROJECT_SOURCE_DIR}/cmake/module_graph_doc.cmake)
 set_tests_properties(layering.fixture layering.modules layering.links layering.doc PROPERTIES TIMEOUT 300)
+
+# The repository stands alone: no tracked file refers to files outside it (the independent
+# validation set at ../shared/validation excepted: a data input; scripts/check-standalone.sh).
+add_test(NAME RepositoryStandsAlone
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-standalone.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(RepositoryStandsAlone PROPERTIES TIMEOUT 60)
