@@ -164,25 +164,25 @@ int RunCameras(const RunArgs& a) {
     }
     const runtime::CameraRow& r = loop.Process(f);
     if (frames == 0) t_first = r.t_s;
-    if (frames > 0) state_time[docking::DockingStateName(r.command.state)] += r.t_s - t_last;
+    if (frames > 0) state_time[docking::DockingStateName(r.state)] += r.t_s - t_last;
     t_last = r.t_s;
     ++frames;
     ++checks[estimation::FrameCheckName(r.frame)];
     estimated += r.estimated;
     detected += r.detected;
-    pose_used += r.command.pose_used;
+    pose_used += r.pose_used;
     // Voltages from a pose that was not this frame's fresh one; or, in the approach, sway or
     // yaw thrust without a pose (only the approach hold may steer there, from a pose).
-    const auto& cv = r.command.voltages;
-    if ((r.command.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.docking.max_pose_age_s)) ||
-        (!r.command.pose_used && r.command.state == docking::DockingState::kApproach &&
+    const auto& cv = r.axis_v;
+    if ((r.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.pipeline.docking.max_pose_age_s)) ||
+        (!r.pose_used && r.state == docking::DockingState::kApproach &&
          (cv.sway_v != control::kNeutralVolts || cv.yaw_v != control::kNeutralVolts)))
       ++stale_thrust;
     if (r.estimated) est_ms += r.estimator_ms;
     csv << runtime::FormatCameraCsvRow(r) << '\n' << std::flush;
     if (cmd) {
-      const auto& v = r.command.thrusters;
-      *cmd << r.t_s << ',' << docking::DockingStateName(r.command.state) << ',' << int(r.command.pose_used) << ','
+      const auto& v = r.thruster_v;
+      *cmd << r.t_s << ',' << docking::DockingStateName(r.state) << ',' << int(r.pose_used) << ','
            << v.horizontal_left_v << ',' << v.horizontal_right_v << ',' << v.vertical_v << ',' << v.lateral_v
            << std::endl;
     }
@@ -210,7 +210,7 @@ int RunCameras(const RunArgs& a) {
           f.left.cols == rig.width() && f.left.rows == rig.height()) {
         vision::OverlayOptions oo;
         oo.fitness = r.fitness;
-        oo.label = docking::DockingStateName(r.command.state);
+        oo.label = docking::DockingStateName(r.state);
         cv::Mat frame;
         if (r.estimated) {
           frame = vision::DrawOverlay(rig, marker, f.left, f.right, r.est_H_T_M, oo);
@@ -222,7 +222,7 @@ int RunCameras(const RunArgs& a) {
     }
     if (tty && frames % 15 == 0) {
       std::fprintf(stderr, "\rframe %6ld  t %7.2f s  %-9s F=%.2f  ", r.index, r.t_s,
-                   docking::DockingStateName(r.command.state), r.fitness);
+                   docking::DockingStateName(r.state), r.fitness);
       std::fflush(stderr);
     }
   }

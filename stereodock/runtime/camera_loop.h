@@ -1,8 +1,8 @@
 // The docking loop on real images (docs/cameras.md): every stereo frame from a recording or live
-// cameras (io/stereo_source.h) goes through the frame guard, the pose estimator, the
-// docking state machine and the P controller, the same classes with the same options the
-// simulator runs (sim/closed_loop.h); out come the thruster voltages to send. No vehicle
-// model and no truth: the row holds what the vehicle would be told.
+// cameras (io/stereo_source.h) goes through pipeline::DockingStep, the frame guard, the pose
+// estimator, the docking state machine and the P controller, the same step with the same
+// options the simulator runs (sim/closed_loop.h); out come the thruster voltages to send. No
+// vehicle model and no truth: the row holds what the vehicle would be told.
 //
 // Timing. A frame captured at t_s is decided on when the estimate is ready; the pose's
 // age is that delay, and a pose older than DockingOptions::max_pose_age_s is not used
@@ -18,24 +18,15 @@
 #include <string>
 #include <vector>
 
-#include "stereodock/docking/docking_state_machine.h"
-#include "stereodock/estimation/estimator_select.h"
-#include "stereodock/estimation/frame_guard.h"
 #include "stereodock/io/stereo_source.h"
+#include "stereodock/pipeline/docking_step.h"
+#include "stereodock/pipeline/frame_row.h"
 #include "stereodock/sim/scenario.h"
 
 namespace stereodock::runtime {
 
 struct CameraLoopOptions {
-  estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga;
-  estimation::EstimatorOptions rmga;
-  estimation::BlobEstimatorOptions blob;
-  estimation::FrameBudget budget = estimation::FrameBudget::Generations(9);
-  double latency_s = 1.0 / 30.0;  ///< recordings with a generation count: the pose's age, s
-  std::uint64_t seed = 1;          ///< the RM-GA's random generator
-  control::ControllerOptions controller;
-  docking::DockingOptions docking;
-  estimation::FrameGuardOptions guard;
+  pipeline::PipelineOptions pipeline;  ///< estimator, controller, docking, frame guard, seed
   bool live = false;               ///< ages and periods from the steady clock (live cameras)
   double period_s = 1.0 / 30.0;    ///< recordings: the frame period, 1 / fps, s
 };
@@ -45,25 +36,9 @@ struct CameraLoopOptions {
 /// nothing of the simulator itself). `period_s` is the scenario's control period.
 CameraLoopOptions CameraLoopOptionsFrom(const sim::Scenario& scenario);
 
-/// One frame's decision.
-struct CameraRow {
-  long index = 0;
-  double t_s = 0.0;         ///< capture time, s
-  estimation::FrameCheck frame = estimation::FrameCheck::kDropped;
-  std::string problem;      ///< the source's or the estimator's reason for a bad frame
-  bool estimated = false;   ///< the estimator accepted the frame
-  bool detected = false;
-  bool refined = false;
-  bool predicted = false;   ///< FrameEstimate::predicted
-  std::uint32_t spheres_used = 0;
-  double fitness = 0.0;
-  double weakest_sphere_cover = 0.0;  ///< FrameEstimate::weakest_sphere_cover
-  int generations = 0;
-  double estimator_ms = 0.0;
-  double age_s = 0.0;       ///< capture to decision, s (valid frames)
-  geometry::Isometry3 est_H_T_M = geometry::Isometry3::Identity();
-  docking::DockingCommand command;  ///< state, voltages, setpoint, error, pose_used
-};
+/// One frame's decision: the row the simulator's telemetry shares (frame index, capture
+/// time, frame check, estimate, pose age, state, voltages, the source's or estimator's problem).
+using CameraRow = pipeline::FrameRow;
 
 class CameraLoop {
  public:
@@ -75,16 +50,13 @@ class CameraLoop {
   /// take the vehicle to its safe state.
   const CameraRow& Process(const io::StereoFrame& frame);
 
-  const docking::DockingStateMachine& state_machine() const { return sm_; }
+  const docking::DockingStateMachine& state_machine() const { return step_.state_machine(); }
   const CameraLoopOptions& options() const { return options_; }
-  const estimation::AnyEstimator& estimator() const { return estimator_; }
+  const estimation::AnyEstimator& estimator() const { return step_.estimator(); }
 
  private:
   CameraLoopOptions options_;
-  estimation::AnyEstimator estimator_;
-  docking::DockingStateMachine sm_;
-  estimation::FrameGuard guard_;
-  CameraRow row_;
+  pipeline::DockingStep step_;
   double last_t_s_ = 0.0;
   long last_index_ = 0;
   bool have_last_ = false;

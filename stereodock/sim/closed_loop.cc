@@ -1,5 +1,5 @@
-// Closed-loop simulation: render -> guard -> estimate -> state machine -> thrusters ->
-// dynamics, one 33 ms control period per Step().
+// Closed-loop simulation: render -> camera faults -> pipeline::DockingStep (guard ->
+// estimate -> state machine) -> thrusters -> dynamics, one 33 ms control period per Step().
 #include "stereodock/sim/closed_loop.h"
 
 #include <algorithm>
@@ -89,12 +89,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const geometry::StereoRig& rig)
     throw std::invalid_argument("scenario mismatch.calibration." + field + ": " + why);
   est_rig_ = EstimatorRig(rig_, scenario_.mismatch.calibration);
   est_marker_ = EstimatorMarker(scenario_.world.marker, scenario_.mismatch.marker, scenario_.seed);
-  estimator_ = std::make_unique<estimation::AnyEstimator>(
-      estimation::AnyEstimator::Make(scenario_.estimator.kind, est_rig_, est_marker_,
-                                     scenario_.estimator.options, scenario_.estimator.blob, scenario_.seed));
-  docking::DockingOptions dock = scenario_.docking;
-  dock.dock_enabled = scenario_.mode == RunMode::kDock;
-  sm_ = std::make_unique<docking::DockingStateMachine>(dock, control::PController(scenario_.controller));
+  step_ = std::make_unique<pipeline::DockingStep>(est_rig_, est_marker_, PipelineOptionsOf(scenario_));
   physics_ = std::make_unique<Physics>(scenario_);
   physics_->failed_applied.assign(scenario_.thruster_failures.size(), false);
   Log(0.0, "start", "scenario " + scenario_.name + " (" + RunModeName(scenario_.mode) + "), seed " +
@@ -261,8 +256,6 @@ const TelemetryRow& ClosedLoop::Step() {
   row.W_T_H = W_T_H;
   row.true_H_T_M = world::RelativeMarkerPose(W_T_H, W_T_M);
   const bool budget_mode = scenario_.estimator.budget.generations <= 0;
-  docking::Measurement m;
-  m.time_s = t;
   if (budget_mode && t < busy_until_s_ - 1e-9) {
     // The estimator is still on an earlier frame: this one is never processed.
     row.frame = estimation::FrameCheck::kStale;
@@ -273,58 +266,46 @@ const TelemetryRow& ClosedLoop::Step() {
     std::string fault;
     ApplyCameraFaults(t, &images_, &fault);
     row.fault = fault;
-    row.frame = guard_.Check(images_.image[0], images_.image[1], t);
-    double latency = scenario_.estimator.latency_s;
-    if (row.frame == estimation::FrameCheck::kFresh) {
-      estimate_ = estimator_->ProcessFrame(images_.image[0], images_.image[1], scenario_.estimator.budget, t);
+    // The simulator's estimator fault: inside a nan_pose window the fresh estimate's pose
+    // and fitness are corrupted before they become the measurement.
+    bool nan_pose = false;
+    const pipeline::DockingStep::EstimateHook corrupt = [&](estimation::FrameEstimate* e) {
       for (const auto& w : scenario_.nan_pose) {
         if (!w.Contains(t)) continue;
         const double nan = std::numeric_limits<double>::quiet_NaN();
-        estimate_.H_T_M.translation() = Vec3(nan, nan, nan);
-        estimate_.fitness = nan;
-        AddFault(&row.fault, "nan_pose");
+        e->H_T_M.translation() = Vec3(nan, nan, nan);
+        e->fitness = nan;
+        nan_pose = true;
         break;
       }
-      row.estimated = estimate_.status == estimation::FrameStatus::kOk;
-      row.detected = estimate_.detected;
-      row.refined = estimate_.refined;
-      row.predicted = estimate_.predicted;
-      row.spheres_used = estimate_.refined ? estimate_.spheres_used : 0u;
-      row.fitness = estimate_.fitness;
-      row.weakest_sphere_cover = estimate_.weakest_sphere_cover;
-      row.generations = estimate_.generations;
-      row.estimator_ms = 1e3 * estimate_.total_s;
-      row.est_H_T_M = estimate_.H_T_M;
-      if (budget_mode) latency = estimate_.total_s;
-      m.valid = row.estimated;
-      m.detected = estimate_.detected;
-      m.fitness = estimate_.fitness;
-      m.weakest_sphere_cover = estimate_.weakest_sphere_cover;
-      m.H_T_M = estimate_.H_T_M;
-      m.age_s = latency;
-    }
+    };
+    pipeline::StepFrame frame;
+    frame.index = period_;
+    frame.t_s = t;
+    frame.left = images_.image[0];
+    frame.right = images_.image[1];
+    // --- perceive and decide (the camera runtime's step) ---------------------------------
+    static_cast<pipeline::FrameRow&>(row) =
+        step_->Step(frame, T, scenario_.nan_pose.empty() ? pipeline::DockingStep::EstimateHook() : corrupt);
+    if (nan_pose) AddFault(&row.fault, "nan_pose");
+    // The command acts after the pose's age (fresh frames) or the configured latency.
+    const double latency = row.frame == estimation::FrameCheck::kFresh ? row.age_s : scenario_.estimator.latency_s;
     busy_until_s_ = t + latency;
-    // --- decide ------------------------------------------------------------------------
-    const docking::DockingCommand cmd = sm_->Update(m, T);
-    row.pose_used = cmd.pose_used;
-    row.setpoint = cmd.setpoint;
-    row.error = cmd.error;
-    row.axis_v = cmd.voltages;
-    physics_->queue.push_back({t + latency, cmd.voltages, cmd.thrusters});
+    physics_->queue.push_back({t + latency, row.axis_v, row.thruster_v});
   }
   if (row.fault == "estimator_busy") {
     // No new decision this period: report what the vehicle is doing.
-    row.state = sm_->state();
     row.axis_v = applied_axis_;
   }
-  row.state = sm_->state();
-  for (; transitions_logged_ < sm_->transitions().size(); ++transitions_logged_) {
-    const auto& tr = sm_->transitions()[transitions_logged_];
+  const docking::DockingStateMachine& sm = step_->state_machine();
+  row.state = sm.state();
+  for (; transitions_logged_ < sm.transitions().size(); ++transitions_logged_) {
+    const auto& tr = sm.transitions()[transitions_logged_];
     Log(tr.time_s, "transition", std::string(docking::DockingStateName(tr.from)) + " -> " +
                                      docking::DockingStateName(tr.to) + ": " + tr.cause);
   }
-  for (; notes_logged_ < sm_->notes().size(); ++notes_logged_) {
-    const auto& note = sm_->notes()[notes_logged_];
+  for (; notes_logged_ < sm.notes().size(); ++notes_logged_) {
+    const auto& note = sm.notes()[notes_logged_];
     Log(note.time_s, "hold", note.text);
   }
   row.true_error = control::ComputeError(row.setpoint, row.true_H_T_M);
@@ -385,12 +366,12 @@ const TelemetryRow& ClosedLoop::Step() {
   collision_prev_ = collision;
 
   // --- end conditions -------------------------------------------------------------------------
-  if (sm_->state() == docking::DockingState::kAborted && aborted_at_s_ < 0.0) aborted_at_s_ = t;
+  if (sm.state() == docking::DockingState::kAborted && aborted_at_s_ < 0.0) aborted_at_s_ = t;
   if (!physics_->vehicle.state().IsFinite()) {
     outcome_ = Outcome::kDiverged;
     Log(t, "fault", "vehicle state is not finite: simulation stopped");
   }
-  if (sm_->state() == docking::DockingState::kDocked && docked_at_s_ < 0.0) {
+  if (sm.state() == docking::DockingState::kDocked && docked_at_s_ < 0.0) {
     docked_at_s_ = t;
     Log(t, "docked", row.rod.docked ? "rod in the hole at insertion depth" : "state machine docked, rod not yet at depth");
   }

@@ -1,10 +1,10 @@
 // The closed loop in simulation (docs/architecture.md "Data flow of one control period"):
 // every 33 ms control period the stereo pair is rendered at the vehicle's true pose (with
-// the scenario's image disturbances and camera faults), checked by the frame guard, fed to the pose estimator (which sees only the
-// images, and models rig and marker with its own, possibly mismatched, copies), the docking
-// state machine and P controller decide the voltages, and the thrusters and vehicle
-// dynamics integrate to the next period with contact, pushes and current. The same
-// estimator, controller and state machine run against real cameras.
+// the scenario's image disturbances and camera faults) and handed to pipeline::DockingStep,
+// the step the camera runtime runs too: frame guard, pose estimator (which sees only the
+// images, and models rig and marker with its own, possibly mismatched, copies), docking
+// state machine and P controller decide the voltages; then the thrusters and vehicle
+// dynamics integrate to the next period with contact, pushes and current.
 #pragma once
 
 #include <memory>
@@ -13,9 +13,8 @@
 #include <vector>
 
 #include "stereodock/docking/docking_state_machine.h"
-#include "stereodock/estimation/frame_guard.h"
-#include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/pose_estimator.h"
+#include "stereodock/pipeline/docking_step.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/sim/scenario.h"
 #include "stereodock/sim/telemetry.h"
@@ -62,12 +61,12 @@ class ClosedLoop {
   double time_s() const { return t_s_; }
   Outcome outcome() const { return outcome_; }
   const std::vector<Event>& events() const { return events_; }
-  const docking::DockingStateMachine& state_machine() const { return *sm_; }
+  const docking::DockingStateMachine& state_machine() const { return step_->state_machine(); }
   const Scenario& scenario() const { return scenario_; }
   /// The images of the last period (after faults), for videos and debugging.
   const render::StereoImages& last_images() const { return images_; }
   /// The estimator's last result.
-  const estimation::FrameEstimate& last_estimate() const { return estimate_; }
+  const estimation::FrameEstimate& last_estimate() const { return step_->last_estimate(); }
   /// The rig the renderer draws with (the true one) and the rig and marker the estimator was
   /// built with (the truth with the scenario's model mismatch applied, sim/model_mismatch.h).
   const geometry::StereoRig& rig() const { return rig_; }
@@ -86,14 +85,11 @@ class ClosedLoop {
   geometry::StereoRig est_rig_;        ///< the estimator's calibration (rig_ with the mismatch)
   marker::MarkerModel est_marker_;     ///< the estimator's marker model
   std::unique_ptr<render::SceneRenderer> renderer_;
-  std::unique_ptr<estimation::AnyEstimator> estimator_;
-  std::unique_ptr<docking::DockingStateMachine> sm_;
+  std::unique_ptr<pipeline::DockingStep> step_;  ///< guard, estimator, state machine, controller
   std::unique_ptr<Physics> physics_;
-  estimation::FrameGuard guard_;
   std::mt19937_64 rng_;
   render::StereoImages images_;
   cv::Mat frozen_[2];                 ///< what a frozen camera keeps delivering
-  estimation::FrameEstimate estimate_;
   TelemetryRow row_;
   std::vector<Event> events_;
   std::size_t transitions_logged_ = 0;

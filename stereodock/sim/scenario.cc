@@ -93,4 +93,14 @@ bool Scenario::IsValid(std::string* field, std::string* why) const {
   return true;
 }
 
+pipeline::PipelineOptions PipelineOptionsOf(const Scenario& s) {
+  pipeline::PipelineOptions o;
+  o.estimator = s.estimator;
+  o.controller = s.controller;
+  o.docking = s.docking;
+  o.docking.dock_enabled = s.mode == RunMode::kDock;
+  o.seed = s.seed;
+  return o;
+}
+
 }  // namespace stereodock::sim

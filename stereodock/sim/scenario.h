@@ -12,6 +12,7 @@
 #include "stereodock/docking/docking_state_machine.h"
 #include "stereodock/estimation/estimator_select.h"
 #include "stereodock/estimation/pose_estimator.h"
+#include "stereodock/pipeline/docking_step.h"
 #include "stereodock/sim/contact.h"
 #include "stereodock/sim/disturbance.h"
 #include "stereodock/sim/model_mismatch.h"
@@ -94,18 +95,10 @@ struct ImageParams {
   double noise_sigma = 2.0;   ///< sensor noise, DN
 };
 
-struct EstimatorConfig {
-  /// Which estimator the vehicle runs: the paper's RM-GA (with refinement, `options`) or the
-  /// classical blob + triangulation baseline (`blob`, docs/baseline.md).
-  estimation::EstimatorKind kind = estimation::EstimatorKind::kRmga;
-  estimation::EstimatorOptions options;
-  estimation::BlobEstimatorOptions blob;
-  estimation::FrameBudget budget = estimation::FrameBudget::Generations(9);  ///< the paper's 9
-  /// Capture-to-command delay charged to the simulated clock when the budget is a fixed
-  /// generation count, s. In time-budget mode the estimator's measured compute time is
-  /// charged instead, so a slow estimator is seen as slow.
-  double latency_s = 1.0 / 30.0;
-};
+/// The estimator section (pipeline/docking_step.h): kind, options, budget, latency. In the
+/// simulator a fixed-count latency and a time budget's compute time are charged to the
+/// simulated clock.
+using EstimatorConfig = pipeline::EstimatorConfig;
 
 struct ThrusterFailure {
   double time_s = 0.0;
@@ -148,5 +141,9 @@ struct Scenario {
   /// On failure `field` names the scenario field and `why` the reason.
   bool IsValid(std::string* field, std::string* why) const;
 };
+
+/// The perception-to-decision step's options of a scenario (its estimator, controller,
+/// docking and seed; docking enabled in dock mode only), as sim::ClosedLoop builds its step.
+pipeline::PipelineOptions PipelineOptionsOf(const Scenario& scenario);
 
 }  // namespace stereodock::sim

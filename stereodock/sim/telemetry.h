@@ -9,35 +9,17 @@
 #include <string>
 
 #include "stereodock/control/p_controller.h"
-#include "stereodock/docking/docking_state_machine.h"
-#include "stereodock/estimation/frame_guard.h"
+#include "stereodock/pipeline/frame_row.h"
 #include "stereodock/world/world.h"
 
 namespace stereodock::sim {
 
-struct TelemetryRow {
-  double t_s = 0.0;                      ///< capture time of the frame
-  docking::DockingState state = docking::DockingState::kApproach;  ///< after this period's update
-  estimation::FrameCheck frame = estimation::FrameCheck::kFresh;
-  bool estimated = false;                ///< the estimator ran on this frame
-  bool detected = false;
-  bool refined = false;
-  bool predicted = false;                ///< FrameEstimate::predicted (a motion prediction joined the GA)
-  /// Bit i set when marker sphere i carried the refined pose (all bits: a full pose; one
-  /// missing: the partial pose of docs/occlusion.md); 0 when the pose is not refined.
-  std::uint32_t spheres_used = 0;
-  bool pose_used = false;                ///< thrust was computed from this frame's pose
-  double fitness = 0.0;
-  double weakest_sphere_cover = 0.0;   ///< FrameEstimate::weakest_sphere_cover (if estimated)
-  int generations = 0;
-  double estimator_ms = 0.0;             ///< wall time of the estimator
+/// The shared perception and decision columns (pipeline::FrameRow: frame check, estimate,
+/// state, setpoint, error, v1..v4, thruster voltages, here the ones acting at the end of the
+/// period) and the simulator's truth and physics.
+struct TelemetryRow : pipeline::FrameRow {
   geometry::Isometry3 true_H_T_M = geometry::Isometry3::Identity();  ///< simulator truth
-  geometry::Isometry3 est_H_T_M = geometry::Isometry3::Identity();   ///< estimate (if estimated)
-  control::Setpoint setpoint;
-  control::PoseError error;              ///< desired - estimated (NaN when no pose used)
   control::PoseError true_error;         ///< desired - true
-  control::AxisVoltages axis_v;          ///< v1..v4 decided this period
-  control::ThrusterVoltages thruster_v;  ///< after mixing
   std::array<double, 4> thrust_n{};      ///< horizontal left, horizontal right, vertical, lateral
   std::array<double, 4> axis_force{};    ///< surge N, sway N, heave N, yaw N·m (thrusters, in V)
   geometry::Isometry3 W_T_H = geometry::Isometry3::Identity();  ///< true vehicle (camera frame) pose

@@ -38,15 +38,19 @@ Recorded Record(const sim::Scenario& s) {
   return r;
 }
 
-// Property over every period of two runs (regulation with a push, and a docking start
-// with dropped frames): replaying the images gives the same estimate, state, error and
-// voltages bit for bit. So the code on camera images is the code the simulator tests.
+// Property over every period of three runs (regulation with a push, a docking start with
+// dropped frames, the blob estimator): replaying the images gives the same frame check,
+// estimate, state, setpoint, error and voltages bit for bit. Both loops run the one
+// pipeline::DockingStep; this shows that what each feeds it (images, times, periods, ages)
+// is the same, so the code on camera images is the code the simulator tests.
 TEST(CameraLoopTest, ReplayOfTheSimulatorsImagesDecidesExactlyAsItDid) {
   sim::Scenario a = Load("regulate-push-y");
   a.duration_s = 4.0;
   sim::Scenario b = Load("dock-front-drops");
   b.duration_s = 7.0;
-  for (const sim::Scenario& s : {a, b}) {
+  sim::Scenario c = Load("dock-front-blob");
+  c.duration_s = 3.0;
+  for (const sim::Scenario& s : {a, b, c}) {
     const Recorded rec = Record(s);
     CameraLoop loop(geometry::StereoRig::Default(), s.world.marker, OptionsOf(s));
     int used = 0, dropped = 0;
@@ -54,21 +58,27 @@ TEST(CameraLoopTest, ReplayOfTheSimulatorsImagesDecidesExactlyAsItDid) {
       const sim::TelemetryRow& want = rec.rows[k];
       const CameraRow& got = loop.Process(rec.frames[k]);
       ASSERT_EQ(got.frame, want.frame) << s.name << " period " << k;
-      ASSERT_EQ(got.command.state, want.state) << s.name << " period " << k;
-      ASSERT_EQ(got.command.pose_used, want.pose_used) << s.name << " period " << k;
+      ASSERT_EQ(got.state, want.state) << s.name << " period " << k;
+      ASSERT_EQ(got.pose_used, want.pose_used) << s.name << " period " << k;
       ASSERT_EQ(got.estimated, want.estimated) << s.name << " period " << k;
       if (got.estimated) {
         ASSERT_EQ(got.fitness, want.fitness) << s.name << " period " << k;
         ASSERT_EQ(got.est_H_T_M.matrix(), want.est_H_T_M.matrix()) << s.name << " period " << k;
       }
-      ASSERT_EQ(got.command.voltages.surge_v, want.axis_v.surge_v) << s.name << " period " << k;
-      ASSERT_EQ(got.command.voltages.sway_v, want.axis_v.sway_v) << s.name << " period " << k;
-      ASSERT_EQ(got.command.voltages.yaw_v, want.axis_v.yaw_v) << s.name << " period " << k;
-      ASSERT_EQ(got.command.voltages.heave_v, want.axis_v.heave_v) << s.name << " period " << k;
-      used += got.command.pose_used;
+      ASSERT_EQ(got.age_s, want.age_s) << s.name << " period " << k;
+      ASSERT_EQ(got.setpoint.x_m, want.setpoint.x_m) << s.name << " period " << k;
+      if (got.pose_used) {
+        ASSERT_EQ(got.error.y_m, want.error.y_m) << s.name << " period " << k;
+        ASSERT_EQ(got.error.yaw_rad, want.error.yaw_rad) << s.name << " period " << k;
+      }
+      ASSERT_EQ(got.axis_v.surge_v, want.axis_v.surge_v) << s.name << " period " << k;
+      ASSERT_EQ(got.axis_v.sway_v, want.axis_v.sway_v) << s.name << " period " << k;
+      ASSERT_EQ(got.axis_v.yaw_v, want.axis_v.yaw_v) << s.name << " period " << k;
+      ASSERT_EQ(got.axis_v.heave_v, want.axis_v.heave_v) << s.name << " period " << k;
+      used += got.pose_used;
       dropped += got.frame == estimation::FrameCheck::kDropped;
     }
-    EXPECT_GT(used, 30) << s.name << ": the runs must use poses";
+    EXPECT_GT(used, s.name == "dock-front-blob" ? 10 : 30) << s.name << ": the runs must use poses";
     if (s.name == "dock-front-drops") {
       EXPECT_GT(dropped, 5) << "the drops scenario must drop frames";
     }
@@ -105,10 +115,10 @@ TEST(CameraLoopTest, BadFramesNeverDriveOnAPoseAndLeadToTheSafeState) {
       if (bad && fault == 0) f.right.release();
       if (bad && fault == 1) f.left = f.left(cv::Rect(0, 0, 320, 240)).clone();
       const CameraRow& r = loop.Process(f);
-      if (k == 19) was_servoing = r.command.state == docking::DockingState::kServoing;
+      if (k == 19) was_servoing = r.state == docking::DockingState::kServoing;
       if (bad || fault == 2) {
-        EXPECT_FALSE(r.command.pose_used) << "fault " << fault << " frame " << k;
-        EXPECT_TRUE(r.command.voltages.IsNeutral() || r.command.state != docking::DockingState::kServoing)
+        EXPECT_FALSE(r.pose_used) << "fault " << fault << " frame " << k;
+        EXPECT_TRUE(r.axis_v.IsNeutral() || r.state != docking::DockingState::kServoing)
             << "fault " << fault << " frame " << k;
       }
       if (bad && fault == 0) {
@@ -118,7 +128,7 @@ TEST(CameraLoopTest, BadFramesNeverDriveOnAPoseAndLeadToTheSafeState) {
         EXPECT_FALSE(r.estimated);
         EXPECT_FALSE(r.problem.empty()) << "the estimator's reason is kept";
       }
-      last = r.command.state;
+      last = r.state;
     }
     if (fault < 2) {
       EXPECT_TRUE(was_servoing) << "fault " << fault << ": the good frames must reach servoing";
@@ -136,7 +146,7 @@ TEST(CameraLoopTest, InvalidOptionsThrow) {
   o.period_s = 0.0;
   EXPECT_THROW(CameraLoop(geometry::StereoRig::Default(), s.world.marker, o), std::invalid_argument);
   o = OptionsOf(s);
-  o.latency_s = -1.0;
+  o.pipeline.estimator.latency_s = -1.0;
   EXPECT_THROW(CameraLoop(geometry::StereoRig::Default(), s.world.marker, o), std::invalid_argument);
 }
 
