@@ -83,9 +83,10 @@ int RunCameras(const RunArgs& a) {
   so.first_index = a.first_index;
   io::StereoSource source(so);
 
-  runtime::CameraLoopOptions lo = runtime::CameraLoopOptionsFrom(s);
+  runtime::CameraLoopOptions lo;
+  lo.pipeline = sim::PipelineOptionsOf(s);  // as the simulator builds its step
   lo.live = source.live();
-  if (!source.live()) lo.period_s = 1.0 / source.fps();
+  lo.period_s = source.live() ? s.control_period_s : 1.0 / source.fps();
   runtime::CameraLoop loop(rig, marker, lo);
 
   namespace fs = std::filesystem;

@@ -32,8 +32,6 @@ bool PipelineOptions::IsValid(std::string* field, std::string* why) const {
   if (!controller.IsValid(&w)) return fail("controller", w);
   if (!docking.IsValid(&w)) return fail("docking", w);
   if (!estimator.options.IsValid(&w)) return fail("estimator", w);
-  if (!(estimator.latency_s >= 0.0 && std::isfinite(estimator.latency_s)))
-    return fail("estimator.latency_ms", "must be finite and not negative");
   if (estimator.budget.generations > 0 && estimator.latency_s > docking.max_pose_age_s) {
     std::ostringstream os;
     os << "latency " << 1e3 * estimator.latency_s << " ms exceeds the oldest pose the controller may use ("
@@ -41,6 +39,8 @@ bool PipelineOptions::IsValid(std::string* field, std::string* why) const {
     return fail("estimator.latency_ms", os.str());
   }
   if (!estimator.budget.IsValid(&w)) return fail("estimator", w);
+  if (!(estimator.latency_s >= 0.0)) return fail("estimator.latency_ms", "must not be negative");
+  if (!std::isfinite(estimator.latency_s)) return fail("estimator.latency_ms", "must be finite");
   if (!guard.IsValid(&w)) return fail("guard", w);
   return true;
 }

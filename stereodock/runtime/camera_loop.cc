@@ -16,13 +16,6 @@ const CameraLoopOptions& Checked(const CameraLoopOptions& o) {
 
 }  // namespace
 
-CameraLoopOptions CameraLoopOptionsFrom(const sim::Scenario& s) {
-  CameraLoopOptions o;
-  o.pipeline = sim::PipelineOptionsOf(s);  // docking enabled in dock mode only, as sim::ClosedLoop
-  o.period_s = s.control_period_s;
-  return o;
-}
-
 CameraLoop::CameraLoop(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                        const CameraLoopOptions& options)
     : options_(Checked(options)),

@@ -21,20 +21,17 @@
 #include "stereodock/io/stereo_source.h"
 #include "stereodock/pipeline/docking_step.h"
 #include "stereodock/pipeline/frame_row.h"
-#include "stereodock/sim/scenario.h"
 
 namespace stereodock::runtime {
 
+/// The loop's options: the pipeline's (which live below the simulator; a scenario file's
+/// estimator, controller, docking and mode sections give them through
+/// sim::PipelineOptionsOf, as the simulator builds its own) and the source's timing.
 struct CameraLoopOptions {
   pipeline::PipelineOptions pipeline;  ///< estimator, controller, docking, frame guard, seed
   bool live = false;               ///< ages and periods from the steady clock (live cameras)
   double period_s = 1.0 / 30.0;    ///< recordings: the frame period, 1 / fps, s
 };
-
-/// The options a scenario file gives the simulator's loop: its estimator, controller,
-/// docking and mode sections and its seed (only the configuration struct of sim/ is used;
-/// nothing of the simulator itself). `period_s` is the scenario's control period.
-CameraLoopOptions CameraLoopOptionsFrom(const sim::Scenario& scenario);
 
 /// One frame's decision: the row the simulator's telemetry shares (frame index, capture
 /// time, frame check, estimate, pose age, state, voltages, the source's or estimator's problem).

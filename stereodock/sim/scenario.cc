@@ -57,17 +57,8 @@ bool Scenario::IsValid(std::string* field, std::string* why) const {
   if (!vehicle.IsValid(&w)) return fail("vehicle", w);
   if (!thruster.IsValid(&w)) return fail("thruster", w);
   if (!contact.IsValid(&w)) return fail("contact", w);
-  if (!controller.IsValid(&w)) return fail("controller", w);
-  if (!docking.IsValid(&w)) return fail("docking", w);
-  if (!estimator.options.IsValid(&w)) return fail("estimator", w);
-  if (estimator.budget.generations > 0 && estimator.latency_s > docking.max_pose_age_s) {
-    std::ostringstream os;
-    os << "latency " << 1e3 * estimator.latency_s << " ms exceeds the oldest pose the controller may use ("
-       << 1e3 * docking.max_pose_age_s << " ms, docking.max_pose_age_s): no pose would ever be used";
-    return fail("estimator.latency_ms", os.str());
-  }
-  if (!estimator.budget.IsValid(&w)) return fail("estimator", w);
-  if (!(estimator.latency_s >= 0.0)) return fail("estimator.latency_ms", "must not be negative");
+  // The estimator, controller and docking sections: the pipeline's own checks.
+  if (std::string f; !PipelineOptionsOf(*this).IsValid(&f, &w)) return fail(f, w);
   if (!disturbances.IsValid(&w)) return fail("disturbances", w);
   if (image_disturbances.occluders.size() + image_disturbances.distractors.size() >
       static_cast<std::size_t>(render::SceneRenderer::kMaxOccluders))

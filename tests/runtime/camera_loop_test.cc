@@ -15,7 +15,13 @@ namespace {
 
 using sim::testing_util::Load;
 
-CameraLoopOptions OptionsOf(const sim::Scenario& s) { return CameraLoopOptionsFrom(s); }
+// The loop's options from a scenario, as `stereodock run --scenario` builds them.
+CameraLoopOptions OptionsOf(const sim::Scenario& s) {
+  CameraLoopOptions o;
+  o.pipeline = sim::PipelineOptionsOf(s);
+  o.period_s = s.control_period_s;
+  return o;
+}
 
 struct Recorded {
   std::vector<sim::TelemetryRow> rows;
