@@ -30,6 +30,8 @@
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/runtime/camera_loop.h"
 #include "stereodock/io/stereo_source.h"
+#include "stereodock/pipeline/telemetry_csv.h"
+#include "stereodock/report/run_summary.h"
 #include "stereodock/vision/overlay.h"
 
 namespace stereodock::apps {
@@ -99,7 +101,7 @@ int RunCameras(const RunArgs& a) {
       << io::FormatScenario(s);
   }
   std::ofstream csv = OpenForWrite(out / "telemetry.csv");
-  csv << runtime::CameraCsvHeader() << '\n' << std::flush;
+  csv << pipeline::FrameCsv().Header() << '\n' << std::flush;
   std::ofstream ev = OpenForWrite(out / "events.log");
   Event(ev, 0.0, "start", source.Describe());
   Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of docs/parameters.md (no --calib)") : a.calib));
@@ -119,10 +121,12 @@ int RunCameras(const RunArgs& a) {
   g_stop = false;
   auto previous = std::signal(SIGINT, OnRunSigint);
   const bool tty = !a.quiet && isatty(fileno(stderr));  // progress on stderr, commands on stdout
-  std::map<std::string, long> checks;
-  long frames = 0, estimated = 0, detected = 0, pose_used = 0, stale_thrust = 0;
-  double est_ms = 0.0, t_first = 0.0, t_last = 0.0;
-  std::map<std::string, double> state_time;
+  // The summary's figures, frame by frame (a live run keeps no rows).
+  report::FrameTally tally(lo.pipeline.docking.max_pose_age_s);
+  long frames = 0;
+  double t_first = 0.0, t_last = 0.0;
+  double docked_at_s = -1.0;
+  std::string abort_cause;
   std::size_t transitions = 0, notes = 0;
   std::string last_check = "fresh";
   bool size_checked = false;
@@ -163,24 +167,12 @@ int RunCameras(const RunArgs& a) {
       }
       size_checked = true;
     }
-    const runtime::CameraRow& r = loop.Process(f);
+    const pipeline::FrameRow& r = loop.Process(f);
     if (frames == 0) t_first = r.t_s;
-    if (frames > 0) state_time[docking::DockingStateName(r.state)] += r.t_s - t_last;
     t_last = r.t_s;
     ++frames;
-    ++checks[estimation::FrameCheckName(r.frame)];
-    estimated += r.estimated;
-    detected += r.detected;
-    pose_used += r.pose_used;
-    // Voltages from a pose that was not this frame's fresh one; or, in the approach, sway or
-    // yaw thrust without a pose (only the approach hold may steer there, from a pose).
-    const auto& cv = r.axis_v;
-    if ((r.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > lo.pipeline.docking.max_pose_age_s)) ||
-        (!r.pose_used && r.state == docking::DockingState::kApproach &&
-         (cv.sway_v != control::kNeutralVolts || cv.yaw_v != control::kNeutralVolts)))
-      ++stale_thrust;
-    if (r.estimated) est_ms += r.estimator_ms;
-    csv << runtime::FormatCameraCsvRow(r) << '\n' << std::flush;
+    tally.Add(r, loop.last_period_s(), loop.state_machine().first_detection_time_s());
+    csv << pipeline::FrameCsv().Format(r) << '\n' << std::flush;
     if (cmd) {
       const auto& v = r.thruster_v;
       *cmd << r.t_s << ',' << docking::DockingStateName(r.state) << ',' << int(r.pose_used) << ','
@@ -194,10 +186,13 @@ int RunCameras(const RunArgs& a) {
                                     (r.problem.empty() ? std::string() : " (" + r.problem + ")"));
     last_check = check;
     const auto& tr = loop.state_machine().transitions();
-    for (; transitions < tr.size(); ++transitions)
-      Event(ev, tr[transitions].time_s, "transition",
-            std::string(docking::DockingStateName(tr[transitions].from)) + " -> " +
-                docking::DockingStateName(tr[transitions].to) + ": " + tr[transitions].cause);
+    for (; transitions < tr.size(); ++transitions) {
+      const docking::Transition& t = tr[transitions];
+      Event(ev, t.time_s, "transition",
+            std::string(docking::DockingStateName(t.from)) + " -> " + docking::DockingStateName(t.to) + ": " + t.cause);
+      if (t.to == docking::DockingState::kDocked && docked_at_s < 0.0) docked_at_s = t.time_s;
+      if (t.to == docking::DockingState::kAborted && abort_cause.empty()) abort_cause = t.cause;
+    }
     const auto& nt = loop.state_machine().notes();
     for (; notes < nt.size(); ++notes) Event(ev, nt[notes].time_s, "hold", nt[notes].text);
     if (a.video) {
@@ -238,32 +233,27 @@ int RunCameras(const RunArgs& a) {
                               : frames == 0 ? "no_frames"
                                             : "ended";
   Event(ev, t_last, "outcome", outcome + " after " + std::to_string(frames) + " frames");
-  nlohmann::ordered_json j;
-  j["outcome"] = outcome;
-  j["source"] = source.Describe();
-  j["live"] = source.live();
-  j["frames"] = frames;
-  j["duration_s"] = frames > 0 ? t_last - t_first : 0.0;
-  j["wall_s"] = wall;
-  nlohmann::ordered_json jc = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : checks) jc[k] = v;
-  j["frame_checks"] = jc;
-  j["estimated"] = estimated;
-  j["detected"] = detected;
-  j["pose_used"] = pose_used;
-  j["stale_pose_thrust"] = stale_thrust;
-  j["mean_estimator_ms"] = estimated > 0 ? est_ms / estimated : 0.0;
-  j["first_detection_s"] = loop.state_machine().first_detection_time_s();
-  j["final_state"] = docking::DockingStateName(final_state);
-  j["docking_attempts"] = loop.state_machine().docking_attempts();
-  nlohmann::ordered_json js = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : state_time) js[k] = v;
-  j["time_in_state_s"] = js;
+  // The one run summary (report/run_summary.h), as `simulate` writes it; the truth fields null.
+  report::CameraRunInfo info;
+  info.scenario = s.name;
+  info.seed = s.seed;
+  info.outcome = outcome;
+  info.source = source.Describe();
+  info.live = source.live();
+  info.first_detection_s = loop.state_machine().first_detection_time_s();
+  info.docked_at_s = docked_at_s;
+  info.abort_cause = abort_cause;
+  info.first_t_s = t_first;
+  info.last_t_s = t_last;
+  info.wall_time_s = wall;
+  info.final_state = final_state;
+  const report::RunSummary summary = report::Summarize(info, tally);
   {
     std::ofstream sj(out / "summary.json");
-    sj << j.dump(2) << '\n';
+    sj << report::ToJson(summary).dump(2) << '\n';
   }
-  std::cerr << "run: " << outcome << ", " << frames << " frames (" << detected << " detected, " << pose_used
+  std::cerr << "run: " << outcome << ", " << frames << " frames (" << summary.frames_detected << " detected, "
+            << summary.frames_pose_used
             << " with the pose used), final state " << docking::DockingStateName(final_state) << "; outputs in "
             << a.out << "\n";
   if (!a.no_plots && frames > 0) {

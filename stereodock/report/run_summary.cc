@@ -90,6 +90,57 @@ PushRecovery RecoverFromPush(const sim::PushParams& push, const std::vector<sim:
   return pr;
 }
 
+void FrameTally::Add(const pipeline::FrameRow& r, double period_s, double first_detection_s, bool skipped) {
+  ++s_.frames;
+  if (r.estimated) {
+    ++s_.frames_estimated;
+    generations_ += r.generations;
+    estimator_ms_ += r.estimator_ms;
+  }
+  if (r.frame == estimation::FrameCheck::kDropped) ++s_.frames_dropped;
+  if (r.frame == estimation::FrameCheck::kFrozen) ++s_.frames_frozen;
+  ++s_.frame_checks[estimation::FrameCheckName(r.frame)];
+  s_.frames_detected += r.detected;
+  s_.frames_pose_used += r.pose_used;
+  s_.time_in_state_s[docking::DockingStateName(r.state)] += period_s;
+  if (r.state == docking::DockingState::kDocking && previous_ != docking::DockingState::kDocking) ++s_.docking_attempts;
+  previous_ = r.state;
+  // A period skipped because the estimator is still busy (time-budget mode) did not lose
+  // the marker: it was never looked at.
+  if (skipped) return;
+  if (first_detection_s >= 0.0 && r.t_s >= first_detection_s && !r.detected) s_.lost_marker_s += period_s;
+  // Thrust that the state machine computed from a pose it did not have this period, or
+  // from a pose that was not this frame's fresh one.
+  if (!r.pose_used && (r.state == docking::DockingState::kServoing || r.state == docking::DockingState::kDocking ||
+                       r.state == docking::DockingState::kDocked) &&
+      !r.axis_v.IsNeutral())
+    ++s_.thrust_on_stale_pose;
+  if (r.pose_used && (r.frame != estimation::FrameCheck::kFresh || r.age_s > max_pose_age_s_)) ++s_.thrust_on_stale_pose;
+  // The approach's sway and yaw are 2.5 V unless the approach hold steered on this
+  // period's pose (docking.approach_hold).
+  if (!r.pose_used && r.state == docking::DockingState::kApproach &&
+      (r.axis_v.sway_v != control::kNeutralVolts || r.axis_v.yaw_v != control::kNeutralVolts))
+    ++s_.thrust_on_stale_pose;
+}
+
+void FrameTally::WriteTo(RunSummary* s) const {
+  s->frames = s_.frames;
+  s->frames_estimated = s_.frames_estimated;
+  s->frames_dropped = s_.frames_dropped;
+  s->frames_frozen = s_.frames_frozen;
+  s->frames_detected = s_.frames_detected;
+  s->frames_pose_used = s_.frames_pose_used;
+  s->frame_checks = s_.frame_checks;
+  s->time_in_state_s = s_.time_in_state_s;
+  s->docking_attempts = s_.docking_attempts;
+  s->lost_marker_s = s_.lost_marker_s;
+  s->thrust_on_stale_pose = s_.thrust_on_stale_pose;
+  if (s_.frames_estimated > 0) {
+    s->mean_generations = generations_ / s_.frames_estimated;
+    s->mean_estimator_ms = estimator_ms_ / s_.frames_estimated;
+  }
+}
+
 RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::TelemetryRow>& rows,
                      const std::vector<sim::Event>& events, sim::Outcome outcome,
                      double first_detection_s, double wall_time_s, const SummaryOptions& o) {
@@ -101,42 +152,19 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
   s.first_detection_s = first_detection_s;
   const double T = scenario.control_period_s;
   s.sim_time_s = rows.empty() ? 0.0 : rows.back().t_s + T;
-  s.frames = static_cast<int>(rows.size());
+  FrameTally tally(scenario.docking.max_pose_age_s);
+  for (const auto& r : rows) tally.Add(r, T, first_detection_s, r.fault == "estimator_busy");
+  tally.WriteTo(&s);
 
   // Phases in order of first appearance; only the pose-using states have a setpoint.
   std::vector<std::string> order;
   std::map<std::string, PhaseStats> phases;
   std::map<std::string, AxisArray> sq;
   std::vector<double> pos_err, yaw_err;
-  double gen_sum = 0, ms_sum = 0;
   bool prev_collision = false;
-  docking::DockingState prev_state = docking::DockingState::kApproach;
   for (const auto& r : rows) {
-    if (r.estimated) {
-      ++s.frames_estimated;
-      gen_sum += r.generations;
-      ms_sum += r.estimator_ms;
-    }
-    if (r.frame == estimation::FrameCheck::kDropped) ++s.frames_dropped;
-    if (r.frame == estimation::FrameCheck::kFrozen) ++s.frames_frozen;
     if (r.collision && !prev_collision) ++s.collisions;
     prev_collision = r.collision;
-    if (r.state == docking::DockingState::kDocking && prev_state != docking::DockingState::kDocking) ++s.docking_attempts;
-    prev_state = r.state;
-    // A period skipped because the estimator is still busy (time-budget mode) did not lose
-    // the marker: it was never looked at.
-    if (first_detection_s >= 0.0 && r.t_s >= first_detection_s && !r.detected && r.fault != "estimator_busy")
-      s.lost_marker_s += T;
-    // Thrust that the state machine computed from a pose it did not have this period.
-    if (!r.pose_used && r.fault != "estimator_busy" && (r.state == docking::DockingState::kServoing || r.state == docking::DockingState::kDocking ||
-                         r.state == docking::DockingState::kDocked) &&
-        !r.axis_v.IsNeutral())
-      ++s.thrust_on_stale_pose;
-    // The approach's sway and yaw are 2.5 V unless the approach hold steered on this
-    // period's pose (docking.approach_hold).
-    if (!r.pose_used && r.fault != "estimator_busy" && r.state == docking::DockingState::kApproach &&
-        (r.axis_v.sway_v != control::kNeutralVolts || r.axis_v.yaw_v != control::kNeutralVolts))
-      ++s.thrust_on_stale_pose;
     const bool servo = r.state == docking::DockingState::kServoing || r.state == docking::DockingState::kDocking ||
                        r.state == docking::DockingState::kDocked;
     if (!servo) continue;
@@ -166,10 +194,6 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
     for (int a = 0; a < 4; ++a) p.rms[a] = std::sqrt(sq[name][a] / std::max(1, p.periods));
     s.phases.push_back(p);
   }
-  if (s.frames_estimated > 0) {
-    s.mean_generations = gen_sum / s.frames_estimated;
-    s.mean_estimator_ms = ms_sum / s.frames_estimated;
-  }
   s.est_position_error_median_m = Quantile(pos_err, 0.5);
   s.est_position_error_p95_m = Quantile(pos_err, 0.95);
   s.est_position_error_max_m = pos_err.empty() ? 0.0 : *std::max_element(pos_err.begin(), pos_err.end());
@@ -193,6 +217,26 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
   return s;
 }
 
+RunSummary Summarize(const CameraRunInfo& info, const FrameTally& tally) {
+  RunSummary s;
+  s.simulated = false;
+  s.scenario = info.scenario;
+  s.seed = info.seed;
+  s.outcome = info.outcome;
+  s.wall_time_s = info.wall_time_s;
+  s.first_detection_s = info.first_detection_s;
+  s.docked_at_s = info.docked_at_s;
+  if (info.outcome == "docked" && info.first_detection_s >= 0.0 && info.docked_at_s >= 0.0)
+    s.time_to_dock_s = info.docked_at_s - info.first_detection_s;
+  s.abort_cause = info.abort_cause;
+  tally.WriteTo(&s);
+  s.source = info.source;
+  s.live = info.live;
+  s.duration_s = s.frames > 0 ? info.last_t_s - info.first_t_s : 0.0;
+  s.final_state = docking::DockingStateName(info.final_state);
+  return s;
+}
+
 nlohmann::ordered_json ToJson(const RunSummary& s) {
   using nlohmann::ordered_json;
   ordered_json j;
@@ -202,9 +246,10 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
   j["time_to_dock_s"] = s.time_to_dock_s >= 0 ? ordered_json(s.time_to_dock_s) : ordered_json(nullptr);
   j["first_detection_s"] = s.first_detection_s >= 0 ? ordered_json(s.first_detection_s) : ordered_json(nullptr);
   j["docked_at_s"] = s.docked_at_s >= 0 ? ordered_json(s.docked_at_s) : ordered_json(nullptr);
-  j["sim_time_s"] = s.sim_time_s;
+  const ordered_json unknown(nullptr);  // needs the simulator's truth: null for a camera run
+  j["sim_time_s"] = s.simulated ? ordered_json(s.sim_time_s) : unknown;
   j["wall_time_s"] = s.wall_time_s;
-  j["realtime_factor"] = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  j["realtime_factor"] = s.simulated ? ordered_json(s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0) : unknown;
   ordered_json phases = ordered_json::array();
   for (const auto& p : s.phases) {
     ordered_json pj;
@@ -219,7 +264,7 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
     }
     phases.push_back(pj);
   }
-  j["phases"] = phases;
+  j["phases"] = s.simulated ? phases : unknown;
   ordered_json pushes = ordered_json::array();
   for (const auto& p : s.pushes) {
     ordered_json pj;
@@ -246,9 +291,9 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
     pj["axis_recovery_s"] = recoveries;
     pushes.push_back(pj);
   }
-  j["pushes"] = pushes;
+  j["pushes"] = s.simulated ? pushes : unknown;
   j["lost_marker_s"] = s.lost_marker_s;
-  j["collisions"] = s.collisions;
+  j["collisions"] = s.simulated ? ordered_json(s.collisions) : unknown;
   j["docking_attempts"] = s.docking_attempts;
   j["abort_cause"] = s.abort_cause.empty() ? ordered_json(nullptr) : ordered_json(s.abort_cause);
   j["frames"] = s.frames;
@@ -257,11 +302,29 @@ nlohmann::ordered_json ToJson(const RunSummary& s) {
   j["frames_frozen"] = s.frames_frozen;
   j["mean_generations_per_frame"] = s.mean_generations;
   j["mean_estimator_ms"] = s.mean_estimator_ms;
-  j["estimation_error"] = {{"position_median_mm", 1000 * s.est_position_error_median_m},
-                           {"position_p95_mm", 1000 * s.est_position_error_p95_m},
-                           {"position_max_mm", 1000 * s.est_position_error_max_m},
-                           {"yaw_median_deg", s.est_yaw_error_median_rad * 180 / M_PI}};
+  if (s.simulated) {
+    j["estimation_error"] = {{"position_median_mm", 1000 * s.est_position_error_median_m},
+                             {"position_p95_mm", 1000 * s.est_position_error_p95_m},
+                             {"position_max_mm", 1000 * s.est_position_error_max_m},
+                             {"yaw_median_deg", s.est_yaw_error_median_rad * 180 / M_PI}};
+  } else {
+    j["estimation_error"] = unknown;
+  }
   j["thrust_on_stale_pose"] = s.thrust_on_stale_pose;
+  if (!s.simulated) {
+    j["source"] = s.source;
+    j["live"] = s.live;
+    j["duration_s"] = s.duration_s;
+    j["final_state"] = s.final_state;
+    j["frames_detected"] = s.frames_detected;
+    j["frames_pose_used"] = s.frames_pose_used;
+    ordered_json checks = ordered_json::object();
+    for (const auto& [k, v] : s.frame_checks) checks[k] = v;
+    j["frame_checks"] = checks;
+    ordered_json states = ordered_json::object();
+    for (const auto& [k, v] : s.time_in_state_s) states[k] = v;
+    j["time_in_state_s"] = states;
+  }
   return j;
 }
 

@@ -1,14 +1,18 @@
-// The summary of one closed-loop run (summary.json): outcome, time to dock from the first
-// detection, RMS and max error per axis in each phase, peak error and recovery time after
-// each push, time without the marker, estimation accuracy against the simulator's truth.
+// The summary of one run (summary.json), of `stereodock simulate` and of `stereodock run`
+// alike: outcome, time to dock from the first detection, time without the marker, frames
+// and their checks, the estimator's load, thrust on a stale pose; and, where the simulator's
+// truth is known, RMS and max error per axis in each phase, peak error and recovery time
+// after each push, collisions and estimation accuracy (null for a camera run).
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "stereodock/pipeline/frame_row.h"
 #include "stereodock/sim/closed_loop.h"
 
 namespace stereodock::report {
@@ -66,7 +70,58 @@ struct RunSummary {
   /// |estimate - truth| while the pose was used: position (m) and yaw (rad).
   double est_position_error_median_m = 0.0, est_position_error_p95_m = 0.0,
          est_position_error_max_m = 0.0, est_yaw_error_median_rad = 0.0;
-  int thrust_on_stale_pose = 0;  ///< periods that thrusted from a missing/stale pose (must be 0)
+  /// Frames whose voltages came from a pose that was not this frame's fresh one, or that
+  /// thrusted without a pose (must be 0).
+  int thrust_on_stale_pose = 0;
+
+  /// The rows carry the simulator's truth. False for a camera run (`stereodock run`):
+  /// sim_time_s, the phases, pushes, collisions and estimation errors are then unknown
+  /// (null in summary.json), and the fields below are written.
+  bool simulated = true;
+  std::string source;            ///< a camera run's stereo source (io::StereoSource::Describe)
+  bool live = false;             ///< live cameras
+  double duration_s = 0.0;       ///< capture time of the last frame minus the first's
+  std::string final_state;       ///< the state machine's state after the last frame
+  int frames_detected = 0, frames_pose_used = 0;
+  std::map<std::string, int> frame_checks;        ///< frames per frame-guard verdict
+  std::map<std::string, double> time_in_state_s;  ///< control periods per docking state, s
+};
+
+/// The summary's figures that need no truth, accumulated frame by frame (a live camera
+/// run keeps no rows): frames, checks, detections, estimator load, lost marker time, docking
+/// attempts, stale-pose thrust, time per state.
+class FrameTally {
+ public:
+  /// `max_pose_age_s`: the oldest pose the controller may use (docking.max_pose_age_s).
+  explicit FrameTally(double max_pose_age_s) : max_pose_age_s_(max_pose_age_s) {}
+  /// One frame, lasting `period_s` (its control period); `first_detection_s` the state
+  /// machine's first detection so far (< 0: none).
+  /// A simulator period skipped because the estimator was busy counts as a frame, not as a
+  /// lost marker or a decision.
+  void Add(const pipeline::FrameRow& row, double period_s, double first_detection_s, bool skipped = false);
+  /// Writes the tally into `summary` (frames ... time_in_state_s).
+  void WriteTo(RunSummary* summary) const;
+
+ private:
+  double max_pose_age_s_;
+  RunSummary s_;
+  double generations_ = 0.0, estimator_ms_ = 0.0;
+  docking::DockingState previous_ = docking::DockingState::kApproach;
+};
+
+/// What a camera run's summary needs besides its frames.
+struct CameraRunInfo {
+  std::string scenario;        ///< the configuration's name
+  std::uint64_t seed = 0;
+  std::string outcome;         ///< docked, aborted, ended, interrupted, no_frames
+  std::string source;
+  bool live = false;
+  double first_detection_s = -1.0;
+  double docked_at_s = -1.0;   ///< the state machine's entry into docked (< 0: never)
+  std::string abort_cause;     ///< the cause of its entry into aborted, if any
+  double first_t_s = 0.0, last_t_s = 0.0;  ///< capture times of the first and last frame
+  double wall_time_s = 0.0;
+  docking::DockingState final_state = docking::DockingState::kApproach;
 };
 
 /// Tolerances used for the recovery times.
@@ -87,7 +142,12 @@ RunSummary Summarize(const sim::Scenario& scenario, const std::vector<sim::Telem
                      double first_detection_s, double wall_time_s,
                      const SummaryOptions& options = {});
 
-/// summary.json (SI units, plus *_mm and *_deg copies of the errors for reading).
+/// The summary of a camera run from its tally (`stereodock run`): the truth fields unknown.
+RunSummary Summarize(const CameraRunInfo& info, const FrameTally& tally);
+
+/// summary.json (SI units, plus *_mm and *_deg copies of the errors for reading). The keys
+/// are the same for both kinds of run, in the same order, the truth ones null for a camera
+/// run, which adds its own (source ... time_in_state_s) at the end.
 nlohmann::ordered_json ToJson(const RunSummary& s);
 
 }  // namespace stereodock::report

@@ -33,10 +33,6 @@ struct CameraLoopOptions {
   double period_s = 1.0 / 30.0;    ///< recordings: the frame period, 1 / fps, s
 };
 
-/// One frame's decision: the row the simulator's telemetry shares (frame index, capture
-/// time, frame check, estimate, pose age, state, voltages, the source's or estimator's problem).
-using CameraRow = pipeline::FrameRow;
-
 class CameraLoop {
  public:
   /// Throws std::invalid_argument on invalid options.
@@ -45,7 +41,11 @@ class CameraLoop {
   /// Decides on one frame. Never throws on a bad frame: a missing, black, frozen,
   /// mis-sized or stale image gives no pose, and the state machine's lost-marker rules
   /// take the vehicle to its safe state.
-  const CameraRow& Process(const io::StereoFrame& frame);
+  /// The row is the one the simulator's telemetry shares (pipeline/frame_row.h), written
+  /// as CSV by pipeline::FrameCsv().
+  const pipeline::FrameRow& Process(const io::StereoFrame& frame);
+  /// The control period the last frame was handed to the state machine with, s.
+  double last_period_s() const { return last_period_s_; }
 
   const docking::DockingStateMachine& state_machine() const { return step_.state_machine(); }
   const CameraLoopOptions& options() const { return options_; }
@@ -57,10 +57,7 @@ class CameraLoop {
   double last_t_s_ = 0.0;
   long last_index_ = 0;
   bool have_last_ = false;
+  double last_period_s_ = 0.0;
 };
-
-/// CSV of the rows: header and one row (SI units; names as in the simulator's telemetry).
-std::string CameraCsvHeader();
-std::string FormatCameraCsvRow(const CameraRow& row);
 
 }  // namespace stereodock::runtime

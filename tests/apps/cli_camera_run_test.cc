@@ -93,7 +93,15 @@ TEST_F(CliCameraRun, ReplayWritesEveryOutputAndDecidesAsTheSimulatorDid) {
   EXPECT_GT(predicted, 30);
   const auto j = nlohmann::json::parse(ReadText(*dir_ + "/run/summary.json"));
   EXPECT_EQ(j["frames"], 45);
-  EXPECT_EQ(j["stale_pose_thrust"], 0);
+  EXPECT_EQ(j["thrust_on_stale_pose"], 0);
+  EXPECT_TRUE(j["phases"].is_null()) << "no truth on camera images";
+  EXPECT_TRUE(j["estimation_error"].is_null());
+  const auto sj = nlohmann::json::parse(ReadText(*dir_ + "/sim/summary.json"));
+  EXPECT_EQ(j["frames_estimated"], sj["frames_estimated"]);
+  EXPECT_EQ(j["docking_attempts"], sj["docking_attempts"]);
+  EXPECT_EQ(j["lost_marker_s"], sj["lost_marker_s"]);
+  EXPECT_EQ(j["first_detection_s"], sj["first_detection_s"]);
+  for (const auto& [key, value] : sj.items()) EXPECT_TRUE(j.contains(key)) << "the run's summary lacks " << key;
   EXPECT_EQ(j["frame_checks"]["fresh"], 45);
   EXPECT_EQ(j["final_state"], "servoing");
 }

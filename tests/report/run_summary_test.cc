@@ -337,5 +337,55 @@ TEST(PushRecoveryTest, SummaryJsonHasEveryAxis) {
   EXPECT_TRUE(p["axis_recovery_s"].contains("yaw"));
 }
 
+// A camera run (`stereodock run`) is summarised by the same code from its frames alone: the
+// same keys in the same order as a simulated run's, the truth ones null, its own added at the
+// end; and the truth-free figures are the simulated run's on the same rows.
+TEST(RunSummaryTest, ACameraRunHasTheSimulatorsKeysWithTheTruthOnesNull) {
+  auto rows = Rows(60);
+  for (int i = 20; i < 35; ++i) rows[i].detected = rows[i].pose_used = false;  // 0.5 s lost
+  rows[40].frame = estimation::FrameCheck::kDropped;
+  rows[40].estimated = rows[40].detected = rows[40].pose_used = false;
+  rows[41].age_s = 0.2;  // a pose far older than docking.max_pose_age_s drove thrust
+  for (auto& r : rows) r.generations = 9;
+  const RunSummary sim = SummaryOf(rows);
+  FrameTally tally(sim::Scenario{}.docking.max_pose_age_s);
+  for (const auto& r : rows) tally.Add(r, 1.0 / 30.0, 0.0);
+  CameraRunInfo info;
+  info.outcome = "ended";
+  info.source = "left: a.mp4, right: b.mp4";
+  info.first_detection_s = 0.0;
+  info.first_t_s = rows.front().t_s;
+  info.last_t_s = rows.back().t_s;
+  info.wall_time_s = 1.0;
+  info.final_state = DockingState::kServoing;
+  const RunSummary cam = Summarize(info, tally);
+  EXPECT_FALSE(cam.simulated);
+  EXPECT_EQ(cam.frames, 60);
+  EXPECT_EQ(cam.frames_dropped, 1);
+  EXPECT_EQ(cam.frames_estimated, sim.frames_estimated);
+  EXPECT_DOUBLE_EQ(cam.lost_marker_s, sim.lost_marker_s);
+  EXPECT_NEAR(cam.lost_marker_s, 16 / 30.0, 1e-9) << "15 undetected frames and the dropped one";
+  EXPECT_EQ(cam.thrust_on_stale_pose, 1) << "the old pose";
+  EXPECT_EQ(sim.thrust_on_stale_pose, 1);
+  EXPECT_DOUBLE_EQ(cam.mean_generations, 9.0);
+  EXPECT_EQ(cam.frames_pose_used, 60 - 16);
+  EXPECT_EQ(cam.frame_checks.at("fresh"), 59);
+  EXPECT_NEAR(cam.time_in_state_s.at("servoing"), 2.0, 1e-9);
+  EXPECT_NEAR(cam.duration_s, 59 / 30.0, 1e-12);
+  const auto js = ToJson(sim), jc = ToJson(cam);
+  std::vector<std::string> sim_keys, cam_keys;
+  for (const auto& [k, v] : js.items()) sim_keys.push_back(k);
+  for (const auto& [k, v] : jc.items()) cam_keys.push_back(k);
+  ASSERT_GE(cam_keys.size(), sim_keys.size());
+  EXPECT_EQ(std::vector<std::string>(cam_keys.begin(), cam_keys.begin() + sim_keys.size()), sim_keys);
+  for (const char* k : {"sim_time_s", "realtime_factor", "phases", "pushes", "collisions", "estimation_error"})
+    EXPECT_TRUE(jc[k].is_null()) << k;
+  for (const char* k : {"source", "live", "duration_s", "final_state", "frame_checks", "time_in_state_s"}) {
+    EXPECT_TRUE(jc.contains(k)) << k;
+    EXPECT_FALSE(js.contains(k)) << k << ": a simulated run's summary.json is unchanged";
+  }
+  EXPECT_EQ(jc["thrust_on_stale_pose"], 1);
+}
+
 }  // namespace
 }  // namespace stereodock::report

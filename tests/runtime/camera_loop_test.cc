@@ -62,7 +62,7 @@ TEST(CameraLoopTest, ReplayOfTheSimulatorsImagesDecidesExactlyAsItDid) {
     int used = 0, dropped = 0;
     for (std::size_t k = 0; k < rec.frames.size(); ++k) {
       const sim::TelemetryRow& want = rec.rows[k];
-      const CameraRow& got = loop.Process(rec.frames[k]);
+      const pipeline::FrameRow& got = loop.Process(rec.frames[k]);
       ASSERT_EQ(got.frame, want.frame) << s.name << " period " << k;
       ASSERT_EQ(got.state, want.state) << s.name << " period " << k;
       ASSERT_EQ(got.pose_used, want.pose_used) << s.name << " period " << k;
@@ -120,7 +120,7 @@ TEST(CameraLoopTest, BadFramesNeverDriveOnAPoseAndLeadToTheSafeState) {
       const bool bad = k >= 20;
       if (bad && fault == 0) f.right.release();
       if (bad && fault == 1) f.left = f.left(cv::Rect(0, 0, 320, 240)).clone();
-      const CameraRow& r = loop.Process(f);
+      const pipeline::FrameRow& r = loop.Process(f);
       if (k == 19) was_servoing = r.state == docking::DockingState::kServoing;
       if (bad || fault == 2) {
         EXPECT_FALSE(r.pose_used) << "fault " << fault << " frame " << k;
