@@ -54,10 +54,6 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
   if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
   if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
-  if (!(colour_edge_clip_dn > 0.0 && colour_edge_clip_dn <= 255.0))
-    return fail("colour_edge_clip_dn must be in (0, 255]");
-  if (!(colour_edge_max_off_model >= 0.0 && colour_edge_max_off_model <= 1.0))
-    return fail("colour_edge_max_off_model must be in [0, 1]");
   if (!(partial_turn_max_deg > 0.0 && partial_turn_max_deg <= 90.0))
     return fail("partial_turn_max_deg must be in (0, 90]");
   if (partial_turn_min_edges < 3) return fail("partial_turn_min_edges must be at least 3");
@@ -204,44 +200,6 @@ Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int t
   return m;
 }
 
-// One colour profile across a mask edge point (ColourEdgeShift).
-struct ColourEdge {
-  std::optional<double> shift_px;  ///< move along the outward normal; empty: keep the mask's point
-  /// The profile contradicts the two-plateau blend model: its transition is wider than the
-  /// whole window (motion blur, strong defocus), or a plateau is clipped (no linear blend).
-  bool off_model = false;
-};
-
-// True when the colour transition across an edge point is wider than the part of
-// ColourEdgeShift's window between its two plateau quarters (1.5·half_px): the plateaus then
-// lie on the transition, and their half-way point depends on what the blur carried into the
-// window (the shading along a motion-blur streak), not on the outline. Measured on a profile
-// three times as wide (-3·half_px .. +3·half_px along `dir`, plateaus the medians of its
-// outer quarters), so that a long ramp is seen whole: the 20-80 % part of a transition is 0.6
-// of its width, so the test is more than 0.9·half_px of the profile in its 20-80 % part. A
-// lens-blurred edge (sigma up to ~1 px) passes on spheres of 8 px and more; a motion blur of
-// several pixels fails on the sides it smears along
-// (RefineTest.ColourEdgesAreRefusedWhereTheProfileIsBlurredOrClipped).
-bool TransitionWiderThanWindow(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir, double half_px,
-                               const RefineOptions& options) {
-  constexpr double kStep = 0.25;
-  const int n = static_cast<int>(std::lround(6.0 * half_px / kStep)) + 1;
-  std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j)
-    c[static_cast<std::size_t>(j)] = SampleBgr(bgr, edge + (-3.0 * half_px + j * kStep) * dir);
-  const int k = std::max(2, n / 4);
-  const Eigen::Vector3d inside = MedianBgr(c, 0, k), outside = MedianBgr(c, n - k, n);
-  const Eigen::Vector3d d = inside - outside;
-  if (d.norm() < options.colour_edge_min_contrast_dn) return false;
-  const double inv = 1.0 / d.squaredNorm();
-  int middle = 0;
-  for (const Eigen::Vector3d& x : c) {
-    const double f = (x - outside).dot(d) * inv;
-    middle += f > 0.2 && f < 0.8;
-  }
-  return middle * kStep > 0.9 * half_px;
-}
-
 // Moves an edge point found on the binary mask to where the colour profile across it is
 // half-way between the sphere's colour just inside and the background's just outside (the
 // "two-plateau" edge; for a blend of the two that is half the pixel covered, whatever the
@@ -249,25 +207,18 @@ bool TransitionWiderThanWindow(const cv::Mat& bgr, const Vec2& edge, const Vec2&
 // a few per cent of coverage, and so moves with the sphere's shading at its rim, which
 // differs between the two viewpoints (docs/fitness.md §4). Profile: `half_px` inside to
 // `half_px` outside along the outward `dir`, every 0.25 px; plateaus are the medians of its
-// outer quarters. No shift (keep the mask's point) for a low contrast, an ambiguous profile
-// (not exactly one crossing) or a shift beyond colour_edge_max_shift_px. `off_model` is set
-// whatever the shift: the half-way point is the edge only for a transition the window holds
-// (TransitionWiderThanWindow) between plateaus that are linear blends (no channel clipped at
-// colour_edge_clip_dn).
-ColourEdge ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir, double half_px,
-                           const RefineOptions& options) {
+// outer quarters. Empty (keep the mask's point) for a low contrast, an ambiguous profile (not
+// exactly one crossing) or a shift beyond colour_edge_max_shift_px.
+std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
+                                      double half_px, const RefineOptions& options) {
   constexpr double kStep = 0.25;
-  ColourEdge out;
-  out.off_model = TransitionWiderThanWindow(bgr, edge, dir, half_px, options);
   const int n = static_cast<int>(std::lround(2.0 * half_px / kStep)) + 1;
   std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) c[static_cast<std::size_t>(j)] = SampleBgr(bgr, edge + (-half_px + j * kStep) * dir);
   const int k = std::max(2, n / 4);
   const Eigen::Vector3d inside = MedianBgr(c, 0, k), outside = MedianBgr(c, n - k, n);
-  if (inside.maxCoeff() >= options.colour_edge_clip_dn || outside.maxCoeff() >= options.colour_edge_clip_dn)
-    out.off_model = true;
   const Eigen::Vector3d d = inside - outside;
-  if (d.norm() < options.colour_edge_min_contrast_dn) return out;
+  if (d.norm() < options.colour_edge_min_contrast_dn) return std::nullopt;
   const double inv = 1.0 / d.squaredNorm();
   int crossings = 0;
   double shift = 0.0;
@@ -275,14 +226,13 @@ ColourEdge ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir
   for (int j = 0; j + 1 < n; ++j) {
     const double f1 = (c[static_cast<std::size_t>(j + 1)] - outside).dot(d) * inv;
     if ((f0 >= 0.5) != (f1 >= 0.5)) {
-      if (++crossings > 1) return out;
+      if (++crossings > 1) return std::nullopt;
       shift = -half_px + (j + (f0 - 0.5) / (f0 - f1)) * kStep;
     }
     f0 = f1;
   }
-  if (crossings != 1 || std::abs(shift) > options.colour_edge_max_shift_px) return out;
-  out.shift_px = shift;
-  return out;
+  if (crossings != 1 || std::abs(shift) > options.colour_edge_max_shift_px) return std::nullopt;
+  return shift;
 }
 
 }  // namespace
@@ -290,10 +240,8 @@ ColourEdge ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir
 std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                       const cv::Mat& code, int index, const Vec3& center_C,
                                       double radius_m, double half_window_px,
-                                      const RefineOptions& options, const cv::Mat* bgr,
-                                      int* off_model_profiles) {
+                                      const RefineOptions& options, const cv::Mat* bgr) {
   std::vector<Vec2> edges;
-  if (off_model_profiles) *off_model_profiles = 0;
   const auto e = geometry::SphereSilhouette(center_C, radius_m);
   if (!e) return edges;
   const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
@@ -361,9 +309,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     if (best_abs >= 1e29) continue;
     Vec2 edge = q0 + best_s * dir;
     if (colour_half_px > 0.0) {
-      const ColourEdge ce = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options);
-      if (ce.shift_px) edge += *ce.shift_px * dir;
-      if (ce.off_model && off_model_profiles) ++*off_model_profiles;
+      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options)) edge += *shift * dir;
     }
     edges.push_back(edge);
   }
@@ -512,32 +458,18 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
     rays.clear();
     coverage = 1.0;
     const double r_now = options.fit_radius ? radius_m * std::exp(p[3]) : radius_m;
-    // Colour edges for this sphere in both cameras, or the mask's in both: a sphere whose
-    // colour profiles contradict the blend model in more than colour_edge_max_off_model of
-    // its directions in either camera (blurred, clipped) keeps the mask's edges in both, so
-    // that the two views' edges are found alike and the disparity keeps no bias from mixing.
-    std::array<std::vector<Vec2>, 2> edges;
-    for (bool colour = images != nullptr;; colour = false) {
-      bool off_model = false;
-      for (int c = 0; c < 2; ++c) {
-        const Side s = geometry::kSides[c];
-        const auto& cam = rig.camera(s);
-        const Vec3 c_C = rig.C_T_H(s) * Vec3(p.head<3>());
-        if (!(c_C.z() > r_now)) return std::nullopt;
-        const double r_px = cam.intrinsics().fx * r_now / c_C.z();
-        const double window = std::max(options.window_min_px, window_scale * r_px);
-        int off = 0;
-        edges[c] = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
-                                       colour ? &(*images)[c] : nullptr, &off);
-        if (static_cast<int>(edges[c].size()) < options.min_edges_per_camera) return std::nullopt;
-        off_model |= off > options.colour_edge_max_off_model * static_cast<double>(edges[c].size());
-      }
-      if (!colour || !off_model) break;
-    }
     for (int c = 0; c < 2; ++c) {
-      const auto& cam = rig.camera(geometry::kSides[c]);
-      coverage = std::min(coverage, static_cast<double>(edges[c].size()) / options.profile_directions);
-      for (const Vec2& q : edges[c]) rays.push_back({c, cam.PixelRay(q)});
+      const Side s = geometry::kSides[c];
+      const auto& cam = rig.camera(s);
+      const Vec3 c_C = rig.C_T_H(s) * Vec3(p.head<3>());
+      if (!(c_C.z() > r_now)) return std::nullopt;
+      const double r_px = cam.intrinsics().fx * r_now / c_C.z();
+      const double window = std::max(options.window_min_px, window_scale * r_px);
+      const auto edges = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
+                                             images ? &(*images)[c] : nullptr);
+      if (static_cast<int>(edges.size()) < options.min_edges_per_camera) return std::nullopt;
+      coverage = std::min(coverage, static_cast<double>(edges.size()) / options.profile_directions);
+      for (const Vec2& q : edges) rays.push_back({c, cam.PixelRay(q)});
     }
     window_scale *= 0.5;
     // Huber weights from the residuals at the current estimate (iteratively reweighted

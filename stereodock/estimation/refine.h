@@ -45,11 +45,6 @@ struct RefineOptions {
   double colour_edge_max_px = 3.0;
   double colour_edge_min_contrast_dn = 10.0;  ///< |inside - outside colour| below this: keep the mask's point
   double colour_edge_max_shift_px = 1.5;      ///< a larger move: keep the mask's point
-  double colour_edge_clip_dn = 250.0;         ///< a plateau channel at or above this is clipped
-  /// A sphere keeps the mask's edges in both cameras when more than this fraction of its
-  /// colour profiles in either camera contradict the blend model (a transition wider than
-  /// the window: motion blur, defocus; a clipped plateau).
-  double colour_edge_max_off_model = 0.25;
   bool fit_radius = true;          ///< let each sphere's apparent radius float (absorbs
                                    ///< uniform mask erosion or dilation)
   double radius_prior_sigma = 0.05;///< prior std-dev of the log radius scale
@@ -153,15 +148,12 @@ geometry::Isometry3 FitMarkerPoseSubset(const marker::MarkerModel& marker,
 /// Sub-pixel silhouette edge points of sphere `index` in one code image, searched along
 /// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`;
 /// with `bgr` (that camera's image) each point then moved to the colour profile's half-way
-/// point. Returns pixel positions. Exposed for tests and overlays. `off_model_profiles`
-/// (optional) receives how many colour profiles contradicted the two-plateau blend model
-/// (a transition wider than the window, a clipped plateau; RefineOptions::colour_edge_max_off_model).
+/// point. Returns pixel positions. Exposed for tests and overlays.
 std::vector<geometry::Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                                 const cv::Mat& code, int index,
                                                 const geometry::Vec3& center_C,
                                                 double radius_m, double half_window_px,
                                                 const RefineOptions& options,
-                                                const cv::Mat* bgr = nullptr,
-                                                int* off_model_profiles = nullptr);
+                                                const cv::Mat* bgr = nullptr);
 
 }  // namespace stereodock::estimation

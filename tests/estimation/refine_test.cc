@@ -204,36 +204,6 @@ TEST_F(RefineTest, LazyEdgeSearchMatchesTheExhaustiveOneExactly) {
   EXPECT_GT(points, 3000) << "the cases must exercise the search";
 }
 
-// A red disc of radius `r_img` px at `q` (each pixel's coverage from 8x8 sub-samples), its rim
-// darkening by up to `dark` towards the direction `side`, on a grey `bg` DN background, blurred
-// by a Gaussian of `blur` px as a lens does (the colour-edge tests below).
-cv::Mat ShadedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
-                        double dark, double side, double bg) {
-  // The disc's neighbourhood at 8x, box-filtered down (each pixel's coverage), then blurred.
-  constexpr int kS = 8;
-  const int half = static_cast<int>(r_img) + 6;
-  const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
-  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
-  for (int y = 0; y < hi.rows; ++y)
-    for (int x = 0; x < hi.cols; ++x) {
-      // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
-      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
-      const double rho = std::hypot(px, py) / r_img;
-      if (rho > 1.0) continue;
-      const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
-      const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
-      hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
-                                         static_cast<float>(220 * shade));
-    }
-  cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
-  cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
-  lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
-  cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
-  cv::Mat bgr;
-  img.convertTo(bgr, CV_8UC3);
-  return bgr;
-}
-
 // Colour edges (docs/fitness.md §4, 2a): a sphere image whose rim darkens towards one side
 // (a light beside the camera), blurred as a lens does, on a grey background. The mask's edge
 // sits at a few per cent coverage, so it lies outside the outline by about the blur and by
@@ -255,7 +225,28 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
     const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
     const double blur = 0.5 + 0.5 * u(rng), dark = 0.5 * u(rng), side = 2.0 * M_PI * u(rng);
     const double bg = 60.0 + 140.0 * u(rng);
-    const cv::Mat bgr = ShadedDiscImage(cam, q, r_img, blur, dark, side, bg);
+    // The disc's neighbourhood at 8x, box-filtered down (each pixel's coverage), then blurred.
+    constexpr int kS = 8;
+    const int half = static_cast<int>(r_img) + 6;
+    const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
+    cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
+    for (int y = 0; y < hi.rows; ++y)
+      for (int x = 0; x < hi.cols; ++x) {
+        // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
+        const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
+        const double rho = std::hypot(px, py) / r_img;
+        if (rho > 1.0) continue;
+        const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
+        const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
+        hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
+                                           static_cast<float>(220 * shade));
+      }
+    cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
+    cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
+    lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
+    cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
+    cv::Mat bgr;
+    img.convertTo(bgr, CV_8UC3);
     vision::HueMasker masker(marker_);
     vision::StereoCodes codes;
     masker.ComputeStereo(bgr, bgr, &codes);
@@ -284,53 +275,6 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
   EXPECT_LT(rc, 0.5 * rm);
   EXPECT_LT(cc, 0.5 * cm);
   EXPECT_LT(cc, 0.05);
-}
-
-// The colour edges' model check (docs/fitness.md §4, 2a): the half-way point of the colour
-// profile is the outline only for a sharp transition between linear blends. The seeded discs
-// of the test above: lens-blurred, most of their profiles fit the model (the sphere keeps its
-// colour edges); the same discs smeared by a horizontal motion blur of 9 px, or brightened
-// until a channel clips, contradict it in more than colour_edge_max_off_model of their
-// directions, so the refinement takes the mask's edges for the sphere in both cameras.
-TEST_F(RefineTest, ColourEdgesAreRefusedWhereTheProfileIsBlurredOrClipped) {
-  std::mt19937_64 rng(20261225);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
-  const double r_m = 0.02;
-  const RefineOptions o;
-  vision::HueMasker masker(marker_);
-  auto off_model_fraction = [&](const cv::Mat& bgr, const Vec3& at_C) {
-    vision::StereoCodes codes;
-    masker.ComputeStereo(bgr, bgr, &codes);
-    int off = -1;
-    const auto edges = FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o, &bgr, &off);
-    EXPECT_GE(edges.size(), 24u);
-    return edges.empty() ? 1.0 : static_cast<double>(off) / static_cast<double>(edges.size());
-  };
-  std::vector<double> sharp, blurred, clipped;
-  for (int k = 0; k < 30; ++k) {
-    const double r_px = 8.0 + 22.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
-    const double r_img = cam.intrinsics().fx * r_m / std::sqrt(z * z - r_m * r_m);
-    const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
-    const double blur = 0.5 + 0.5 * u(rng), dark = 0.5 * u(rng), side = 2.0 * M_PI * u(rng);
-    const double bg = 60.0 + 40.0 * u(rng);
-    const Vec3 at_C(( q.x() - cam.intrinsics().cx) / cam.intrinsics().fx * z,
-                    (q.y() - cam.intrinsics().cy) / cam.intrinsics().fy * z, z);
-    const cv::Mat bgr = ShadedDiscImage(cam, q, r_img, blur, dark, side, bg);
-    sharp.push_back(off_model_fraction(bgr, at_C));
-    cv::Mat smeared, bright;
-    cv::blur(bgr, smeared, cv::Size(9, 1), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    blurred.push_back(off_model_fraction(smeared, at_C));
-    bgr.convertTo(bright, CV_8UC3, 1.6);  // red 220 DN -> clipped at 255
-    clipped.push_back(off_model_fraction(bright, at_C));
-  }
-  std::printf("off-model fraction of the profiles, max over discs: sharp %.2f; min: motion blur %.2f, "
-              "clipped %.2f\n", testing::Quantile(sharp, 1.0), testing::Quantile(blurred, 0.0),
-              testing::Quantile(clipped, 0.0));
-
-  EXPECT_LT(testing::Quantile(sharp, 1.0), o.colour_edge_max_off_model);
-  EXPECT_GT(testing::Quantile(blurred, 0.0), o.colour_edge_max_off_model);
-  EXPECT_GT(testing::Quantile(clipped, 0.0), o.colour_edge_max_off_model);
 }
 
 TEST_F(RefineTest, RecoversThePoseFromPerturbedStarts) {
