@@ -19,6 +19,9 @@ inline bool HasAvx2() { return stereodock::internal::CpuHasAvx2(); }
 // (Helpers instead of lambdas: a lambda would not inherit the target attribute.)
 #define STEREODOCK_AVX2 __attribute__((target("avx2")))
 
+// Every lane v.
+STEREODOCK_AVX2 inline __m256 Splat8(float v) { return _mm256_set1_ps(v); }
+// Per lane m ? x : y (m all ones or zero).
 STEREODOCK_AVX2 inline __m256 Sel8(__m256 m, __m256 x, __m256 y) { return _mm256_blendv_ps(y, x, m); }
 // Offsets (3 floats an entry) of the transmittance table entries of distances d (Trans).
 STEREODOCK_AVX2 inline __m256i TransIndex8(__m256 d, __m256 tscale, __m256i tlast) {

@@ -47,7 +47,7 @@ void SceneRenderer::Impl::TraceBoxes(const CameraFrame& f, const V3& d_C, unsign
         const float inside = p.x - face_x;
         hit->t = t + ts;
         hit->n_C = f.R_CM * n_M;
-        hit->albedo = ToV3(o.look.hole_bgr);
+        hit->albedo = ToV3(options.look.hole_bgr);
         hit->id = kIdHole;
         // Ambient reaches the inside only through the entrance.
         hit->ao = 0.6f * std::exp(-inside / hole_r);
@@ -87,7 +87,7 @@ LightVis SceneRenderer::Impl::BoxLightVis(const CameraFrame& f, const V3& p_C, c
     const double dist = to.norm();
     if (!(dist > 0.0) || Dot(n_C, f.led[k].pos_C - p_C) <= 0.f) continue;
     v.led[k] = static_cast<float>(
-        marker_shadows.Visibility(p_M, to / dist, std::atan(o.shadows.led_radius_m / dist), dist));
+        marker_shadows.Visibility(p_M, to / dist, std::atan(options.shadows.led_radius_m / dist), dist));
   }
   return v;
 }
@@ -121,15 +121,14 @@ STEREODOCK_AVX2 inline __m256 IntersectBox8(__m256 ox, __m256 oy, __m256 oz, __m
 
 // TraceBoxes for the lanes of `bl` (same operations): the nearest box among each lane's bits.
 STEREODOCK_AVX2 void TraceBoxesAvx2(const BoxConsts& k, BoxLanes* bl) {
-#define set _mm256_set1_ps
   const __m256 cx = _mm256_load_ps(bl->dx), cy = _mm256_load_ps(bl->dy), cz = _mm256_load_ps(bl->dz);
   const M3& R = k.R_MC;
-  const __m256 dx = Dot8(set(R.r0.x), set(R.r0.y), set(R.r0.z), cx, cy, cz);
-  const __m256 dy = Dot8(set(R.r1.x), set(R.r1.y), set(R.r1.z), cx, cy, cz);
-  const __m256 dz = Dot8(set(R.r2.x), set(R.r2.y), set(R.r2.z), cx, cy, cz);
-  const __m256 one = set(1.f);
+  const __m256 dx = Dot8(Splat8(R.r0.x), Splat8(R.r0.y), Splat8(R.r0.z), cx, cy, cz);
+  const __m256 dy = Dot8(Splat8(R.r1.x), Splat8(R.r1.y), Splat8(R.r1.z), cx, cy, cz);
+  const __m256 dz = Dot8(Splat8(R.r2.x), Splat8(R.r2.y), Splat8(R.r2.z), cx, cy, cz);
+  const __m256 one = Splat8(1.f);
   const __m256 ix = _mm256_div_ps(one, dx), iy = _mm256_div_ps(one, dy), iz = _mm256_div_ps(one, dz);
-  const __m256 ox = set(k.o_M.x), oy = set(k.o_M.y), oz = set(k.o_M.z);
+  const __m256 ox = Splat8(k.o_M.x), oy = Splat8(k.o_M.y), oz = Splat8(k.o_M.z);
   const __m256i bits = _mm256_load_si256(reinterpret_cast<const __m256i*>(bl->bits));
   const __m256i zi = _mm256_setzero_si256();
   const __m256 want_block = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_and_si256(bits, _mm256_set1_epi32(1)), zi));
@@ -137,15 +136,15 @@ STEREODOCK_AVX2 void TraceBoxesAvx2(const BoxConsts& k, BoxLanes* bl) {
   __m256 fb, fp;
   const __m256 tb = IntersectBox8(ox, oy, oz, ix, iy, iz, k.block_lo, k.block_hi, &fb);
   const __m256 tp = IntersectBox8(ox, oy, oz, ix, iy, iz, k.plate_lo, k.plate_hi, &fp);
-  const __m256 nohit = set(kNoHit);
+  const __m256 nohit = Splat8(kNoHit);
   const __m256 use_b = _mm256_and_ps(want_block, _mm256_cmp_ps(tb, nohit, _CMP_LT_OQ));
   const __m256 t1 = Sel8(use_b, tb, nohit);
   // The hole: entering the block's face 0 within the hole's radius.
-  const __m256 qy = _mm256_sub_ps(_mm256_add_ps(oy, _mm256_mul_ps(dy, tb)), set(k.hole_y));
-  const __m256 qz = _mm256_sub_ps(_mm256_add_ps(oz, _mm256_mul_ps(dz, tb)), set(k.hole_z));
+  const __m256 qy = _mm256_sub_ps(_mm256_add_ps(oy, _mm256_mul_ps(dy, tb)), Splat8(k.hole_y));
+  const __m256 qz = _mm256_sub_ps(_mm256_add_ps(oz, _mm256_mul_ps(dz, tb)), Splat8(k.hole_z));
   const __m256 in_hole = _mm256_and_ps(
       _mm256_and_ps(use_b, _mm256_cmp_ps(fb, _mm256_setzero_ps(), _CMP_EQ_OQ)),
-      _mm256_cmp_ps(_mm256_add_ps(_mm256_mul_ps(qy, qy), _mm256_mul_ps(qz, qz)), set(k.hole_r * k.hole_r), _CMP_LT_OQ));
+      _mm256_cmp_ps(_mm256_add_ps(_mm256_mul_ps(qy, qy), _mm256_mul_ps(qz, qz)), Splat8(k.hole_r * k.hole_r), _CMP_LT_OQ));
   const __m256 use_p = _mm256_and_ps(want_plate, _mm256_cmp_ps(tp, t1, _CMP_LT_OQ));
   const __m256 t = Sel8(use_p, tp, t1);
   const __m256 face = Sel8(use_p, fp, fb);
@@ -155,7 +154,6 @@ STEREODOCK_AVX2 void TraceBoxesAvx2(const BoxConsts& k, BoxLanes* bl) {
   _mm256_store_si256(reinterpret_cast<__m256i*>(bl->face), _mm256_cvttps_epi32(face));
   _mm256_store_si256(reinterpret_cast<__m256i*>(bl->which), which);
   _mm256_store_si256(reinterpret_cast<__m256i*>(bl->hole), _mm256_castps_si256(in_hole));
-#undef set
 }
 #endif
 

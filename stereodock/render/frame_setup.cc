@@ -168,155 +168,60 @@ cv::Rect BoxRect(const geometry::PinholeCamera& cam, const ViewCone& vc, const I
   return out;
 }
 
-}  // namespace
-}  // namespace internal
-
-using internal::BoxRect;
-using internal::CapsuleRects;
-using internal::SphereRect;
-
-void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const FrameEffects& fe,
-                                     const V3* T, CameraFrame* f) const {
-  const Side side = geometry::kSides[cam];
-  const auto& camera = rig.camera(side);
-  const Isometry3 W_T_C = W_T_H * rig.H_T_C(side);
-  const Isometry3 C_T_W = W_T_C.inverse();
-  const Isometry3 C_T_H = rig.C_T_H(side);
-  const Isometry3 C_T_M = C_T_W * world.station.W_T_M;
-  const Isometry3 M_T_C = C_T_M.inverse();
-  f->cam = cam;
-  f->R_WC = M3::From(W_T_C.linear());
-  f->R_CW = f->R_WC.Transposed();
-  f->o_W = V3::From(W_T_C.translation());
-  f->R_MC = M3::From(M_T_C.linear());
-  f->R_CM = f->R_MC.Transposed();
-  f->o_M = V3::From(M_T_C.translation());
-  f->up_W = V3(0.f, 0.f, -1.f);
-  f->sky_W = V3::From(o.light.sky_dir_W.normalized());
-  f->up_C = f->R_CW * f->up_W;
-  f->sky_C = f->R_CW * f->sky_W;
-  f->zrow = f->R_WC.r2;
-  f->T = T;
-  f->T_last = static_cast<int>(kLutMax / kLutStep);
-
-  const double gain = o.light.gain * fe.light_gain;
-  const float g = static_cast<float>(gain);
-  f->ambient = static_cast<float>(o.light.ambient) * g;
-  f->sky = static_cast<float>(o.light.sky) * g;
-  f->sky_radiance = static_cast<float>(o.light.sky_radiance) * g;
-  f->led_power = static_cast<float>(o.light.led_power) * g;
-  f->led_col = ToV3(o.light.led_bgr);
-  const double turbidity = fe.turbidity ? std::clamp(*fe.turbidity, 0.0, 1.0) : o.water.turbidity;
-  f->binf = ToV3(o.water.Backscatter(turbidity) * gain);
-  f->n_leds = 0;
-  if (o.light.leds_on && o.light.led_power > 0.0) {
-    const Vec3 axis_H = o.light.led_axis_H.normalized();
-    for (const Vec3& p_H : {world.vehicle.led_left_H, world.vehicle.led_right_H}) {
-      Led& l = f->led[f->n_leds++];
-      l.pos_C = V3::From(C_T_H * p_H);
-      l.axis_C = V3::From(C_T_H.linear() * axis_H);
-      l.pos_W = V3::From(W_T_H * p_H);
-      l.axis_W = V3::From(W_T_H.linear() * axis_H);
-    }
+// The small objects of a frame as they are added: each with the image rectangles it may
+// cover (none: not added), at most kMaxSmall.
+class SmallObjectList {
+ public:
+  SmallObjectList(const geometry::PinholeCamera& camera, const ViewCone& cone, CameraFrame* f)
+      : camera_(camera), cone_(cone), f_(f) {
+    f_->small.clear();
+    f_->small_rects.clear();
   }
-  if (f->n_leds == 2) {
-    f->led_mid.pos_W = (f->led[0].pos_W + f->led[1].pos_W) * 0.5f;
-    f->led_mid.axis_W = Normalized(f->led[0].axis_W + f->led[1].axis_W);
-  }
-  f->led_veil = f->n_leds > 0 ? static_cast<float>(o.water.led_backscatter_dn * turbidity * gain) : 0.f;
-  if (shadows_on) {
-    const Isometry3 M_T_W = world.station.W_T_M.inverse();
-    f->sky_M = M_T_W.linear() * o.light.sky_dir_W.normalized();
-    const Vec3 leds_H[2] = {world.vehicle.led_left_H, world.vehicle.led_right_H};
-    for (int k = 0; k < f->n_leds; ++k) f->led_M[k] = M_T_W * (W_T_H * leds_H[k]);
-  }
-
-  // Static irradiance of the pool faces (inward normals), before the depth dimming.
-  const V3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  const float gf = static_cast<float>(o.light.ground_fraction);
-  for (int k = 0; k < 6; ++k) {
-    const float hemi = gf + (1.f - gf) * (0.5f + 0.5f * Dot(normals[k], f->up_W));
-    f->pool_E[k] = f->ambient * hemi + f->sky * std::max(0.f, Dot(normals[k], f->sky_W));
-  }
-  // What a bubble reflects: the bright surface above, the lit floor below, water aside.
-  const float a_tile = static_cast<float>((o.look.tile_bgr[0] + o.look.tile_bgr[1] + o.look.tile_bgr[2]) / 3.0);
-  f->env_up = V3(1.0f, 0.98f, 0.94f) * (std::min(f->sky_radiance, 1.2f) * 255.f * 0.8f);
-  f->env_down = (T[static_cast<int>(0.75f / kLutStep)] * (f->pool_E[5] * a_tile * 255.f));
-  f->env_side = (f->binf + f->env_up) * 0.5f;
-
-  // Small objects.
-  f->small.clear();
-  f->small_rect.clear();
-  const float spec = static_cast<float>(o.light.specular);
-  auto add_sphere = [&](const Vec3& c_C, double r, std::uint8_t id, const V3& albedo, float sp) {
-    const cv::Rect rect = SphereRect(camera, cone[cam], c_C, r);
-    if (rect.area() <= 0 || static_cast<int>(f->small.size()) >= kMaxSmall) return;
+  void AddSphere(const Vec3& c_C, double r, std::uint8_t id, const V3& albedo, float spec) {
+    const cv::Rect rect = SphereRect(camera_, cone_, c_C, r);
+    if (rect.area() <= 0 || static_cast<int>(f_->small.size()) >= kMaxSmall) return;
     SmallObject ob;
     ob.kind = SmallObject::Kind::kSphere;
     ob.id = id;
     ob.albedo = albedo;
-    ob.spec = sp;
+    ob.spec = spec;
     ob.c = V3::From(c_C);
     ob.r = static_cast<float>(r);
     ob.c2mr2 = static_cast<float>(c_C.squaredNorm() - r * r);
-    ob.kappa = static_cast<float>(camera.intrinsics().fx / std::sqrt(std::max(1e-12, c_C.squaredNorm() - r * r)));
+    ob.kappa = static_cast<float>(camera_.intrinsics().fx / std::sqrt(std::max(1e-12, c_C.squaredNorm() - r * r)));
     ob.c2 = static_cast<float>(c_C.squaredNorm());
     ob.reach2 = (ob.r + 1.5f / ob.kappa) * (ob.r + 1.5f / ob.kappa);
     ob.cull_r = std::sqrt(ob.reach2) * 1.01f + 1e-5f;
     ob.cull_far = std::sqrt(ob.c2);
-    f->small_rect.emplace_back(static_cast<int>(f->small.size()), rect);
-    f->small.push_back(ob);
-  };
-  auto add_cylinder = [&](const Vec3& a_C, const Vec3& b_C, double r, std::uint8_t id,
-                          const V3& albedo, float sp) {
-    if ((b_C - a_C).norm() < 1e-9 || static_cast<int>(f->small.size()) >= kMaxSmall) return;
-    const int index = static_cast<int>(f->small.size());
-    const std::size_t before = f->small_rect.size();
-    CapsuleRects(camera, cone[cam], a_C, b_C, r, index, &f->small_rect);
-    if (f->small_rect.size() == before) return;
+    f_->small_rects.emplace_back(static_cast<int>(f_->small.size()), rect);
+    f_->small.push_back(ob);
+  }
+  void AddCylinder(const Vec3& a_C, const Vec3& b_C, double r, std::uint8_t id, const V3& albedo, float spec) {
+    if ((b_C - a_C).norm() < 1e-9 || static_cast<int>(f_->small.size()) >= kMaxSmall) return;
+    const int index = static_cast<int>(f_->small.size());
+    const std::size_t before = f_->small_rects.size();
+    CapsuleRects(camera_, cone_, a_C, b_C, r, index, &f_->small_rects);
+    if (f_->small_rects.size() == before) return;
     SmallObject ob;
     ob.kind = SmallObject::Kind::kCylinder;
     ob.id = id;
     ob.albedo = albedo;
-    ob.spec = sp;
+    ob.spec = spec;
     ob.cyl = Cylinder::Make(V3::From(a_C), V3::From(b_C), static_cast<float>(r));
     ob.cull_far = static_cast<float>(std::max(a_C.norm(), b_C.norm())) * 1.001f;
-    ob.cull_r = ob.cyl.r + ob.cull_far * 1.05f / static_cast<float>(camera.intrinsics().fx) + 1e-5f;
-    f->small.push_back(ob);
-  };
-  const auto& st = world.station;
-  const V3 metal = ToV3(o.look.metal_bgr);
-  const float metal_spec = spec * static_cast<float>(o.look.metal_gloss);
-  for (int i = 0; i < world.marker.size(); ++i) {
-    const auto& sp = world.marker.spheres[i];
-    add_sphere(C_T_M * sp.center_M, sp.radius_m, static_cast<std::uint8_t>(kIdSphere + i),
-               sphere_albedo[i], spec);
-    add_cylinder(C_T_M * Vec3::Zero(), C_T_M * sp.center_M, st.arm_radius_m, kIdMetal, metal, metal_spec);
-  }
-  add_sphere(C_T_M * Vec3::Zero(), st.post_radius_m, kIdMetal, metal, metal_spec);  // hub
-  add_cylinder(C_T_M * Vec3::Zero(), C_T_M * Vec3(st.back_x_m, 0, 0), st.post_radius_m, kIdMetal, metal,
-               metal_spec);
-  {
-    // Stand: from under the plate straight down (z_W) to the floor.
-    const Vec3 top_M(st.back_x_m + 0.5 * o.look.plate_thickness_m, 0.5 * (plate.lo.y + plate.hi.y), plate.hi.z);
-    const Vec3 top_W = world.station.W_T_M * top_M;
-    const Vec3 bottom_W(top_W.x(), top_W.y(), world.pool.depth_m);
-    if (bottom_W.z() > top_W.z())
-      add_cylinder(C_T_W * top_W, C_T_W * bottom_W, o.look.stand_radius_m, kIdStand,
-                   ToV3(o.look.stand_bgr), 0.f);
-  }
-  const V3 rod = ToV3(o.look.rod_bgr);
-  add_cylinder(C_T_H * world.vehicle.rod_base_H, C_T_H * world.vehicle.rod_tip_H,
-               world.vehicle.rod_radius_m, kIdRod, rod, 2.f * spec);
-  add_sphere(C_T_H * world.vehicle.rod_tip_H, world.vehicle.rod_radius_m, kIdRod, rod, 2.f * spec);
-  for (int k = 0; k < static_cast<int>(fe.occluders.size()); ++k) {
-    const Occluder& oc = fe.occluders[k];
-    add_sphere(C_T_W * oc.center_W, oc.radius_m, static_cast<std::uint8_t>(kIdOccluder + k),
-               ToV3(oc.bgr), 0.f);
+    ob.cull_r = ob.cyl.r + ob.cull_far * 1.05f / static_cast<float>(camera_.intrinsics().fx) + 1e-5f;
+    f_->small.push_back(ob);
   }
 
-  // Which boxes can be in front of each small object: compare the object's farthest point
-  // with each box's nearest point (distance from the camera centre).
+ private:
+  const geometry::PinholeCamera& camera_;
+  const ViewCone& cone_;
+  CameraFrame* f_;
+};
+
+// Which boxes can be in front of each small object: compare the object's farthest point
+// with each box's nearest point (distance from the camera centre).
+void FindBoxesInFront(const BoxM& block, const BoxM& plate, CameraFrame* f) {
   auto box_min_dist = [&](const BoxM& b) {
     const V3 q(std::clamp(f->o_M.x, b.lo.x, b.hi.x), std::clamp(f->o_M.y, b.lo.y, b.hi.y),
                std::clamp(f->o_M.z, b.lo.z, b.hi.z));
@@ -334,8 +239,126 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     }
     ob.occluders = (block_near < far_m ? 1u : 0u) | (plate_near < far_m ? 2u : 0u);
   }
+}
 
-  // Culling tiles.
+}  // namespace
+}  // namespace internal
+
+void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const FrameEffects& fe,
+                                     const V3* T, CameraFrame* f) const {
+  const Side side = geometry::kSides[cam];
+  const Isometry3 W_T_C = W_T_H * rig.H_T_C(side);
+  const Isometry3 C_T_W = W_T_C.inverse();
+  const Isometry3 C_T_M = C_T_W * world.station.W_T_M;
+  const Isometry3 M_T_C = C_T_M.inverse();
+  f->cam = cam;
+  f->R_WC = M3::From(W_T_C.linear());
+  f->R_CW = f->R_WC.Transposed();
+  f->o_W = V3::From(W_T_C.translation());
+  f->R_MC = M3::From(M_T_C.linear());
+  f->R_CM = f->R_MC.Transposed();
+  f->o_M = V3::From(M_T_C.translation());
+  f->up_W = V3(0.f, 0.f, -1.f);
+  f->sky_W = V3::From(options.light.sky_dir_W.normalized());
+  f->up_C = f->R_CW * f->up_W;
+  f->sky_C = f->R_CW * f->sky_W;
+  f->depth_row = f->R_WC.r2;
+  f->transmittance = T;
+  f->transmittance_last = static_cast<int>(kLutMax / kLutStep);
+  FrameLights(cam, W_T_H, fe, f);
+  FrameSmallObjects(cam, C_T_W, C_T_M, fe, f);
+  internal::FindBoxesInFront(block, plate, f);
+  FrameCulling(cam, C_T_M, f);
+}
+
+void SceneRenderer::Impl::FrameLights(int cam, const Isometry3& W_T_H, const FrameEffects& fe,
+                                      CameraFrame* f) const {
+  const Isometry3& C_T_H = rig.C_T_H(geometry::kSides[cam]);
+  const double gain = options.light.gain * fe.light_gain;
+  const float g = static_cast<float>(gain);
+  f->ambient = static_cast<float>(options.light.ambient) * g;
+  f->sky = static_cast<float>(options.light.sky) * g;
+  f->sky_radiance = static_cast<float>(options.light.sky_radiance) * g;
+  f->led_power = static_cast<float>(options.light.led_power) * g;
+  f->led_bgr = ToV3(options.light.led_bgr);
+  const double turbidity = fe.turbidity ? std::clamp(*fe.turbidity, 0.0, 1.0) : options.water.turbidity;
+  f->backscatter = ToV3(options.water.Backscatter(turbidity) * gain);
+  f->n_leds = 0;
+  if (options.light.leds_on && options.light.led_power > 0.0) {
+    const Vec3 axis_H = options.light.led_axis_H.normalized();
+    for (const Vec3& p_H : {world.vehicle.led_left_H, world.vehicle.led_right_H}) {
+      Led& l = f->led[f->n_leds++];
+      l.pos_C = V3::From(C_T_H * p_H);
+      l.axis_C = V3::From(C_T_H.linear() * axis_H);
+      l.pos_W = V3::From(W_T_H * p_H);
+      l.axis_W = V3::From(W_T_H.linear() * axis_H);
+    }
+  }
+  if (f->n_leds == 2) {
+    f->led_mid.pos_W = (f->led[0].pos_W + f->led[1].pos_W) * 0.5f;
+    f->led_mid.axis_W = Normalized(f->led[0].axis_W + f->led[1].axis_W);
+  }
+  f->led_veil = f->n_leds > 0 ? static_cast<float>(options.water.led_backscatter_dn * turbidity * gain) : 0.f;
+  if (shadows_on) {
+    const Isometry3 M_T_W = world.station.W_T_M.inverse();
+    f->sky_M = M_T_W.linear() * options.light.sky_dir_W.normalized();
+    const Vec3 leds_H[2] = {world.vehicle.led_left_H, world.vehicle.led_right_H};
+    for (int k = 0; k < f->n_leds; ++k) f->led_M[k] = M_T_W * (W_T_H * leds_H[k]);
+  }
+
+  // Static irradiance of the pool faces (inward normals), before the depth dimming.
+  const V3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const float gf = static_cast<float>(options.light.ground_fraction);
+  for (int k = 0; k < 6; ++k) {
+    const float hemi = gf + (1.f - gf) * (0.5f + 0.5f * Dot(normals[k], f->up_W));
+    f->pool_irradiance[k] = f->ambient * hemi + f->sky * std::max(0.f, Dot(normals[k], f->sky_W));
+  }
+  // What a bubble reflects: the bright surface above, the lit floor below, water aside.
+  const cv::Vec3d& tile = options.look.tile_bgr;
+  const float a_tile = static_cast<float>((tile[0] + tile[1] + tile[2]) / 3.0);
+  f->env_up = V3(1.0f, 0.98f, 0.94f) * (std::min(f->sky_radiance, 1.2f) * 255.f * 0.8f);
+  f->env_down = (f->transmittance[static_cast<int>(0.75f / kLutStep)] * (f->pool_irradiance[5] * a_tile * 255.f));
+  f->env_side = (f->backscatter + f->env_up) * 0.5f;
+}
+
+void SceneRenderer::Impl::FrameSmallObjects(int cam, const Isometry3& C_T_W, const Isometry3& C_T_M,
+                                            const FrameEffects& fe, CameraFrame* f) const {
+  const Isometry3& C_T_H = rig.C_T_H(geometry::kSides[cam]);
+  internal::SmallObjectList list(rig.camera(geometry::kSides[cam]), view_cone[cam], f);
+  const float spec = static_cast<float>(options.light.specular);
+  const auto& st = world.station;
+  const V3 metal = ToV3(options.look.metal_bgr);
+  const float metal_spec = spec * static_cast<float>(options.look.metal_gloss);
+  for (int i = 0; i < world.marker.size(); ++i) {
+    const auto& sp = world.marker.spheres[i];
+    list.AddSphere(C_T_M * sp.center_M, sp.radius_m, static_cast<std::uint8_t>(kIdSphere + i), sphere_albedo[i],
+                   spec);
+    list.AddCylinder(C_T_M * Vec3::Zero(), C_T_M * sp.center_M, st.arm_radius_m, kIdMetal, metal, metal_spec);
+  }
+  list.AddSphere(C_T_M * Vec3::Zero(), st.post_radius_m, kIdMetal, metal, metal_spec);  // hub
+  list.AddCylinder(C_T_M * Vec3::Zero(), C_T_M * Vec3(st.back_x_m, 0, 0), st.post_radius_m, kIdMetal, metal,
+                   metal_spec);
+  {
+    // Stand: from under the plate straight down (z_W) to the floor.
+    const Vec3 top_M(st.back_x_m + 0.5 * options.look.plate_thickness_m, 0.5 * (plate.lo.y + plate.hi.y), plate.hi.z);
+    const Vec3 top_W = world.station.W_T_M * top_M;
+    const Vec3 bottom_W(top_W.x(), top_W.y(), world.pool.depth_m);
+    if (bottom_W.z() > top_W.z())
+      list.AddCylinder(C_T_W * top_W, C_T_W * bottom_W, options.look.stand_radius_m, kIdStand,
+                       ToV3(options.look.stand_bgr), 0.f);
+  }
+  const V3 rod = ToV3(options.look.rod_bgr);
+  list.AddCylinder(C_T_H * world.vehicle.rod_base_H, C_T_H * world.vehicle.rod_tip_H, world.vehicle.rod_radius_m,
+                   kIdRod, rod, 2.f * spec);
+  list.AddSphere(C_T_H * world.vehicle.rod_tip_H, world.vehicle.rod_radius_m, kIdRod, rod, 2.f * spec);
+  for (int k = 0; k < static_cast<int>(fe.occluders.size()); ++k) {
+    const Occluder& oc = fe.occluders[k];
+    list.AddSphere(C_T_W * oc.center_W, oc.radius_m, static_cast<std::uint8_t>(kIdOccluder + k), ToV3(oc.bgr), 0.f);
+  }
+}
+
+void SceneRenderer::Impl::FrameCulling(int cam, const Isometry3& C_T_M, CameraFrame* f) const {
+  const auto& camera = rig.camera(geometry::kSides[cam]);
   f->tile_small.assign(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
   f->tile_big.assign(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
   auto mark = [&](const cv::Rect& r, auto&& fn) {
@@ -343,18 +366,18 @@ void SceneRenderer::Impl::BuildFrame(int cam, const Isometry3& W_T_H, const Fram
     for (int ty = r.y / kTile; ty <= (r.y + r.height - 1) / kTile; ++ty)
       for (int tx = r.x / kTile; tx <= (r.x + r.width - 1) / kTile; ++tx) fn(ty * tiles_x + tx);
   };
-  for (const auto& kr : f->small_rect)
+  for (const auto& kr : f->small_rects)
     mark(kr.second, [&](int t) { f->tile_small[t] |= (std::uint64_t{1} << kr.first); });
-  f->row_small.assign(h, 0);
-  f->col_small.assign(w, 0);
-  for (const auto& kr : f->small_rect) {
+  f->row_small.assign(height, 0);
+  f->col_small.assign(width, 0);
+  for (const auto& kr : f->small_rects) {
     const std::uint64_t bit = std::uint64_t{1} << kr.first;
     const cv::Rect& r = kr.second;
     for (int y = r.y; y < r.y + r.height; ++y) f->row_small[y] |= bit;
     for (int x = r.x; x < r.x + r.width; ++x) f->col_small[x] |= bit;
   }
-  mark(BoxRect(camera, cone[cam], C_T_M, block.lo, block.hi), [&](int t) { f->tile_big[t] |= 1; });
-  mark(BoxRect(camera, cone[cam], C_T_M, plate.lo, plate.hi), [&](int t) { f->tile_big[t] |= 2; });
+  mark(internal::BoxRect(camera, view_cone[cam], C_T_M, block.lo, block.hi), [&](int t) { f->tile_big[t] |= 1; });
+  mark(internal::BoxRect(camera, view_cone[cam], C_T_M, plate.lo, plate.hi), [&](int t) { f->tile_big[t] |= 2; });
 }
 
 }  // namespace stereodock::render

@@ -52,6 +52,7 @@ struct SurfaceConsts {
 using internal::Dot8;
 using internal::Max0;
 using internal::Sel8;
+using internal::Splat8;
 using internal::Trans8;
 using internal::Beam8;
 using internal::WaterVeil8;
@@ -59,41 +60,38 @@ using internal::WaterVeil8;
 // PoolExit for 8 rays o + t d: t and face (0..5).
 STEREODOCK_AVX2 inline __m256 PoolExit8(__m256 ox, __m256 oy, __m256 oz, __m256 dx, __m256 dy, __m256 dz,
                                        const V3& hi, float depth, bool skip_top, __m256i* face) {
-#define set _mm256_set1_ps
-  const __m256 eps = set(1e-12f), neps = set(-1e-12f), nohit = set(kNoHit), zero = _mm256_setzero_ps();
-  const __m256 tx = Sel8(_mm256_cmp_ps(dx, eps, _CMP_GT_OQ), _mm256_div_ps(_mm256_sub_ps(set(hi.x), ox), dx),
-                         Sel8(_mm256_cmp_ps(dx, neps, _CMP_LT_OQ), _mm256_div_ps(_mm256_sub_ps(set(-hi.x), ox), dx), nohit));
-  const __m256 ty = Sel8(_mm256_cmp_ps(dy, eps, _CMP_GT_OQ), _mm256_div_ps(_mm256_sub_ps(set(hi.y), oy), dy),
-                         Sel8(_mm256_cmp_ps(dy, neps, _CMP_LT_OQ), _mm256_div_ps(_mm256_sub_ps(set(-hi.y), oy), dy), nohit));
-  const __m256 down = _mm256_div_ps(_mm256_sub_ps(set(depth), oz), dz);
+  const __m256 eps = Splat8(1e-12f), neps = Splat8(-1e-12f), nohit = Splat8(kNoHit), zero = _mm256_setzero_ps();
+  const __m256 tx = Sel8(_mm256_cmp_ps(dx, eps, _CMP_GT_OQ), _mm256_div_ps(_mm256_sub_ps(Splat8(hi.x), ox), dx),
+                         Sel8(_mm256_cmp_ps(dx, neps, _CMP_LT_OQ), _mm256_div_ps(_mm256_sub_ps(Splat8(-hi.x), ox), dx), nohit));
+  const __m256 ty = Sel8(_mm256_cmp_ps(dy, eps, _CMP_GT_OQ), _mm256_div_ps(_mm256_sub_ps(Splat8(hi.y), oy), dy),
+                         Sel8(_mm256_cmp_ps(dy, neps, _CMP_LT_OQ), _mm256_div_ps(_mm256_sub_ps(Splat8(-hi.y), oy), dy), nohit));
+  const __m256 down = _mm256_div_ps(_mm256_sub_ps(Splat8(depth), oz), dz);
   const __m256 up = skip_top ? nohit : Sel8(_mm256_cmp_ps(dz, neps, _CMP_LT_OQ),
-                                            _mm256_div_ps(_mm256_xor_ps(oz, set(-0.f)), dz), nohit);
+                                            _mm256_div_ps(_mm256_xor_ps(oz, Splat8(-0.f)), dz), nohit);
   __m256 tz = Sel8(_mm256_cmp_ps(dz, eps, _CMP_GT_OQ), down, up);
   tz = Sel8(_mm256_cmp_ps(tz, zero, _CMP_GT_OQ), tz, nohit);
   __m256 t = tx;
-  __m256 fc = Sel8(_mm256_cmp_ps(dx, zero, _CMP_GT_OQ), set(1.f), zero);
+  __m256 fc = Sel8(_mm256_cmp_ps(dx, zero, _CMP_GT_OQ), Splat8(1.f), zero);
   const __m256 my = _mm256_cmp_ps(ty, t, _CMP_LT_OQ);
   t = Sel8(my, ty, t);
-  fc = Sel8(my, Sel8(_mm256_cmp_ps(dy, zero, _CMP_GT_OQ), set(3.f), set(2.f)), fc);
+  fc = Sel8(my, Sel8(_mm256_cmp_ps(dy, zero, _CMP_GT_OQ), Splat8(3.f), Splat8(2.f)), fc);
   const __m256 mz = _mm256_cmp_ps(tz, t, _CMP_LT_OQ);
   t = Sel8(mz, tz, t);
-  fc = Sel8(mz, Sel8(_mm256_cmp_ps(dz, zero, _CMP_GT_OQ), set(5.f), set(4.f)), fc);
+  fc = Sel8(mz, Sel8(_mm256_cmp_ps(dz, zero, _CMP_GT_OQ), Splat8(5.f), Splat8(4.f)), fc);
   *face = _mm256_cvttps_epi32(fc);
   // std::max(t, 0.f): (t < 0) ? 0 : t.
   return Sel8(_mm256_cmp_ps(t, zero, _CMP_LT_OQ), zero, t);
-#undef set
 }
 
 // TracePool up to the ripple: the ray in W, its exit from the pool box and the exit point.
 STEREODOCK_AVX2 void SurfaceExitAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
-#define set _mm256_set1_ps
   const CameraFrame& f = *k.f;
   const M3& R = f.R_WC;
   const __m256 cx = _mm256_load_ps(s->cx), cy = _mm256_load_ps(s->cy), cz = _mm256_load_ps(s->cz);
-  const __m256 dx = Dot8(set(R.r0.x), set(R.r0.y), set(R.r0.z), cx, cy, cz);
-  const __m256 dy = Dot8(set(R.r1.x), set(R.r1.y), set(R.r1.z), cx, cy, cz);
-  const __m256 dz = Dot8(set(R.r2.x), set(R.r2.y), set(R.r2.z), cx, cy, cz);
-  const __m256 ox = set(f.o_W.x), oy = set(f.o_W.y), oz = set(f.o_W.z);
+  const __m256 dx = Dot8(Splat8(R.r0.x), Splat8(R.r0.y), Splat8(R.r0.z), cx, cy, cz);
+  const __m256 dy = Dot8(Splat8(R.r1.x), Splat8(R.r1.y), Splat8(R.r1.z), cx, cy, cz);
+  const __m256 dz = Dot8(Splat8(R.r2.x), Splat8(R.r2.y), Splat8(R.r2.z), cx, cy, cz);
+  const __m256 ox = Splat8(f.o_W.x), oy = Splat8(f.o_W.y), oz = Splat8(f.o_W.z);
   __m256i face;
   const __m256 t = PoolExit8(ox, oy, oz, dx, dy, dz, k.hi, k.depth, false, &face);
   _mm256_store_ps(s->dx, dx);
@@ -104,32 +102,30 @@ STEREODOCK_AVX2 void SurfaceExitAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
   _mm256_store_ps(s->px, _mm256_add_ps(ox, _mm256_mul_ps(dx, t)));
   _mm256_store_ps(s->py, _mm256_add_ps(oy, _mm256_mul_ps(dy, t)));
   _mm256_store_ps(s->pz, _mm256_add_ps(oz, _mm256_mul_ps(dz, t)));
-#undef set
 }
 
 // TracePool's surface branch from the ripple to the reflected leg's end: Fresnel R, the
 // reflected ray, its exit from the pool (surface skipped), the exit point, path and cosine.
 STEREODOCK_AVX2 void SurfaceReflectAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
-#define set _mm256_set1_ps
-  const __m256 one = set(1.f);
+  const __m256 one = Splat8(1.f);
   const __m256 dx = _mm256_load_ps(s->dx), dy = _mm256_load_ps(s->dy), dz = _mm256_load_ps(s->dz);
   const __m256 n0 = _mm256_load_ps(s->r0), n1 = _mm256_load_ps(s->r1);
   const __m256 ninv = _mm256_div_ps(one, _mm256_sqrt_ps(Dot8(n0, n1, one, n0, n1, one)));
   const __m256 nx = _mm256_mul_ps(n0, ninv), ny = _mm256_mul_ps(n1, ninv), nz = _mm256_mul_ps(one, ninv);
-  const __m256 ci = _mm256_xor_ps(Dot8(dx, dy, dz, nx, ny, nz), set(-0.f));
-  const __m256 s2t = _mm256_mul_ps(set(kWaterIor * kWaterIor), Max0(_mm256_sub_ps(one, _mm256_mul_ps(ci, ci))));
+  const __m256 ci = _mm256_xor_ps(Dot8(dx, dy, dz, nx, ny, nz), Splat8(-0.f));
+  const __m256 s2t = _mm256_mul_ps(Splat8(kWaterIor * kWaterIor), Max0(_mm256_sub_ps(one, _mm256_mul_ps(ci, ci))));
   const __m256 m = _mm256_sub_ps(one, _mm256_sqrt_ps(_mm256_sub_ps(one, s2t)));
   const float r0 = 0.02f;
   // r0 + (1 - r0) * m * m * m * m * m, multiplied left to right.
-  __m256 fm = _mm256_mul_ps(set(1.f - r0), m);
+  __m256 fm = _mm256_mul_ps(Splat8(1.f - r0), m);
   for (int i = 0; i < 4; ++i) fm = _mm256_mul_ps(fm, m);
-  const __m256 Rf = Sel8(_mm256_cmp_ps(s2t, one, _CMP_LT_OQ), _mm256_add_ps(set(r0), fm), one);
-  const __m256 ci2 = _mm256_mul_ps(set(2.f), ci);
+  const __m256 Rf = Sel8(_mm256_cmp_ps(s2t, one, _CMP_LT_OQ), _mm256_add_ps(Splat8(r0), fm), one);
+  const __m256 ci2 = _mm256_mul_ps(Splat8(2.f), ci);
   const __m256 rx0 = _mm256_add_ps(dx, _mm256_mul_ps(nx, ci2));
   const __m256 ry0 = _mm256_add_ps(dy, _mm256_mul_ps(ny, ci2));
   __m256 rz0 = _mm256_add_ps(dz, _mm256_mul_ps(nz, ci2));
   // std::max(rd.z, 0.02f): (rd.z < 0.02) ? 0.02 : rd.z.
-  rz0 = Sel8(_mm256_cmp_ps(rz0, set(0.02f), _CMP_LT_OQ), set(0.02f), rz0);
+  rz0 = Sel8(_mm256_cmp_ps(rz0, Splat8(0.02f), _CMP_LT_OQ), Splat8(0.02f), rz0);
   const __m256 rinv = _mm256_div_ps(one, _mm256_sqrt_ps(Dot8(rx0, ry0, rz0, rx0, ry0, rz0)));
   const __m256 rx = _mm256_mul_ps(rx0, rinv), ry = _mm256_mul_ps(ry0, rinv), rz = _mm256_mul_ps(rz0, rinv);
   const __m256 px = _mm256_load_ps(s->px), py = _mm256_load_ps(s->py), pz = _mm256_load_ps(s->pz);
@@ -146,19 +142,17 @@ STEREODOCK_AVX2 void SurfaceReflectAvx2(const SurfaceConsts& k, SurfaceLanes* s)
   const __m256i f2 = face2;
   const __m256 is_x = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(2), f2));
   const __m256 is_y = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(4), f2));
-  const __m256 sign = set(-0.f);
+  const __m256 sign = Splat8(-0.f);
   _mm256_store_ps(s->cosn, _mm256_andnot_ps(sign, Sel8(is_x, rx, Sel8(is_y, ry, rz))));
-#undef set
 }
 
 // The rest of TracePool: ShadePoolFace's light on the reflected leg's end (albedo and face
 // irradiance per lane), the water along that leg, Fresnel with the sky, the water to the camera.
 STEREODOCK_AVX2 void SurfaceShadeAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
-#define set _mm256_set1_ps
   const CameraFrame& f = *k.f;
-  const __m256 zero = _mm256_setzero_ps(), one = set(1.f);
-  const __m256i tlast = _mm256_set1_epi32(f.T_last);
-  const float* Tf = &f.T[0].x;
+  const __m256 zero = _mm256_setzero_ps(), one = Splat8(1.f);
+  const __m256i tlast = _mm256_set1_epi32(f.transmittance_last);
+  const float* Tf = &f.transmittance[0].x;
   const __m256 qx = _mm256_load_ps(s->qx), qy = _mm256_load_ps(s->qy), qz = _mm256_load_ps(s->qz);
   __m256 tzb, tzg, tzr;
   Trans8(Tf, Max0(qz), tlast, &tzb, &tzg, &tzr);
@@ -166,12 +160,12 @@ STEREODOCK_AVX2 void SurfaceShadeAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
   __m256 eb = _mm256_mul_ps(tzb, pe), eg = _mm256_mul_ps(tzg, pe), er = _mm256_mul_ps(tzr, pe);
   const bool merged = f.n_leds == 2;
   const __m256i face = _mm256_load_si256(reinterpret_cast<const __m256i*>(s->face2));
-  const __m256 lcb = set(f.led_col.x), lcg = set(f.led_col.y), lcr = set(f.led_col.z);
-  const __m256 sign = set(-0.f);
+  const __m256 lcb = Splat8(f.led_bgr.x), lcg = Splat8(f.led_bgr.y), lcr = Splat8(f.led_bgr.z);
+  const __m256 sign = Splat8(-0.f);
   for (int i = 0; i < (merged ? 1 : f.n_leds); ++i) {
     const Led& led = merged ? f.led_mid : f.led[i];
-    const __m256 vx = _mm256_sub_ps(set(led.pos_W.x), qx), vy = _mm256_sub_ps(set(led.pos_W.y), qy),
-                 vz = _mm256_sub_ps(set(led.pos_W.z), qz);
+    const __m256 vx = _mm256_sub_ps(Splat8(led.pos_W.x), qx), vy = _mm256_sub_ps(Splat8(led.pos_W.y), qy),
+                 vz = _mm256_sub_ps(Splat8(led.pos_W.z), qz);
     const __m256 d2 = Dot8(vx, vy, vz, vx, vy, vz);
     const __m256 dist = _mm256_sqrt_ps(d2);
     const __m256 inv = _mm256_div_ps(one, dist);
@@ -188,12 +182,12 @@ STEREODOCK_AVX2 void SurfaceShadeAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
     const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(ndl, zero, _CMP_NLE_UQ), _mm256_cmp_ps(bm, zero, _CMP_NLE_UQ));
     __m256 tb, tg, tr;
     Trans8(Tf, dist, tlast, &tb, &tg, &tr);
-    const __m256 w = _mm256_div_ps(_mm256_mul_ps(_mm256_mul_ps(set((merged ? 2.f : 1.f) * f.led_power), bm), ndl), d2);
+    const __m256 w = _mm256_div_ps(_mm256_mul_ps(_mm256_mul_ps(Splat8((merged ? 2.f : 1.f) * f.led_power), bm), ndl), d2);
     eb = _mm256_add_ps(eb, _mm256_and_ps(ok, _mm256_mul_ps(_mm256_mul_ps(lcb, tb), w)));
     eg = _mm256_add_ps(eg, _mm256_and_ps(ok, _mm256_mul_ps(_mm256_mul_ps(lcg, tg), w)));
     er = _mm256_add_ps(er, _mm256_and_ps(ok, _mm256_mul_ps(_mm256_mul_ps(lcr, tr), w)));
   }
-  const __m256 v255 = set(255.f);
+  const __m256 v255 = Splat8(255.f);
   const __m256 Lb = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(s->ab), eb), v255);
   const __m256 Lg = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(s->ag), eg), v255);
   const __m256 Lr = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(s->ar), er), v255);
@@ -208,14 +202,13 @@ STEREODOCK_AVX2 void SurfaceShadeAvx2(const SurfaceConsts& k, SurfaceLanes* s) {
   const __m256 fr = _mm256_add_ps(Br, _mm256_mul_ps(_mm256_sub_ps(Lr, Br), ttr));
   const V3 sky = V3(1.0f, 0.98f, 0.94f) * (f.sky_radiance * 255.f);
   const __m256 R = _mm256_load_ps(s->R), omr = _mm256_sub_ps(one, R), bright = _mm256_load_ps(s->r2);
-  const __m256 Lsb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fb, R), _mm256_mul_ps(set(sky.x), omr)), bright);
-  const __m256 Lsg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fg, R), _mm256_mul_ps(set(sky.y), omr)), bright);
-  const __m256 Lsr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fr, R), _mm256_mul_ps(set(sky.z), omr)), bright);
+  const __m256 Lsb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fb, R), _mm256_mul_ps(Splat8(sky.x), omr)), bright);
+  const __m256 Lsg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fg, R), _mm256_mul_ps(Splat8(sky.y), omr)), bright);
+  const __m256 Lsr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(fr, R), _mm256_mul_ps(Splat8(sky.z), omr)), bright);
   Trans8(Tf, _mm256_load_ps(s->t), tlast, &ttb, &ttg, &ttr);
   _mm256_store_ps(s->ob, _mm256_add_ps(Bb, _mm256_mul_ps(_mm256_sub_ps(Lsb, Bb), ttb)));
   _mm256_store_ps(s->og, _mm256_add_ps(Bg, _mm256_mul_ps(_mm256_sub_ps(Lsg, Bg), ttg)));
   _mm256_store_ps(s->orr, _mm256_add_ps(Br, _mm256_mul_ps(_mm256_sub_ps(Lsr, Br), ttr)));
-#undef set
 }
 #endif
 
@@ -330,11 +323,11 @@ void SceneRenderer::Impl::TracePoolRays(const CameraFrame& f, const float* dxc, 
       const int face2 = s.face2[i];
       float u, v;
       internal::PoolFaceUv(world.pool, face2, V3(s.qx[i], s.qy[i], s.qz[i]), &u, &v);
-      const float fp = s.path[i] * fp_scale / std::max(s.cosn[i], 0.05f);
+      const float fp = s.path[i] * sample_angle_rad / std::max(s.cosn[i], 0.05f);
       const int level = std::clamp(internal::FloorLog2(fp / tex.texel0_m), 0, tex.levels - 1);
       const V3 albedo = tex.face[face2].Bilinear(u, v, level);
       s.ab[i] = albedo.x, s.ag[i] = albedo.y, s.ar[i] = albedo.z;
-      s.pool_e[i] = f.pool_E[face2];
+      s.pool_e[i] = f.pool_irradiance[face2];
     }
     SurfaceShadeAvx2(k, &s);
     for (int i = 0; i < lanes; ++i) {

@@ -88,30 +88,30 @@ struct CameraFrame {
   M3 R_WC, R_CW, R_MC, R_CM;
   V3 o_W, o_M;
   V3 up_C, sky_C, up_W, sky_W;
-  V3 zrow;  // depth below the surface of p_C: o_W.z + zrow·p_C
+  V3 depth_row;  // depth below the surface of p_C: o_W.z + depth_row·p_C
   Led led[2];
   int n_leds = 0;
   Led led_mid;  // both LEDs as one at their midpoint (pool walls: far compared to their spacing)
   float ambient = 0, sky = 0, led_power = 0, sky_radiance = 0;
-  V3 led_col;
-  V3 binf;
+  V3 led_bgr;
+  V3 backscatter;  // B∞ (× gain), DN
   float led_veil = 0;
-  const V3* T = nullptr;  // transmittance per channel, index = d / kLutStep
-  int T_last = 0;
+  const V3* transmittance = nullptr;  // per channel, index = d / kLutStep
+  int transmittance_last = 0;
   std::vector<SmallObject> small;
-  std::vector<std::pair<int, cv::Rect>> small_rect;  // (object, rectangle it may cover)
+  std::vector<std::pair<int, cv::Rect>> small_rects;  // (object, rectangle it may cover)
   std::vector<std::uint64_t> tile_small;  // bit k: small[k] may cover the tile
   std::vector<std::uint64_t> row_small, col_small;  // bit k: a rectangle of small[k] spans the row / column
   std::vector<std::uint8_t> tile_big;     // bit 0 block, bit 1 plate
-  float pool_E[6] = {0, 0, 0, 0, 0, 0};   // static irradiance of each pool face (× gain)
+  float pool_irradiance[6] = {0, 0, 0, 0, 0, 0};   // static irradiance of each pool face (× gain)
   geometry::Vec3 sky_M = geometry::Vec3::Zero();  // shadows only: towards the sky light, in M
   geometry::Vec3 led_M[2] = {geometry::Vec3::Zero(), geometry::Vec3::Zero()};  // shadows only: the LEDs, in M
   V3 env_up, env_side, env_down;          // bubble reflections
 
   const V3& Trans(float d) const {
     int i = static_cast<int>(d * (1.0f / kLutStep));
-    i = std::clamp(i, 0, T_last);
-    return T[i];
+    i = std::clamp(i, 0, transmittance_last);
+    return transmittance[i];
   }
 };
 

@@ -24,28 +24,32 @@ namespace internal {
 
 // Per-thread scratch memory, reused between calls.
 struct Scratch {
-  std::vector<float> low;            // reduced-pass colour, 3 floats per sample
-  std::vector<std::uint8_t> low_id;  // reduced-pass object id
-  std::vector<std::uint8_t> cell;    // extended cells: 1 when their samples' ids differ
-  std::vector<std::int16_t> hrows;   // reduced rows interpolated to full width, DN × 4
-  std::vector<std::uint8_t> need;    // full-res: which pixels to ray-cast
-  std::vector<std::uint8_t> id;      // full-res object id where need != 0
-  std::vector<int> span0, span1;     // per row: need set in [span0, span1)
-  std::vector<V3> lut;               // transmittance for a per-frame turbidity
-  cv::Vec3d lut_attenuation{-1.0, -1.0, -1.0};  // the c it was built for
+  std::vector<float> reduced_bgr;          // reduced-pass colour, 3 floats per sample
+  std::vector<std::uint8_t> reduced_id;    // reduced-pass object id
+  std::vector<std::uint8_t> reduced_id_ext;  // reduced ids with a replicated border
+  std::vector<std::uint8_t> cell_differs;  // extended cells: 1 when their samples' ids differ
+  std::vector<std::int16_t> wide_rows;     // reduced rows interpolated to full width, DN × 4
+  std::vector<std::uint8_t> marks;         // full-res: which pixels to ray-cast (kNeed*, kHasSmall)
+  std::vector<std::uint8_t> pixel_id;      // full-res object id where marks != 0
+  std::vector<int> marks_x0, marks_x1;     // per row: marks set in [marks_x0, marks_x1)
+  std::vector<V3> turbid_transmittance;    // transmittance for a per-frame turbidity
+  cv::Vec3d turbid_attenuation{-1.0, -1.0, -1.0};  // the c it was built for
   cv::Mat bubble_src;
   std::vector<const std::int8_t*> noise_rows;
-  // One reduced row of pool hits, structure of arrays (PoolRow).
-  std::vector<float> r_t, r_pz, r_u, r_v, r_fp, r_eled, r_dist, r_veil;
-  std::vector<std::int32_t> r_face;
-  std::vector<float> r_w00, r_w10, r_w01, r_w11;             // PoolRow's bilinear weights (AVX2)
-  std::vector<std::int32_t> r_p, r_q, r_iz, r_id, r_it;      // ... texel and table offsets
-  std::vector<std::uint8_t> ext_id;  // reduced ids with a replicated border
-  std::vector<std::pair<int, int>> edge_px;
-  std::vector<cv::Vec3b> edge_col;
+  // One reduced row of pool hits, structure of arrays (PoolRow): exit distance, depth of the
+  // hit, texture coordinates, texture footprint, merged-LED irradiance and distance, LED veil,
+  // the face hit; for the AVX2 gather the bilinear weights, the texel offsets of the two texel
+  // rows and the transmittance table offsets of the depth, LED distance and path.
+  std::vector<float> pool_exit_t, pool_hit_z, pool_tex_u, pool_tex_v, pool_footprint, pool_led_e,
+      pool_led_dist, pool_veil;
+  std::vector<std::int32_t> pool_face;
+  std::vector<float> pool_w00, pool_w10, pool_w01, pool_w11;
+  std::vector<std::int32_t> pool_texel_row0, pool_texel_row1, pool_trans_depth, pool_trans_led, pool_trans_path;
+  std::vector<int> surface_rays;           // PoolRow: the row's rays that reach the water surface
+  std::vector<std::pair<int, int>> edge_pixels;
+  std::vector<cv::Vec3b> edge_colours;
   std::vector<std::uint64_t> block_small;  // per culling block: small objects that may reach it
-  std::vector<std::int32_t> full_px;       // ray-cast pixels of disagreeing cells, row-major
-  std::vector<int> surface_px;             // PoolRow: the row's rays that reach the water surface
+  std::vector<std::int32_t> full_pixels;   // ray-cast pixels of disagreeing cells, row-major
 };
 
 // The transmittance table of attenuation c (1/m, B G R): entry i is exp(-c · i · kLutStep).
@@ -71,12 +75,15 @@ using internal::ViewCone;
 struct SceneRenderer::Impl {
   geometry::StereoRig rig;
   world::World world;
-  SceneRenderOptions o;
-  int w = 0, h = 0, s = 4, lw = 0, lh = 0, tiles_x = 0, tiles_y = 0;
+  SceneRenderOptions options;
+  int width = 0, height = 0;  // image size, px
+  // The reduced background grid: one sample every `background_scale` pixels, reduced_w x
+  // reduced_h samples; culling tiles of kTile x kTile pixels.
+  int background_scale = 4, reduced_w = 0, reduced_h = 0, tiles_x = 0, tiles_y = 0;
   std::vector<int> tile_j0;  // reduced samples j in [tile_j0[tx], tile_j0[tx + 1]) lie in tile column tx
-  std::vector<RayEntry> rays[2], low_rays[2];
-  std::vector<float> low_soa[2][4];  // low_rays as structure of arrays: d.x, d.y, d.z, vig
-  ViewCone cone[2];  // bounds of every pixel ray, for culling
+  std::vector<RayEntry> rays[2], reduced_rays[2];  // per pixel, per reduced sample (row-major)
+  std::vector<float> reduced_ray_soa[2][4];  // reduced_rays as structure of arrays: d.x, d.y, d.z, vig
+  ViewCone view_cone[2];  // bounds of every pixel ray, for culling
   // Culling blocks of kBlock x kBlock pixels: unit axis and max |d - axis| over their rays
   // (= 2 sin(θ/2), θ the largest angle between the axis and a pixel ray of the block).
   int blocks_x = 0, blocks_y = 0;
@@ -84,17 +91,21 @@ struct SceneRenderer::Impl {
   std::vector<float> block_spread[2];
   internal::PoolTextures tex;
   internal::NoiseTexture noise;
-  std::vector<V3> lut;  // transmittance at options' turbidity
-  // Reduced grid <-> pixels: pixel x interpolates samples cx[x], cx[x]+1 (clamped) with
-  // weight fx[x]; extended cell index = cx + 1 in 0..lw.
-  std::vector<int> cx, cy;
-  std::vector<float> fx, fy;
+  std::vector<V3> transmittance;  // at the options' turbidity (BuildTransmittance)
+  // Reduced grid <-> pixels: pixel column x interpolates the samples sample_col[x],
+  // sample_col[x] + 1 (clamped) with weight sample_col_weight[x]; likewise rows. Extended
+  // cell index = sample_col + 1 in 0..reduced_w.
+  std::vector<int> sample_col, sample_row;
+  std::vector<float> sample_col_weight, sample_row_weight;
   std::vector<int> cell_px0, cell_px1, cell_py0, cell_py1;  // pixel ranges per extended cell
-  std::vector<int> hx0, hx1;        // horizontal expansion: sample offsets (×3) per pixel
-  std::vector<std::int16_t> hw1;    // weight of the second sample ×256
-  std::vector<std::int16_t> vw1;    // vertical weight of the second row ×16, per pixel row
-  std::vector<int> vr0, vr1;        // rows of the reduced image per pixel row
-  float fp_scale = 0.01f;           // angle between reduced samples, rad (texture level)
+  // The integer interpolation to full size: per pixel column the offsets (×3) of its two
+  // samples in a reduced row and the weight of the second ×256; per pixel row its two
+  // reduced rows and the weight of the second ×16.
+  std::vector<int> hinterp_off0, hinterp_off1;
+  std::vector<std::int16_t> hinterp_w1;
+  std::vector<int> vinterp_row0, vinterp_row1;
+  std::vector<std::int16_t> vinterp_w1;
+  float sample_angle_rad = 0.01f;  // angle between reduced samples (texture level)
   // The pool textures for PoolRow's 8-wide index stage: every face's levels concatenated, and
   // per (face, level) the level's offset, 3 × stride, 1 / texel and clamps.
   std::vector<float> tex_flat;
@@ -111,9 +122,23 @@ struct SceneRenderer::Impl {
   V3 sphere_albedo[marker::MarkerModel::kMaxSpheres];
 
   Impl(const geometry::StereoRig& r, const world::World& wo, const SceneRenderOptions& op);
+  // The constructor's steps (scene_setup.cc): camera c's ray tables, view cone and reduced
+  // rays; the culling tiles and blocks; the reduced grid's interpolation weights; the pool
+  // textures for PoolRow's AVX2 stage; the block, hole and plate.
+  void BuildRayTables(int c);
+  void BuildCulling();
+  void BuildReducedGrid();
+  void FlattenPoolTextures();
+  void BuildStation();
 
   void BuildFrame(int cam, const geometry::Isometry3& W_T_H, const FrameEffects& fe, const V3* T,
                   CameraFrame* f) const;
+  // BuildFrame's steps (frame_setup.cc): the lights at the frame's gain and turbidity, the
+  // small objects with their rectangles, the culling tiles.
+  void FrameLights(int cam, const geometry::Isometry3& W_T_H, const FrameEffects& fe, CameraFrame* f) const;
+  void FrameSmallObjects(int cam, const geometry::Isometry3& C_T_W, const geometry::Isometry3& C_T_M,
+                         const FrameEffects& fe, CameraFrame* f) const;
+  void FrameCulling(int cam, const geometry::Isometry3& C_T_M, CameraFrame* f) const;
   void RenderCamera(int cam, const CameraFrame& f, const FrameEffects& fe, Scratch* sc,
                     cv::Mat* out, RenderStats* st) const;
 
@@ -146,6 +171,16 @@ struct SceneRenderer::Impl {
   // surface go through TracePool.
   void PoolRow(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
                const float* vig, int n, Scratch* sc, float* bgr) const;
+  // PoolRow's gather stage for rays [j, n) of the row, from the arithmetic stage's results in
+  // `sc` (SSE2, or the scalar reference where there is no SSE2).
+  void PoolGather(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
+                  const float* vig, int j, int n, Scratch* sc, float* bgr) const;
+#if defined(__x86_64__) && defined(__GNUC__)
+  // PoolGather with AVX2 texel and table indices, 8 rays at a time, and the row's surface rays
+  // through TracePoolRays; returns how many rays it took (a multiple of 8).
+  int PoolGatherIndexed(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
+                        const float* vig, int n, Scratch* sc, float* bgr) const;
+#endif
   // Boxes in M: nearest hit among `bits`; fills t, normal (C), albedo, id, ao.
   void TraceBoxes(const CameraFrame& f, const V3& d_C, unsigned bits, BoxHit* hit) const;
   // ShadeBox with shadows (out of line: the default path's code stays as it was).

@@ -187,16 +187,16 @@ using internal::Clamp8;
 using internal::Dot8;
 using internal::Max0;
 using internal::Sel8;
+using internal::Splat8;
 
 STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLanes* sl) {
-#define set _mm256_set1_ps
-  const __m256 zero = _mm256_setzero_ps(), one = set(1.f), half = set(0.5f);
+  const __m256 zero = _mm256_setzero_ps(), one = Splat8(1.f), half = Splat8(0.5f);
   const __m256 dx = _mm256_load_ps(sl->dx), dy = _mm256_load_ps(sl->dy), dz = _mm256_load_ps(sl->dz);
   __m256 fdepth = zero, ft = zero, fs = zero, fcov = zero, fhit = zero, have = zero;
   __m256i fk = _mm256_set1_epi32(-1), nfound = _mm256_setzero_si256(), nhit = _mm256_setzero_si256();
   std::uint64_t any = 0;
   for (int i = 0; i < 8; ++i) any |= sl->mask[i];
-  const __m256 vfxp = set(fxp);
+  const __m256 vfxp = Splat8(fxp);
   for (std::uint64_t mm = any; mm; mm &= mm - 1) {
     const int k = __builtin_ctzll(mm);
     const std::uint64_t bit = std::uint64_t{1} << k;
@@ -205,25 +205,25 @@ STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLa
     const SmallObject& ob = small[k];
     __m256 cov, t, s, hit;
     if (ob.kind == SmallObject::Kind::kSphere) {
-      const __m256 r = set(ob.r);
-      const __m256 b = Dot8(dx, dy, dz, set(ob.c.x), set(ob.c.y), set(ob.c.z));
+      const __m256 r = Splat8(ob.r);
+      const __m256 b = Dot8(dx, dy, dz, Splat8(ob.c.x), Splat8(ob.c.y), Splat8(ob.c.z));
       valid = _mm256_and_ps(valid, _mm256_cmp_ps(b, zero, _CMP_NLE_UQ));
-      const __m256 perp2 = Max0(_mm256_sub_ps(set(ob.c2), _mm256_mul_ps(b, b)));
-      valid = _mm256_and_ps(valid, _mm256_cmp_ps(perp2, set(ob.reach2), _CMP_NGE_UQ));
+      const __m256 perp2 = Max0(_mm256_sub_ps(Splat8(ob.c2), _mm256_mul_ps(b, b)));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(perp2, Splat8(ob.reach2), _CMP_NGE_UQ));
       const __m256 perp = _mm256_sqrt_ps(perp2);
-      cov = Clamp8(_mm256_sub_ps(half, _mm256_mul_ps(_mm256_sub_ps(perp, r), set(ob.kappa))), zero, one);
-      const __m256 t2 = _mm256_sub_ps(b, _mm256_sqrt_ps(_mm256_sub_ps(set(ob.r * ob.r), perp2)));
+      cov = Clamp8(_mm256_sub_ps(half, _mm256_mul_ps(_mm256_sub_ps(perp, r), Splat8(ob.kappa))), zero, one);
+      const __m256 t2 = _mm256_sub_ps(b, _mm256_sqrt_ps(_mm256_sub_ps(Splat8(ob.r * ob.r), perp2)));
       hit = _mm256_and_ps(_mm256_cmp_ps(perp, r, _CMP_LT_OQ), _mm256_cmp_ps(t2, zero, _CMP_GT_OQ));
       t = Sel8(hit, t2, b);
       s = zero;
     } else {
       const Cylinder& c = ob.cyl;
-      const __m256 r = set(c.r), len = set(c.len), bu = set(c.bu);
-      const __m256 ux = set(c.u.x), uy = set(c.u.y), uz = set(c.u.z);
-      const __m256 bx = set(c.b.x), by = set(c.b.y), bz = set(c.b.z);
+      const __m256 r = Splat8(c.r), len = Splat8(c.len), bu = Splat8(c.bu);
+      const __m256 ux = Splat8(c.u.x), uy = Splat8(c.u.y), uz = Splat8(c.u.z);
+      const __m256 bx = Splat8(c.b.x), by = Splat8(c.b.y), bz = Splat8(c.b.z);
       const __m256 du = Dot8(dx, dy, dz, ux, uy, uz);
       const __m256 n2 = _mm256_sub_ps(one, _mm256_mul_ps(du, du));
-      valid = _mm256_and_ps(valid, _mm256_cmp_ps(n2, set(1e-8f), _CMP_NLT_UQ));
+      valid = _mm256_and_ps(valid, _mm256_cmp_ps(n2, Splat8(1e-8f), _CMP_NLT_UQ));
       const __m256 db = Dot8(dx, dy, dz, bx, by, bz);
       const __m256 inv_n2 = _mm256_div_ps(one, n2);
       const __m256 tc = _mm256_mul_ps(_mm256_sub_ps(db, _mm256_mul_ps(du, bu)), inv_n2);
@@ -239,7 +239,7 @@ STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLa
       const __m256 inaxis = _mm256_and_ps(_mm256_cmp_ps(sc2, zero, _CMP_GE_OQ), _mm256_cmp_ps(sc2, len, _CMP_LE_OQ));
       cov = _mm256_and_ps(inaxis, Clamp8(_mm256_sub_ps(half, _mm256_mul_ps(_mm256_sub_ps(perp, r), _mm256_div_ps(vfxp, tc))), zero, one));
       s = Clamp8(sc2, zero, len);
-      const __m256 t2 = _mm256_sub_ps(tc, _mm256_sqrt_ps(_mm256_mul_ps(_mm256_sub_ps(set(c.r * c.r), perp2), inv_n2)));
+      const __m256 t2 = _mm256_sub_ps(tc, _mm256_sqrt_ps(_mm256_mul_ps(_mm256_sub_ps(Splat8(c.r * c.r), perp2), inv_n2)));
       const __m256 sh = _mm256_sub_ps(_mm256_mul_ps(t2, du), bu);
       hit = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(perp, r, _CMP_LT_OQ), _mm256_cmp_ps(t2, zero, _CMP_GT_OQ)),
                           _mm256_and_ps(_mm256_cmp_ps(sh, zero, _CMP_GE_OQ), _mm256_cmp_ps(sh, len, _CMP_LE_OQ)));
@@ -270,36 +270,35 @@ STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLa
   _mm256_store_si256(reinterpret_cast<__m256i*>(sl->hit), _mm256_castps_si256(fhit));
   _mm256_store_si256(reinterpret_cast<__m256i*>(sl->nfound), nfound);
   _mm256_store_si256(reinterpret_cast<__m256i*>(sl->nhit), nhit);
-#undef set
 }
 #endif
 
 }  // namespace
 
 RayEntry SceneRenderer::Impl::RayAt(int cam, float u, float v) const {
-  const float uc = std::clamp(u, 0.f, static_cast<float>(w - 1));
-  const float vc = std::clamp(v, 0.f, static_cast<float>(h - 1));
-  const int x0 = std::min(static_cast<int>(uc), w - 2), y0 = std::min(static_cast<int>(vc), h - 2);
+  const float uc = std::clamp(u, 0.f, static_cast<float>(width - 1));
+  const float vc = std::clamp(v, 0.f, static_cast<float>(height - 1));
+  const int x0 = std::min(static_cast<int>(uc), width - 2), y0 = std::min(static_cast<int>(vc), height - 2);
   const float a = uc - x0, b = vc - y0;
-  const RayEntry* r = &rays[cam][static_cast<std::size_t>(y0) * w + x0];
+  const RayEntry* r = &rays[cam][static_cast<std::size_t>(y0) * width + x0];
   auto lerp = [](const RayEntry& p, const RayEntry& q, float t) {
     return RayEntry{p.d + (q.d - p.d) * t, p.vig + (q.vig - p.vig) * t};
   };
-  const RayEntry top = lerp(r[0], r[1], a), bot = lerp(r[w], r[w + 1], a);
+  const RayEntry top = lerp(r[0], r[1], a), bot = lerp(r[width], r[width + 1], a);
   RayEntry e = lerp(top, bot, b);
   e.d = Normalized(e.d);
   return e;
 }
 
 V3 SceneRenderer::Impl::BackgroundAt(const Scratch& sc, float u, float v) const {
-  const float su = std::clamp((u + 0.5f) / s - 0.5f, 0.f, static_cast<float>(lw - 1));
-  const float sv = std::clamp((v + 0.5f) / s - 0.5f, 0.f, static_cast<float>(lh - 1));
-  const int j0 = std::min(static_cast<int>(su), std::max(0, lw - 2));
-  const int i0 = std::min(static_cast<int>(sv), std::max(0, lh - 2));
-  const int j1 = std::min(j0 + 1, lw - 1), i1 = std::min(i0 + 1, lh - 1);
+  const float su = std::clamp((u + 0.5f) / background_scale - 0.5f, 0.f, static_cast<float>(reduced_w - 1));
+  const float sv = std::clamp((v + 0.5f) / background_scale - 0.5f, 0.f, static_cast<float>(reduced_h - 1));
+  const int j0 = std::min(static_cast<int>(su), std::max(0, reduced_w - 2));
+  const int i0 = std::min(static_cast<int>(sv), std::max(0, reduced_h - 2));
+  const int j1 = std::min(j0 + 1, reduced_w - 1), i1 = std::min(i0 + 1, reduced_h - 1);
   const float a = su - j0, b = sv - i0;
   auto at = [&](int i, int j) {
-    const float* p = &sc.low[3 * (static_cast<std::size_t>(i) * lw + j)];
+    const float* p = &sc.reduced_bgr[3 * (static_cast<std::size_t>(i) * reduced_w + j)];
     return V3(p[0], p[1], p[2]);
   };
   const V3 top = at(i0, j0) + (at(i0, j1) - at(i0, j0)) * a;
@@ -315,18 +314,18 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
                                        Scratch* sc, cv::Mat* out, RenderStats* st) const {
   const bool use_avx2 = HasAvx2() && !force_sse2;
 #if defined(__x86_64__) && defined(__GNUC__)
-  const ShadeConsts shade_k{&f, static_cast<float>(o.light.ground_fraction), beam_inv_se, shininess};
+  const ShadeConsts shade_k{&f, static_cast<float>(options.light.ground_fraction), beam_inv_se, shininess};
 #endif
   const internal::NoiseTexture::Offsets noff = noise.For(fe.noise_seed, cam);
   const bool noisy = noise.enabled();
-  sc->noise_rows.resize(h);
-  for (int y = 0; y < h; ++y) sc->noise_rows[y] = noisy ? noise.Row(noff, y) : nullptr;
+  sc->noise_rows.resize(height);
+  for (int y = 0; y < height; ++y) sc->noise_rows[y] = noisy ? noise.Row(noff, y) : nullptr;
   auto noise_row = [&](int y) -> const std::int8_t* { return sc->noise_rows[y]; };
 
   // 1. Reduced background pass: pool, block, plate.
-  sc->low.resize(3 * static_cast<std::size_t>(lw) * lh + 1);  // + 1: PoolRow's 4-wide stores
-  sc->low_id.resize(static_cast<std::size_t>(lw) * lh);
-  const RayEntry* lr = low_rays[cam].data();
+  sc->reduced_bgr.resize(3 * static_cast<std::size_t>(reduced_w) * reduced_h + 1);  // + 1: PoolRow's 4-wide stores
+  sc->reduced_id.resize(static_cast<std::size_t>(reduced_w) * reduced_h);
+  const RayEntry* lr = reduced_rays[cam].data();
   // Box samples outside the hole are shaded 8 at a time with AVX2 (ShadeAvx2: ShadeC's
   // operations, spec 0 and ao 1 as for every box face, so the same values).
   SmallLanes boxes;
@@ -340,7 +339,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     ShadeAvx2(shade_k, &boxes);
     for (int i = 0; i < nbox; ++i) {
       const V3 c = V3(boxes.cb[i], boxes.cg[i], boxes.cr[i]) * box_vig[i];
-      float* p = &sc->low[3 * box_k[i]];
+      float* p = &sc->reduced_bgr[3 * box_k[i]];
       p[0] = std::min(c.x, 255.f);
       p[1] = std::min(c.y, 255.f);
       p[2] = std::min(c.z, 255.f);
@@ -348,13 +347,13 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     nbox = 0;
 #endif
   };
-  for (int i = 0; i < lh; ++i) {
-    const std::size_t k0 = static_cast<std::size_t>(i) * lw;
-    PoolRow(f, &low_soa[cam][0][k0], &low_soa[cam][1][k0], &low_soa[cam][2][k0], &low_soa[cam][3][k0], lw, sc,
-            &sc->low[3 * k0]);
-    std::fill(&sc->low_id[k0], &sc->low_id[k0] + lw, std::uint8_t{kIdPool});
+  for (int i = 0; i < reduced_h; ++i) {
+    const std::size_t k0 = static_cast<std::size_t>(i) * reduced_w;
+    PoolRow(f, &reduced_ray_soa[cam][0][k0], &reduced_ray_soa[cam][1][k0], &reduced_ray_soa[cam][2][k0], &reduced_ray_soa[cam][3][k0], reduced_w, sc,
+            &sc->reduced_bgr[3 * k0]);
+    std::fill(&sc->reduced_id[k0], &sc->reduced_id[k0] + reduced_w, std::uint8_t{kIdPool});
     // Samples in tiles with boxes: the block and plate in front of the pool.
-    const int ys = std::min(h - 1, s * i + (s - 1) / 2);
+    const int ys = std::min(height - 1, background_scale * i + (background_scale - 1) / 2);
     const std::uint8_t* tb = &f.tile_big[static_cast<std::size_t>(ys / kTile) * tiles_x];
     for (int tx = 0; tx < tiles_x; ++tx) {
       const unsigned bits = tb[tx];
@@ -365,7 +364,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         BoxHit bh;
         TraceBoxes(f, r.d, bits, &bh);
         if (!(bh.t < kNoHit)) continue;
-        sc->low_id[k] = bh.id;
+        sc->reduced_id[k] = bh.id;
         if (use_avx2 && !bh.in_hole && !shadows_on) {
           boxes.dx[nbox] = r.d.x, boxes.dy[nbox] = r.d.y, boxes.dz[nbox] = r.d.z, boxes.t[nbox] = bh.t;
           boxes.nx[nbox] = bh.n_C.x, boxes.ny[nbox] = bh.n_C.y, boxes.nz[nbox] = bh.n_C.z;
@@ -377,7 +376,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
           continue;
         }
         V3 c = ShadeBox(f, r.d, bh) * r.vig;
-        float* p = &sc->low[3 * k];
+        float* p = &sc->reduced_bgr[3 * k];
         p[0] = std::min(c.x, 255.f);
         p[1] = std::min(c.y, 255.f);
         p[2] = std::min(c.z, 255.f);
@@ -385,29 +384,29 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     }
   }
   flush_boxes();
-  if (st) st->background_samples += static_cast<long>(lw) * lh;
+  if (st) st->background_samples += static_cast<long>(reduced_w) * reduced_h;
 
   // 2. Cells whose samples disagree on the object: ray-cast at full resolution.
-  const int ew = lw + 1, eh = lh + 1;
-  sc->cell.assign(static_cast<std::size_t>(ew) * eh, 0);
+  const int ew = reduced_w + 1, eh = reduced_h + 1;
+  sc->cell_differs.assign(static_cast<std::size_t>(ew) * eh, 0);
   auto lid = [&](int i, int j) {
-    return sc->low_id[static_cast<std::size_t>(std::clamp(i, 0, lh - 1)) * lw + std::clamp(j, 0, lw - 1)];
+    return sc->reduced_id[static_cast<std::size_t>(std::clamp(i, 0, reduced_h - 1)) * reduced_w + std::clamp(j, 0, reduced_w - 1)];
   };
   {
     // Extended id grid (replicated border): extended cell (ci, cj) spans ids (ci..ci+1, cj..cj+1).
-    const int xw = lw + 2;
-    sc->ext_id.resize(static_cast<std::size_t>(xw) * (lh + 2));
-    for (int i = -1; i <= lh; ++i) {
-      std::uint8_t* row = &sc->ext_id[static_cast<std::size_t>(i + 1) * xw];
-      const std::uint8_t* src = &sc->low_id[static_cast<std::size_t>(std::clamp(i, 0, lh - 1)) * lw];
+    const int xw = reduced_w + 2;
+    sc->reduced_id_ext.resize(static_cast<std::size_t>(xw) * (reduced_h + 2));
+    for (int i = -1; i <= reduced_h; ++i) {
+      std::uint8_t* row = &sc->reduced_id_ext[static_cast<std::size_t>(i + 1) * xw];
+      const std::uint8_t* src = &sc->reduced_id[static_cast<std::size_t>(std::clamp(i, 0, reduced_h - 1)) * reduced_w];
       row[0] = src[0];
-      std::copy(src, src + lw, row + 1);
-      row[lw + 1] = src[lw - 1];
+      std::copy(src, src + reduced_w, row + 1);
+      row[reduced_w + 1] = src[reduced_w - 1];
     }
     for (int ci = 0; ci < eh; ++ci) {
-      const std::uint8_t* r0 = &sc->ext_id[static_cast<std::size_t>(ci) * xw];
+      const std::uint8_t* r0 = &sc->reduced_id_ext[static_cast<std::size_t>(ci) * xw];
       const std::uint8_t* r1 = r0 + xw;
-      std::uint8_t* cell = &sc->cell[static_cast<std::size_t>(ci) * ew];
+      std::uint8_t* cell = &sc->cell_differs[static_cast<std::size_t>(ci) * ew];
       for (int cj = 0; cj < ew; ++cj) {
         const std::uint8_t a = r0[cj];
         cell[cj] = static_cast<std::uint8_t>((r0[cj + 1] != a) | (r1[cj] != a) | (r1[cj + 1] != a));
@@ -416,14 +415,14 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   }
   // 3. Interpolate to full size: horizontally at the reduced rows (DN × 4, int16), then
   // vertically with the noise fused in (saturating to 8 bit).
-  const int rowb = 3 * w;
-  sc->hrows.resize(static_cast<std::size_t>(lh) * rowb);
-  for (int i = 0; i < lh; ++i) {
-    const float* src = &sc->low[3 * static_cast<std::size_t>(i) * lw];
-    std::int16_t* dst = &sc->hrows[static_cast<std::size_t>(i) * rowb];
+  const int rowb = 3 * width;
+  sc->wide_rows.resize(static_cast<std::size_t>(reduced_h) * rowb);
+  for (int i = 0; i < reduced_h; ++i) {
+    const float* src = &sc->reduced_bgr[3 * static_cast<std::size_t>(i) * reduced_w];
+    std::int16_t* dst = &sc->wide_rows[static_cast<std::size_t>(i) * rowb];
     int x = 0;
 #if defined(__SSE2__)
-    if (s == 4) {
+    if (background_scale == 4) {
       // Pixels 4j+2 .. 4j+9 lie between samples j, j+1, j+2 with weights 1/8, 3/8, 5/8,
       // 7/8: 24 values from 4 loads and shuffles per two intervals.
       for (; x < 2; ++x)
@@ -446,7 +445,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       };
       // Loads read 4 floats at 3j + 3: the last interval with a full load is j = lw - 3.
       int j = 0;
-      for (; j + 2 <= lw - 2; j += 2) {
+      for (; j + 2 <= reduced_w - 2; j += 2) {
         __m128i p[6];
         interval(src + 3 * j, &p[0], &p[1], &p[2]);
         interval(src + 3 * j + 3, &p[3], &p[4], &p[5]);
@@ -458,20 +457,20 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       x = 4 * j + 2;
     }
 #endif
-    for (; x < w; ++x) {
-      const float* a = src + hx0[x];
-      const float* b = src + hx1[x];
-      const float t = hw1[x] * (1.0f / 256.0f);
+    for (; x < width; ++x) {
+      const float* a = src + hinterp_off0[x];
+      const float* b = src + hinterp_off1[x];
+      const float t = hinterp_w1[x] * (1.0f / 256.0f);
       for (int c = 0; c < 3; ++c)
         dst[3 * x + c] = static_cast<std::int16_t>(4.0f * (a[c] + (b[c] - a[c]) * t) + 0.5f);
     }
   }
-  out->create(h, w, CV_8UC3);
+  out->create(height, width, CV_8UC3);
   static const std::int8_t kZeros[4096 * 3] = {};
-  for (int y = 0; y < h; ++y) {
-    const std::int16_t* h0 = &sc->hrows[static_cast<std::size_t>(vr0[y]) * rowb];
-    const std::int16_t* h1 = &sc->hrows[static_cast<std::size_t>(vr1[y]) * rowb];
-    const std::int16_t w1 = vw1[y], w0 = static_cast<std::int16_t>(16 - w1);
+  for (int y = 0; y < height; ++y) {
+    const std::int16_t* h0 = &sc->wide_rows[static_cast<std::size_t>(vinterp_row0[y]) * rowb];
+    const std::int16_t* h1 = &sc->wide_rows[static_cast<std::size_t>(vinterp_row1[y]) * rowb];
+    const std::int16_t w1 = vinterp_w1[y], w0 = static_cast<std::int16_t>(16 - w1);
     const std::int8_t* nz = noisy ? noise_row(y) : kZeros;
     std::uint8_t* dst = out->ptr<std::uint8_t>(y);
     const int b = VerticalRow(use_avx2, h0, h1, w0, w1, nz, dst, rowb);
@@ -482,17 +481,17 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   }
 
   // 4. Which pixels to ray-cast: small objects' rectangles and disagreeing cells.
-  const std::size_t npx = static_cast<std::size_t>(w) * h;
-  if (sc->need.size() != npx) sc->need.assign(npx, 0);
-  sc->id.resize(npx);
-  sc->span0.assign(h, w);
-  sc->span1.assign(h, 0);
+  const std::size_t npx = static_cast<std::size_t>(width) * height;
+  if (sc->marks.size() != npx) sc->marks.assign(npx, 0);
+  sc->pixel_id.resize(npx);
+  sc->marks_x0.assign(height, width);
+  sc->marks_x1.assign(height, 0);
   auto mark_rect = [&](int x0, int y0, int x1, int y1, std::uint8_t bit) {
     for (int y = y0; y < y1; ++y) {
-      std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
+      std::uint8_t* n = &sc->marks[static_cast<std::size_t>(y) * width];
       for (int x = x0; x < x1; ++x) n[x] |= bit;
-      sc->span0[y] = std::min(sc->span0[y], x0);
-      sc->span1[y] = std::max(sc->span1[y], x1);
+      sc->marks_x0[y] = std::min(sc->marks_x0[y], x0);
+      sc->marks_x1[y] = std::max(sc->marks_x1[y], x1);
     }
   };
   // Culling blocks: the small objects of a tile that may reach each of its blocks' rays;
@@ -518,7 +517,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
           }
       }
   }
-  for (const auto& kr : f.small_rect) {
+  for (const auto& kr : f.small_rects) {
     const cv::Rect& r = kr.second;
     const std::uint64_t bit = std::uint64_t{1} << kr.first;
     const int rx1 = r.x + r.width, ry1 = r.y + r.height;
@@ -536,7 +535,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   }
   for (int ci = 0; ci < eh; ++ci)
     for (int cj = 0; cj < ew; ++cj)
-      if (sc->cell[static_cast<std::size_t>(ci) * ew + cj] && cell_px0[cj] < cell_px1[cj] &&
+      if (sc->cell_differs[static_cast<std::size_t>(ci) * ew + cj] && cell_px0[cj] < cell_px1[cj] &&
           cell_py0[ci] < cell_py1[ci])
         mark_rect(cell_px0[cj], cell_py0[ci], cell_px1[cj], cell_py1[ci], kNeedFull);
 
@@ -550,19 +549,19 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // saw the same object, interpolated; shaded afresh when none did.
   auto same_id_colour = [&](const BoxHit& bh, const V3& d, float vig, float u, float v) -> V3 {
     const std::uint8_t id = bh.t < kNoHit ? bh.id : std::uint8_t{kIdPool};
-    const float su = std::clamp((u + 0.5f) / s - 0.5f, 0.f, static_cast<float>(lw - 1));
-    const float sv = std::clamp((v + 0.5f) / s - 0.5f, 0.f, static_cast<float>(lh - 1));
-    const int j0 = std::min(static_cast<int>(su), std::max(0, lw - 2)), j1 = std::min(j0 + 1, lw - 1);
-    const int i0 = std::min(static_cast<int>(sv), std::max(0, lh - 2)), i1 = std::min(i0 + 1, lh - 1);
+    const float su = std::clamp((u + 0.5f) / background_scale - 0.5f, 0.f, static_cast<float>(reduced_w - 1));
+    const float sv = std::clamp((v + 0.5f) / background_scale - 0.5f, 0.f, static_cast<float>(reduced_h - 1));
+    const int j0 = std::min(static_cast<int>(su), std::max(0, reduced_w - 2)), j1 = std::min(j0 + 1, reduced_w - 1);
+    const int i0 = std::min(static_cast<int>(sv), std::max(0, reduced_h - 2)), i1 = std::min(i0 + 1, reduced_h - 1);
     const float a = su - j0, b = sv - i0;
     const int ii[4] = {i0, i0, i1, i1}, jj[4] = {j0, j1, j0, j1};
     const float ww[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
     V3 acc(0, 0, 0);
     float wsum = 0.f;
     for (int q = 0; q < 4; ++q) {
-      const std::size_t k = static_cast<std::size_t>(ii[q]) * lw + jj[q];
-      if (sc->low_id[k] != id) continue;
-      const float* p = &sc->low[3 * k];
+      const std::size_t k = static_cast<std::size_t>(ii[q]) * reduced_w + jj[q];
+      if (sc->reduced_id[k] != id) continue;
+      const float* p = &sc->reduced_bgr[3 * k];
       acc += V3(p[0], p[1], p[2]) * (ww[q] + 1e-4f);
       wsum += ww[q] + 1e-4f;
     }
@@ -575,7 +574,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   auto background = [&](const V3& d, float vig, int x, int y, float u, float v, bool full,
                         std::uint8_t* id_out, float* t_out, unsigned may_occlude = 3u) -> V3 {
     if (!full) {
-      const std::uint8_t bg = lid(cy[y], cx[x]);
+      const std::uint8_t bg = lid(sample_row[y], sample_col[x]);
       *id_out = bg;
       *t_out = kNoHit;
       const unsigned bit = bg == kIdPool ? 0u : (bg >= kIdPlate ? 2u : 1u);
@@ -587,8 +586,8 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       return BackgroundAt(*sc, u, v);
     }
     // Only the boxes that the cell's samples saw (ids 1..7 block, 8..13 plate).
-    const std::size_t xw = static_cast<std::size_t>(lw) + 2;
-    const std::uint8_t* e0 = &sc->ext_id[static_cast<std::size_t>(cy[y] + 1) * xw + (cx[x] + 1)];
+    const std::size_t xw = static_cast<std::size_t>(reduced_w) + 2;
+    const std::uint8_t* e0 = &sc->reduced_id_ext[static_cast<std::size_t>(sample_row[y] + 1) * xw + (sample_col[x] + 1)];
     unsigned bits = 0;
     for (const std::uint8_t id : {e0[0], e0[1], e0[xw], e0[xw + 1]})
       bits |= id == kIdPool ? 0u : (id >= kIdPlate ? 2u : 1u);
@@ -680,15 +679,15 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // One marked pixel: the small objects along its ray (`mask`), composited over the
   // background.
   auto cast = [&](int x, int y, bool full, std::uint64_t mask) {
-    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
-    const RayEntry& re = fr[static_cast<std::size_t>(y) * w + x];
+    std::uint8_t* ids = &sc->pixel_id[static_cast<std::size_t>(y) * width];
+    const RayEntry& re = fr[static_cast<std::size_t>(y) * width + x];
     SmallSample qs[8];
     const int nq = mask ? small_query(re.d, mask, qs) : 0;
     if (nq == 0) {
       std::uint8_t id;
       float tb;
       if (!full) {
-        ids[x] = lid(cy[y], cx[x]);
+        ids[x] = lid(sample_row[y], sample_col[x]);
         return;  // the interpolated background stays
       }
       write(x, y, background(re.d, re.vig, x, y, float(x), float(y), true, &id, &tb));
@@ -700,7 +699,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (qs[i].depth < qs[front].depth) front = i;
     const SmallSample& q = qs[front];
     // The background matters when a box may be in front or the object covers partly.
-    std::uint8_t bid = lid(cy[y], cx[x]);
+    std::uint8_t bid = lid(sample_row[y], sample_col[x]);
     float tb = kNoHit;
     V3 bg;
     const unsigned may = f.small[q.k].occluders;
@@ -712,7 +711,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (full) write(x, y, bg);
       return;
     }
-    sc->need[static_cast<std::size_t>(y) * w + x] |= kHasSmall;
+    sc->marks[static_cast<std::size_t>(y) * width + x] |= kHasSmall;
     const V3 cf = shade_small(re.d, q) * re.vig;
     V3 c = cf;
     if (q.cov < 1.f) {
@@ -732,7 +731,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // end get its last ray (unused).
   auto lane_rays = [&](const RayEntry* rr, int x0, float* dx, float* dy, float* dz) {
     for (int i = 0; i < 8; ++i) {
-      const RayEntry& re = rr[std::min(x0 + i, w - 1)];
+      const RayEntry& re = rr[std::min(x0 + i, width - 1)];
       dx[i] = re.d.x, dy[i] = re.d.y, dz[i] = re.d.z;
     }
   };
@@ -742,21 +741,21 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // shows beside the front one, or with more than 8 objects go through `cast` itself.
   auto small_lanes = [&](int x0, int y, SmallLanes* sl) {
 #if defined(__x86_64__) && defined(__GNUC__)
-    const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
+    const RayEntry* rr = fr + static_cast<std::size_t>(y) * width;
     lane_rays(rr, x0, sl->dx, sl->dy, sl->dz);
     SmallQueryAvx2(f.small.data(), fxp, sl);
-    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    std::uint8_t* ids = &sc->pixel_id[static_cast<std::size_t>(y) * width];
     unsigned shade = 0;
     int first = -1;
     for (int i = 0; i < 8; ++i) {
       if (!sl->mask[i]) continue;
       const int x = x0 + i;
       if (sl->nfound[i] == 0) {
-        ids[x] = lid(cy[y], cx[x]);
+        ids[x] = lid(sample_row[y], sample_col[x]);
         continue;
       }
       const SmallObject& ob = f.small[sl->front[i]];
-      const std::uint8_t bid = lid(cy[y], cx[x]);
+      const std::uint8_t bid = lid(sample_row[y], sample_col[x]);
       const unsigned bid_bit = bid == kIdPool ? 0u : (bid >= kIdPlate ? 2u : 1u);
       const bool hit = sl->hit[i] != 0;
       if (sl->nfound[i] > 8 || (sl->cov[i] < 1.f && sl->nhit[i] > (hit ? 1 : 0))) {
@@ -805,11 +804,11 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       if (sl->cov[i] < 1.f) {
         const V3 behind = BackgroundAt(*sc, float(x), float(y));
         c = behind + (cf - behind) * sl->cov[i];
-        ids[x] = sl->cov[i] >= 0.5f ? ob.id : lid(cy[y], cx[x]);
+        ids[x] = sl->cov[i] >= 0.5f ? ob.id : lid(sample_row[y], sample_col[x]);
       } else {
         ids[x] = ob.id;
       }
-      sc->need[static_cast<std::size_t>(y) * w + x] |= kHasSmall;
+      sc->marks[static_cast<std::size_t>(y) * width + x] |= kHasSmall;
       write(x, y, c);
     }
 #else
@@ -820,7 +819,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // `cast` of full-resolution background pixels that no small object reaches (lanes of `bl`
   // with bits >= 0), their boxes traced 8 at a time; rays into the hole go through `cast`.
   BoxLanes full_lanes;
-  const std::size_t xw_ext = static_cast<std::size_t>(lw) + 2;
+  const std::size_t xw_ext = static_cast<std::size_t>(reduced_w) + 2;
   V3 face_n[6];
   for (int k = 0; k < 6; ++k) face_n[k] = f.R_CM * internal::BoxFaceNormal(k);
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -828,10 +827,10 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
 #endif
   auto full_box_lanes = [&](int x0, int y, BoxLanes* bl) {
 #if defined(__x86_64__) && defined(__GNUC__)
-    const RayEntry* rr = fr + static_cast<std::size_t>(y) * w;
+    const RayEntry* rr = fr + static_cast<std::size_t>(y) * width;
     lane_rays(rr, x0, bl->dx, bl->dy, bl->dz);
     TraceBoxesAvx2(trace_k, bl);
-    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
+    std::uint8_t* ids = &sc->pixel_id[static_cast<std::size_t>(y) * width];
     for (int i = 0; i < 8; ++i) {
       if (bl->bits[i] < 0) continue;
       const int x = x0 + i;
@@ -863,14 +862,14 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // SmallLanesAvx2 together (the same operations as `cast`, so the same values); the
   // others, and the lanes it hands back, through `cast`.
   long detail = 0;
-  sc->full_px.clear();
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* n = &sc->need[static_cast<std::size_t>(y) * w];
+  sc->full_pixels.clear();
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* n = &sc->marks[static_cast<std::size_t>(y) * width];
     const std::uint64_t* brow = &sc->block_small[static_cast<std::size_t>(y / kBlock) * blocks_x];
     const std::uint64_t rmask = f.row_small[y];
-    std::uint8_t* ids = &sc->id[static_cast<std::size_t>(y) * w];
-    const int x_end = sc->span1[y];
-    for (int x0 = sc->span0[y] & ~7; x0 < x_end; x0 += 8) {
+    std::uint8_t* ids = &sc->pixel_id[static_cast<std::size_t>(y) * width];
+    const int x_end = sc->marks_x1[y];
+    for (int x0 = sc->marks_x0[y] & ~7; x0 < x_end; x0 += 8) {
       const int lanes = std::min(8, x_end - x0);
       if (lanes == 8) {
         std::uint64_t eight;
@@ -888,20 +887,20 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
         const bool full = (n[x] & kNeedFull) != 0;
         const std::uint64_t mask = brow[x / kBlock] & rmask & f.col_small[x];
         if (full) {
-          sc->full_px.push_back(y * w + x);
+          sc->full_pixels.push_back(y * width + x);
           if (mask || !use_avx2) {
             cast(x, y, true, mask);
             continue;
           }
           // `background`'s boxes: those that the cell's samples saw.
-          const std::uint8_t* e0 = &sc->ext_id[static_cast<std::size_t>(cy[y] + 1) * xw_ext + (cx[x] + 1)];
+          const std::uint8_t* e0 = &sc->reduced_id_ext[static_cast<std::size_t>(sample_row[y] + 1) * xw_ext + (sample_col[x] + 1)];
           unsigned bits = 0;
           for (const std::uint8_t id : {e0[0], e0[1], e0[xw_ext], e0[xw_ext + 1]})
             bits |= id == kIdPool ? 0u : (id >= kIdPlate ? 2u : 1u);
           full_lanes.bits[i] = static_cast<std::int32_t>(bits);
           ++nfull;
         } else if (!mask) {
-          ids[x] = lid(cy[y], cx[x]);
+          ids[x] = lid(sample_row[y], sample_col[x]);
         } else {
           sl.mask[i] = mask;
           ++nvec;
@@ -926,37 +925,37 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
   // 6. Antialias the edges between background objects (box faces, hole, pool) in the
   // disagreeing cells: supersampled, or (supersample = 1) blended with the neighbours
   // across the edge. Small objects' edges are already antialiased analytically.
-  const int ss = o.supersample;
+  const int ss = options.supersample;
   long edges = 0;
   {
     // Both pixels of a differing pair in disagreeing cells; pixels with a small object
     // keep their (already antialiased) colour.
     auto is_edge = [&](std::size_t i, std::size_t j) {
-      return (sc->need[i] & kNeedFull) && (sc->need[j] & kNeedFull) && sc->id[i] != sc->id[j];
+      return (sc->marks[i] & kNeedFull) && (sc->marks[j] & kNeedFull) && sc->pixel_id[i] != sc->pixel_id[j];
     };
     auto mark_edge = [&](std::size_t i) {
-      if (!(sc->need[i] & kHasSmall)) sc->need[i] |= kNeedEdge;
+      if (!(sc->marks[i] & kHasSmall)) sc->marks[i] |= kNeedEdge;
     };
-    for (const std::int32_t px : sc->full_px) {
-      const int y = px / w, x = px - y * w;
+    for (const std::int32_t px : sc->full_pixels) {
+      const int y = px / width, x = px - y * width;
       const std::size_t i = static_cast<std::size_t>(px);
-      if (x + 1 < w && is_edge(i, i + 1)) {
+      if (x + 1 < width && is_edge(i, i + 1)) {
         mark_edge(i);
         mark_edge(i + 1);
       }
-      if (y + 1 < h && is_edge(i, i + w)) {
+      if (y + 1 < height && is_edge(i, i + width)) {
         mark_edge(i);
-        mark_edge(i + w);
+        mark_edge(i + width);
       }
     }
     const float inv_n = 1.0f / (ss * ss);
-    sc->edge_px.clear();
-    for (std::size_t e = 0; ss > 1 && e < sc->full_px.size(); ++e) {
-      const int y = sc->full_px[e] / w, x = sc->full_px[e] - y * w;
+    sc->edge_pixels.clear();
+    for (std::size_t e = 0; ss > 1 && e < sc->full_pixels.size(); ++e) {
+      const int y = sc->full_pixels[e] / width, x = sc->full_pixels[e] - y * width;
       {
-        if (!(sc->need[sc->full_px[e]] & kNeedEdge)) continue;
+        if (!(sc->marks[sc->full_pixels[e]] & kNeedEdge)) continue;
         ++edges;
-        const float vig = fr[static_cast<std::size_t>(y) * w + x].vig;
+        const float vig = fr[static_cast<std::size_t>(y) * width + x].vig;
         const std::size_t tile = static_cast<std::size_t>(y / kTile) * tiles_x + x / kTile;
         // Which object each sub-ray sees; each distinct one coloured once.
         struct Slot {
@@ -986,21 +985,21 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
       }
     }
     if (ss == 1) {
-      for (const std::int32_t px : sc->full_px)
-        if (sc->need[px] & kNeedEdge) sc->edge_px.emplace_back(px % w, px / w);
+      for (const std::int32_t px : sc->full_pixels)
+        if (sc->marks[px] & kNeedEdge) sc->edge_pixels.emplace_back(px % width, px / width);
       // 70 % own colour, 30 % the mean of the 4-neighbours with another id.
-      sc->edge_col.resize(sc->edge_px.size());
-      for (std::size_t e = 0; e < sc->edge_px.size(); ++e) {
-        const int x = sc->edge_px[e].first, y = sc->edge_px[e].second;
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      sc->edge_colours.resize(sc->edge_pixels.size());
+      for (std::size_t e = 0; e < sc->edge_pixels.size(); ++e) {
+        const int x = sc->edge_pixels[e].first, y = sc->edge_pixels[e].second;
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
         const cv::Vec3b own = out->at<cv::Vec3b>(y, x);
         int acc[3] = {0, 0, 0}, cnt = 0;
         const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
         for (int q = 0; q < 4; ++q) {
           const int xn = x + dx[q], yn = y + dy[q];
-          if (xn < 0 || yn < 0 || xn >= w || yn >= h) continue;
-          const std::size_t j = static_cast<std::size_t>(yn) * w + xn;
-          if (!(sc->need[j] & kNeedFull) || sc->id[j] == sc->id[i]) continue;
+          if (xn < 0 || yn < 0 || xn >= width || yn >= height) continue;
+          const std::size_t j = static_cast<std::size_t>(yn) * width + xn;
+          if (!(sc->marks[j] & kNeedFull) || sc->pixel_id[j] == sc->pixel_id[i]) continue;
           const cv::Vec3b& v = out->at<cv::Vec3b>(yn, xn);
           for (int c = 0; c < 3; ++c) acc[c] += v[c];
           ++cnt;
@@ -1018,20 +1017,20 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
           case 4: blend(40); break;
           default: break;
         }
-        sc->edge_col[e] = blended;
+        sc->edge_colours[e] = blended;
       }
-      for (std::size_t e = 0; e < sc->edge_px.size(); ++e)
-        out->at<cv::Vec3b>(sc->edge_px[e].second, sc->edge_px[e].first) = sc->edge_col[e];
-      edges += static_cast<long>(sc->edge_px.size());
+      for (std::size_t e = 0; e < sc->edge_pixels.size(); ++e)
+        out->at<cv::Vec3b>(sc->edge_pixels[e].second, sc->edge_pixels[e].first) = sc->edge_colours[e];
+      edges += static_cast<long>(sc->edge_pixels.size());
     }
   }
   if (st) st->supersampled_pixels += edges;
 
   // Reset the marks (only where set).
-  for (int y = 0; y < h; ++y)
-    if (sc->span1[y] > sc->span0[y])
-      std::fill(&sc->need[static_cast<std::size_t>(y) * w + sc->span0[y]],
-                &sc->need[static_cast<std::size_t>(y) * w + sc->span1[y]], 0);
+  for (int y = 0; y < height; ++y)
+    if (sc->marks_x1[y] > sc->marks_x0[y])
+      std::fill(&sc->marks[static_cast<std::size_t>(y) * width + sc->marks_x0[y]],
+                &sc->marks[static_cast<std::size_t>(y) * width + sc->marks_x1[y]], 0);
 
   // 7. Bubbles, composited over everything: reflective rim (total internal reflection
   // beyond the critical angle), demagnified and whitened view through the middle.
@@ -1041,7 +1040,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     const Vec3 c_C = rig.C_T_H(geometry::kSides[cam]) * b.center_H;
     const double r = b.radius_m;
     if (!(r > 0.0) || c_C.z() <= r + kNear) continue;
-    const cv::Rect rect = SphereRect(camera, cone[cam], c_C, r);
+    const cv::Rect rect = SphereRect(camera, view_cone[cam], c_C, r);
     if (rect.area() <= 0) continue;
     const auto cpx = camera.Project(c_C);
     if (!cpx) continue;
@@ -1051,10 +1050,10 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     // over) and the magnified region its refracted view comes from. The two differ when the
     // bubble's centre lies outside the image and its rectangle is clipped: the refracted
     // region can then end before the visible part does.
-    const int sx0 = std::clamp(std::min(rect.x, static_cast<int>(std::floor(ucx + (rect.x - ucx) * kDemag)) - 1), 0, w - 1);
-    const int sy0 = std::clamp(std::min(rect.y, static_cast<int>(std::floor(ucy + (rect.y - ucy) * kDemag)) - 1), 0, h - 1);
-    const int sx1 = std::clamp(std::max(rect.x + rect.width, static_cast<int>(std::ceil(ucx + (rect.x + rect.width - ucx) * kDemag)) + 1), 1, w);
-    const int sy1 = std::clamp(std::max(rect.y + rect.height, static_cast<int>(std::ceil(ucy + (rect.y + rect.height - ucy) * kDemag)) + 1), 1, h);
+    const int sx0 = std::clamp(std::min(rect.x, static_cast<int>(std::floor(ucx + (rect.x - ucx) * kDemag)) - 1), 0, width - 1);
+    const int sy0 = std::clamp(std::min(rect.y, static_cast<int>(std::floor(ucy + (rect.y - ucy) * kDemag)) - 1), 0, height - 1);
+    const int sx1 = std::clamp(std::max(rect.x + rect.width, static_cast<int>(std::ceil(ucx + (rect.x + rect.width - ucx) * kDemag)) + 1), 1, width);
+    const int sy1 = std::clamp(std::max(rect.y + rect.height, static_cast<int>(std::ceil(ucy + (rect.y + rect.height - ucy) * kDemag)) + 1), 1, height);
     const cv::Rect src_rect(sx0, sy0, sx1 - sx0, sy1 - sy0);
     (*out)(src_rect).copyTo(sc->bubble_src);
     auto clean = [&](int x, int y) {  // pixel without its noise, from the copy
@@ -1068,7 +1067,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
     const float cone = std::asin(std::min(1.f, rf / cn));
     for (int y = rect.y; y < rect.y + rect.height; ++y) {
       for (int x = rect.x; x < rect.x + rect.width; ++x) {
-        const V3 d = fr[static_cast<std::size_t>(y) * w + x].d;
+        const V3 d = fr[static_cast<std::size_t>(y) * width + x].d;
         const float bq = Dot(d, c);
         if (bq <= 0.f) continue;
         const float perp2 = std::max(0.f, cn * cn - bq * bq);
@@ -1088,7 +1087,7 @@ void SceneRenderer::Impl::RenderCamera(int cam, const CameraFrame& f, const Fram
           const V3 l = Normalized(f.led[k].pos_C - d * th);
           const float a = std::max(0.f, Dot(rd, l));
           const float a2 = a * a, a4 = a2 * a2, a8 = a4 * a4, a16 = a8 * a8, a32 = a16 * a16;
-          env += f.led_col * (a32 * a32 * f.led_power * 4000.f);
+          env += f.led_bgr * (a32 * a32 * f.led_power * 4000.f);
         }
         float R = 1.f;
         const float s2t = rho * rho * kWaterIor * kWaterIor;
@@ -1133,7 +1132,7 @@ SceneRenderer::~SceneRenderer() = default;
 SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
 SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
 
-const SceneRenderOptions& SceneRenderer::options() const { return impl_->o; }
+const SceneRenderOptions& SceneRenderer::options() const { return impl_->options; }
 void SceneRenderer::ForceSse2(bool on) { impl_->force_sse2 = on; }
 bool SceneRenderer::UsesAvx2() const { return HasAvx2() && !impl_->force_sse2; }
 const world::World& SceneRenderer::world() const { return impl_->world; }
@@ -1158,19 +1157,19 @@ void SceneRenderer::RenderInto(const Isometry3& W_T_H, const FrameEffects& effec
   thread_local Scratch scratch;
   thread_local CameraFrame frame;
   const Impl& im = *impl_;
-  const V3* T = im.lut.data();
-  if (effects.turbidity && std::clamp(*effects.turbidity, 0.0, 1.0) != im.o.water.turbidity) {
-    const cv::Vec3d c = im.o.water.Attenuation(std::clamp(*effects.turbidity, 0.0, 1.0));
-    if (scratch.lut_attenuation != c || scratch.lut.empty()) {
-      BuildTransmittance(c, &scratch.lut);
-      scratch.lut_attenuation = c;
+  const V3* T = im.transmittance.data();
+  if (effects.turbidity && std::clamp(*effects.turbidity, 0.0, 1.0) != im.options.water.turbidity) {
+    const cv::Vec3d c = im.options.water.Attenuation(std::clamp(*effects.turbidity, 0.0, 1.0));
+    if (scratch.turbid_attenuation != c || scratch.turbid_transmittance.empty()) {
+      BuildTransmittance(c, &scratch.turbid_transmittance);
+      scratch.turbid_attenuation = c;
     }
-    T = scratch.lut.data();
+    T = scratch.turbid_transmittance.data();
   }
   for (int c = 0; c < 2; ++c) {
     im.BuildFrame(c, W_T_H, effects, T, &frame);
     im.RenderCamera(c, frame, effects, &scratch, &out->image[c], stats);
-    ApplyCameraResponse(im.o.response[c], &out->image[c]);  // nothing at the default (linear)
+    ApplyCameraResponse(im.options.response[c], &out->image[c]);  // nothing at the default (linear)
   }
 }
 

@@ -26,9 +26,9 @@ template <bool kShadows>
 V3 SceneRenderer::Impl::ShadeLit(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo,
                                  float spec, float ao, bool hole_shadow, const LightVis* vis) const {
   const V3 p = d * t;
-  const float depth = std::max(0.f, f.o_W.z + Dot(f.zrow, p));
+  const float depth = std::max(0.f, f.o_W.z + Dot(f.depth_row, p));
   const V3& Tz = f.Trans(depth);
-  const float g = static_cast<float>(o.light.ground_fraction);
+  const float g = static_cast<float>(options.light.ground_fraction);
   const float hemi = g + (1.f - g) * (0.5f + 0.5f * Dot(n, f.up_C));
   const float ns = std::max(0.f, Dot(n, f.sky_C));
   float e_sky_dir = f.sky * ns * (hole_shadow ? ao : 1.f);
@@ -66,11 +66,11 @@ V3 SceneRenderer::Impl::ShadeLit(const CameraFrame& f, const V3& d, float t, con
     float e_led = f.led_power * beam / d2;
     if constexpr (kShadows) e_led *= vis->led[k];
     const V3 Tl = f.Trans(dist) * e_led;
-    E += f.led_col * Tl * ndl;
+    E += f.led_bgr * Tl * ndl;
     if (spec > 0.f) {
       const V3 hv = Normalized(l - d);
       const float nh = Dot(n, hv);
-      if (nh > 0.f) S += f.led_col * Tl * (spec * Phong(nh));
+      if (nh > 0.f) S += f.led_bgr * Tl * (spec * Phong(nh));
     }
   }
   const V3 L = (albedo * E + S) * 255.f;
@@ -98,56 +98,55 @@ namespace internal {
 // albedo and specular weight per lane. The operations and their order are ShadeC's and
 // Water's (no FMA): the same values.
 STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
-#define set _mm256_set1_ps
   const CameraFrame& f = *k.f;
-  const __m256 zero = _mm256_setzero_ps(), one = set(1.f);
-  const __m256i tlast = _mm256_set1_epi32(f.T_last);
-  const float* Tf = &f.T[0].x;
-  const __m256 shin = set(k.shininess);
+  const __m256 zero = _mm256_setzero_ps(), one = Splat8(1.f);
+  const __m256i tlast = _mm256_set1_epi32(f.transmittance_last);
+  const float* Tf = &f.transmittance[0].x;
+  const __m256 shin = Splat8(k.shininess);
   const __m256 dx = _mm256_load_ps(sl->dx), dy = _mm256_load_ps(sl->dy), dz = _mm256_load_ps(sl->dz);
   const __m256 t = _mm256_load_ps(sl->t);
   const __m256 nx = _mm256_load_ps(sl->nx), ny = _mm256_load_ps(sl->ny), nz = _mm256_load_ps(sl->nz);
   const __m256 spec = _mm256_load_ps(sl->spec);
   const __m256 px = _mm256_mul_ps(dx, t), py = _mm256_mul_ps(dy, t), pz = _mm256_mul_ps(dz, t);
-  const __m256 depth = Max0(_mm256_add_ps(set(f.o_W.z), Dot8(set(f.zrow.x), set(f.zrow.y), set(f.zrow.z), px, py, pz)));
+  const __m256 depth = Max0(_mm256_add_ps(Splat8(f.o_W.z), Dot8(Splat8(f.depth_row.x), Splat8(f.depth_row.y), Splat8(f.depth_row.z), px, py, pz)));
   __m256 tzb, tzg, tzr;
   Trans8(Tf, depth, tlast, &tzb, &tzg, &tzr);
   const float g = k.ground_fraction;
-  const __m256 hemi = _mm256_add_ps(set(g), _mm256_mul_ps(set(1.f - g), _mm256_add_ps(set(0.5f), _mm256_mul_ps(set(0.5f), Dot8(nx, ny, nz, set(f.up_C.x), set(f.up_C.y), set(f.up_C.z))))));
-  const __m256 ns = Max0(Dot8(nx, ny, nz, set(f.sky_C.x), set(f.sky_C.y), set(f.sky_C.z)));
-  const __m256 e_sky = _mm256_add_ps(_mm256_mul_ps(set(f.ambient), hemi), _mm256_mul_ps(set(f.sky), ns));
+  const __m256 hemi = _mm256_add_ps(Splat8(g), _mm256_mul_ps(Splat8(1.f - g), _mm256_add_ps(Splat8(0.5f), _mm256_mul_ps(Splat8(0.5f), Dot8(nx, ny, nz, Splat8(f.up_C.x), Splat8(f.up_C.y), Splat8(f.up_C.z))))));
+  const __m256 ns = Max0(Dot8(nx, ny, nz, Splat8(f.sky_C.x), Splat8(f.sky_C.y), Splat8(f.sky_C.z)));
+  const __m256 e_sky = _mm256_add_ps(_mm256_mul_ps(Splat8(f.ambient), hemi), _mm256_mul_ps(Splat8(f.sky), ns));
   __m256 eb = _mm256_mul_ps(tzb, e_sky), eg = _mm256_mul_ps(tzg, e_sky), er = _mm256_mul_ps(tzr, e_sky);
   __m256 sb = zero, sg = zero, sr = zero;
   const __m256 has_spec = _mm256_cmp_ps(spec, zero, _CMP_GT_OQ);
   {
-    const __m256 hx0 = _mm256_sub_ps(set(f.sky_C.x), dx), hy0 = _mm256_sub_ps(set(f.sky_C.y), dy),
-                 hz0 = _mm256_sub_ps(set(f.sky_C.z), dz);
+    const __m256 hx0 = _mm256_sub_ps(Splat8(f.sky_C.x), dx), hy0 = _mm256_sub_ps(Splat8(f.sky_C.y), dy),
+                 hz0 = _mm256_sub_ps(Splat8(f.sky_C.z), dz);
     const __m256 inv = _mm256_div_ps(one, _mm256_sqrt_ps(Dot8(hx0, hy0, hz0, hx0, hy0, hz0)));
     const __m256 nh = Dot8(nx, ny, nz, _mm256_mul_ps(hx0, inv), _mm256_mul_ps(hy0, inv), _mm256_mul_ps(hz0, inv));
     const __m256 m = _mm256_and_ps(_mm256_and_ps(has_spec, _mm256_cmp_ps(ns, zero, _CMP_GT_OQ)),
                                    _mm256_cmp_ps(nh, zero, _CMP_GT_OQ));
-    const __m256 a = _mm256_mul_ps(_mm256_mul_ps(spec, set(f.sky)), Phong8(nh, shin));
+    const __m256 a = _mm256_mul_ps(_mm256_mul_ps(spec, Splat8(f.sky)), Phong8(nh, shin));
     sb = _mm256_and_ps(m, _mm256_mul_ps(tzb, a));
     sg = _mm256_and_ps(m, _mm256_mul_ps(tzg, a));
     sr = _mm256_and_ps(m, _mm256_mul_ps(tzr, a));
   }
-  const __m256 lcb = set(f.led_col.x), lcg = set(f.led_col.y), lcr = set(f.led_col.z);
+  const __m256 lcb = Splat8(f.led_bgr.x), lcg = Splat8(f.led_bgr.y), lcr = Splat8(f.led_bgr.z);
   for (int i = 0; i < f.n_leds; ++i) {
     const Led& led = f.led[i];
-    const __m256 vx = _mm256_sub_ps(set(led.pos_C.x), px), vy = _mm256_sub_ps(set(led.pos_C.y), py),
-                 vz = _mm256_sub_ps(set(led.pos_C.z), pz);
+    const __m256 vx = _mm256_sub_ps(Splat8(led.pos_C.x), px), vy = _mm256_sub_ps(Splat8(led.pos_C.y), py),
+                 vz = _mm256_sub_ps(Splat8(led.pos_C.z), pz);
     const __m256 d2 = Dot8(vx, vy, vz, vx, vy, vz);
     const __m256 dist = _mm256_sqrt_ps(d2);
     const __m256 inv = _mm256_div_ps(one, dist);
     const __m256 lx = _mm256_mul_ps(vx, inv), ly = _mm256_mul_ps(vy, inv), lz = _mm256_mul_ps(vz, inv);
     const __m256 ndl = Dot8(nx, ny, nz, lx, ly, lz);
-    const __m256 sign = set(-0.f);
+    const __m256 sign = Splat8(-0.f);
     const __m256 bm = Beam8(_mm256_xor_ps(lx, sign), _mm256_xor_ps(ly, sign), _mm256_xor_ps(lz, sign), led.axis_C,
                             k.beam_inv_se);
     const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(ndl, zero, _CMP_NLE_UQ), _mm256_cmp_ps(bm, zero, _CMP_NLE_UQ));
     __m256 tb, tg, tr;
     Trans8(Tf, dist, tlast, &tb, &tg, &tr);
-    const __m256 w = _mm256_div_ps(_mm256_mul_ps(set(f.led_power), bm), d2);
+    const __m256 w = _mm256_div_ps(_mm256_mul_ps(Splat8(f.led_power), bm), d2);
     tb = _mm256_mul_ps(tb, w);
     tg = _mm256_mul_ps(tg, w);
     tr = _mm256_mul_ps(tr, w);
@@ -164,7 +163,7 @@ STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
     sg = _mm256_add_ps(sg, _mm256_and_ps(m, _mm256_mul_ps(cg, a)));
     sr = _mm256_add_ps(sr, _mm256_and_ps(m, _mm256_mul_ps(cr, a)));
   }
-  const __m256 v255 = set(255.f);
+  const __m256 v255 = Splat8(255.f);
   const __m256 Lb = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ab), eb), sb), v255);
   const __m256 Lg = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ag), eg), sg), v255);
   const __m256 Lr = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(sl->ar), er), sr), v255);
@@ -176,7 +175,6 @@ STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
   _mm256_store_ps(sl->cb, _mm256_add_ps(Bb, _mm256_mul_ps(_mm256_sub_ps(Lb, Bb), ttb)));
   _mm256_store_ps(sl->cg, _mm256_add_ps(Bg, _mm256_mul_ps(_mm256_sub_ps(Lg, Bg), ttg)));
   _mm256_store_ps(sl->cr, _mm256_add_ps(Br, _mm256_mul_ps(_mm256_sub_ps(Lr, Br), ttr)));
-#undef set
 }
 #endif
 

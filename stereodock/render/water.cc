@@ -32,25 +32,25 @@ void BuildTransmittance(const cv::Vec3d& c, std::vector<V3>* lut) {
 #if defined(__x86_64__) && defined(__GNUC__)
 STEREODOCK_AVX2 void WaterVeil8(const CameraFrame& f, __m256 dx, __m256 dy, __m256 dz, float beam_inv_se,
                                 __m256* Bb, __m256* Bg, __m256* Br) {
-  *Bb = _mm256_set1_ps(f.binf.x), *Bg = _mm256_set1_ps(f.binf.y), *Br = _mm256_set1_ps(f.binf.z);
+  *Bb = _mm256_set1_ps(f.backscatter.x), *Bg = _mm256_set1_ps(f.backscatter.y), *Br = _mm256_set1_ps(f.backscatter.z);
   if (!(f.led_veil > 0.f)) return;
   __m256 b = _mm256_setzero_ps();
   for (int i = 0; i < f.n_leds; ++i) b = _mm256_add_ps(b, Beam8(dx, dy, dz, f.led[i].axis_C, beam_inv_se));
   const __m256 v = _mm256_mul_ps(_mm256_set1_ps(f.led_veil * 0.5f), b);
-  *Bb = _mm256_add_ps(*Bb, _mm256_mul_ps(_mm256_set1_ps(f.led_col.x), v));
-  *Bg = _mm256_add_ps(*Bg, _mm256_mul_ps(_mm256_set1_ps(f.led_col.y), v));
-  *Br = _mm256_add_ps(*Br, _mm256_mul_ps(_mm256_set1_ps(f.led_col.z), v));
+  *Bb = _mm256_add_ps(*Bb, _mm256_mul_ps(_mm256_set1_ps(f.led_bgr.x), v));
+  *Bg = _mm256_add_ps(*Bg, _mm256_mul_ps(_mm256_set1_ps(f.led_bgr.y), v));
+  *Br = _mm256_add_ps(*Br, _mm256_mul_ps(_mm256_set1_ps(f.led_bgr.z), v));
 }
 #endif
 
 }  // namespace internal
 
 V3 SceneRenderer::Impl::Water(const CameraFrame& f, const V3& L, float t, const V3& d_C) const {
-  V3 B = f.binf;
+  V3 B = f.backscatter;
   if (f.led_veil > 0.f) {
     float beam = 0.f;
     for (int k = 0; k < f.n_leds; ++k) beam += Beam(d_C, f.led[k].axis_C);
-    B += f.led_col * (f.led_veil * 0.5f * beam);
+    B += f.led_bgr * (f.led_veil * 0.5f * beam);
   }
   const V3& Tt = f.Trans(t);
   return B + (L - B) * Tt;
