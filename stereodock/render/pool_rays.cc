@@ -410,7 +410,7 @@ int SceneRenderer::Impl::PoolGatherIndexed(const CameraFrame& f, const float* dx
   const float* texels = tex_flat.data();
   sc->surface_rays.clear();
   for (int j = 0; j < m; ++j) {
-    const int face = rays.face[j];
+    const int face = sc->pool_face[j];
     __m128 c;
     if (face == 4) {
       // Surface rays after the loop, 8 at a time; for now the 4-wide store below writes
@@ -418,10 +418,12 @@ int SceneRenderer::Impl::PoolGatherIndexed(const CameraFrame& f, const float* dx
       sc->surface_rays.push_back(j);
       c = _mm_setzero_ps();
     } else {
-      const __m128 albedo = PoolGatherSse2::Bilinear(texels + ix.texel_row0[j], texels + ix.texel_row1[j], ix.w00[j],
-                                                     ix.w10[j], ix.w01[j], ix.w11[j]);
-      c = k.Colour(albedo, _mm_loadu_ps(k.table + ix.trans_depth[j]), _mm_loadu_ps(k.table + ix.trans_led[j]),
-                   _mm_loadu_ps(k.table + ix.trans_path[j]), f.pool_irradiance[face], rays.led_e[j], sc->pool_veil[j]);
+      const __m128 albedo =
+          PoolGatherSse2::Bilinear(texels + sc->pool_texel_row0[j], texels + sc->pool_texel_row1[j], sc->pool_w00[j],
+                                   sc->pool_w10[j], sc->pool_w01[j], sc->pool_w11[j]);
+      c = k.Colour(albedo, _mm_loadu_ps(k.table + sc->pool_trans_depth[j]),
+                   _mm_loadu_ps(k.table + sc->pool_trans_led[j]), _mm_loadu_ps(k.table + sc->pool_trans_path[j]),
+                   f.pool_irradiance[face], sc->pool_led_e[j], sc->pool_veil[j]);
     }
     k.Store(c, vig[j], bgr + 3 * j);
   }

@@ -139,8 +139,10 @@ struct SceneRenderer::Impl {
   void FrameSmallObjects(int cam, const geometry::Isometry3& C_T_W, const geometry::Isometry3& C_T_M,
                          const FrameEffects& fe, CameraFrame* f) const;
   void FrameCulling(int cam, const geometry::Isometry3& C_T_M, CameraFrame* f) const;
+  // One camera's image: CameraPass's stages in order (scene_renderer.cc).
   void RenderCamera(int cam, const CameraFrame& f, const FrameEffects& fe, Scratch* sc,
                     cv::Mat* out, RenderStats* st) const;
+  class CameraPass;  // camera_pass.h
 
   // Shading (all return camera radiance in DN, before vignetting and noise).
   float Beam(const V3& dir_from_led, const V3& axis) const {
