@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include "stereodock/common/avx512_kernels.h"
 #include "stereodock/common/cpu_features.h"
 
 namespace stereodock::estimation {
@@ -20,11 +21,7 @@ namespace {
 // Digest8U's 64-byte steps of one row with AVX-512 (chosen at run time): the eight FNV lanes
 // in one register (vpmullq is the same 64-bit multiply, low half), the byte sum with vpsadbw.
 // Returns how many bytes it took; h and total are updated as the scalar steps would.
-#pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+STEREODOCK_AVX512_KERNELS_BEGIN  // GCC 12 bug 105593 (common/avx512_kernels.h)
 __attribute__((target("avx512f,avx512bw,avx512dq"))) std::size_t DigestRowAvx512(
     const unsigned char* p, std::size_t row_bytes, std::uint64_t prime, std::uint64_t* h, std::uint64_t* total) {
   __m512i hv = _mm512_loadu_si512(h);
@@ -40,7 +37,7 @@ __attribute__((target("avx512f,avx512bw,avx512dq"))) std::size_t DigestRowAvx512
   *total += static_cast<std::uint64_t>(_mm512_reduce_add_epi64(sum));
   return i;
 }
-#pragma GCC diagnostic pop
+STEREODOCK_AVX512_KERNELS_END
 
 }  // namespace
 #endif

@@ -13,6 +13,7 @@
 #include <immintrin.h>
 #endif
 
+#include "stereodock/common/avx512_kernels.h"
 #include "stereodock/common/cpu_features.h"
 #include "stereodock/render/camera_pass.h"
 
@@ -51,11 +52,7 @@ STEREODOCK_AVX2 int VerticalRowAvx2(const std::int16_t* h0, const std::int16_t* 
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // VerticalRowAvx2 64 bytes at a time (AVX512BW, chosen at run time): the same integer steps.
-#pragma GCC diagnostic push  // GCC 12's AVX-512 headers trip -Wuninitialized (bug 105593)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+STEREODOCK_AVX512_KERNELS_BEGIN  // GCC 12 bug 105593 (common/avx512_kernels.h)
 __attribute__((target("avx512f,avx512bw"))) int VerticalRowAvx512(const std::int16_t* h0, const std::int16_t* h1,
                                                                 std::int16_t w0, std::int16_t w1,
                                                                 const std::int8_t* nz, std::uint8_t* dst, int n) {
@@ -78,7 +75,7 @@ __attribute__((target("avx512f,avx512bw"))) int VerticalRowAvx512(const std::int
   }
   return b;
 }
-#pragma GCC diagnostic pop
+STEREODOCK_AVX512_KERNELS_END
 #endif
 
 int VerticalRowSse2(const std::int16_t* h0, const std::int16_t* h1, std::int16_t w0, std::int16_t w1,

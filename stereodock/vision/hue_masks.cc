@@ -52,6 +52,7 @@
 #endif
 
 #include "stereodock/common/check.h"
+#include "stereodock/common/avx512_kernels.h"
 #include "stereodock/common/cpu_features.h"
 
 namespace stereodock::vision {
@@ -732,13 +733,7 @@ STEREODOCK_AVX2 int CodeRowAvx2(const std::uint8_t* src, std::uint8_t* dst, int 
 // within lanes as AVX2's do, and its compares give mask registers, which are turned back into
 // all-ones/zero bytes (vpmovm2*) so that every step is the AVX2 step's: the same codes.
 #define STEREODOCK_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq")))
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), a self-initialised variable
-// that -Wuninitialized reports where they are inlined (GCC bug 105593, fixed in GCC 13).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+STEREODOCK_AVX512_KERNELS_BEGIN  // GCC 12 bug 105593 (common/avx512_kernels.h)
 
 bool HasAvx512() { return stereodock::internal::CpuHasAvx512(); }
 
@@ -929,7 +924,7 @@ STEREODOCK_AVX512 int CodeRowAvx512(const std::uint8_t* src, std::uint8_t* dst, 
   for (; x + 64 <= n; x += 64) Code64<kGate, kBalance>(src + 3 * x, dst + x, arcs, num_arcs, k);
   return x;
 }
-#pragma GCC diagnostic pop
+STEREODOCK_AVX512_KERNELS_END
 #undef STEREODOCK_AVX512
 #endif  // __x86_64__ && __GNUC__
 
