@@ -42,8 +42,6 @@ STEREODOCK_AVX2 inline __m256 Max0(__m256 v) {
   return Sel8(_mm256_cmp_ps(zero, v, _CMP_LT_OQ), v, zero);
 }
 
-// `cast`'s small_query and choice of the front object, for the lanes' masks at once: per
-// lane the front sample (first minimum of depth over the found samples, in object order),
 // std::min(a, b): (b < a) ? b : a;  std::max(a, b): (a < b) ? b : a.
 STEREODOCK_AVX2 inline __m256 Min8(__m256 a, __m256 b) { return Sel8(_mm256_cmp_ps(b, a, _CMP_LT_OQ), b, a); }
 STEREODOCK_AVX2 inline __m256 Max8(__m256 a, __m256 b) { return Sel8(_mm256_cmp_ps(a, b, _CMP_LT_OQ), b, a); }

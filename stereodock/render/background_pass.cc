@@ -1,4 +1,4 @@
-// Stage 1 of a camera's image, the reduced background pass (docs/rendering.md "Stages"): the
+// Stage 1 of a camera's image, the reduced background pass (docs/rendering.md "Code layout"): the
 // pool along every reduced ray (PoolRow, pool_rays.cc), then the block and the plate in front
 // of it in the culling tiles they may cover, their samples outside the hole shaded 8 at a time
 // with AVX2 (ShadeAvx2: ShadeC's operations with spec 0 and ao 1, as ShadeBox shades every box

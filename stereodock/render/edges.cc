@@ -1,5 +1,5 @@
 // Edges between background objects (pool, block faces, hole, plate), stages 2, 5 and 6 of a
-// camera's image (docs/rendering.md "Stages"): the reduced cells whose four samples saw
+// camera's image (docs/rendering.md "Code layout"): the reduced cells whose four samples saw
 // different objects; at full resolution in such cells, the background along a pixel's ray,
 // coloured from the reduced samples that saw the same object (crisp edges, no bleeding), its
 // boxes traced one ray at a time (TraceBoxes) or 8 at a time with AVX2 (CastBoxLanes,

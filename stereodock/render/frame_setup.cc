@@ -1,6 +1,6 @@
 // Per-frame setup of one camera (BuildFrame): the camera's pose in W and M, the lights at
 // this frame's gain, the small objects (spheres, arms, hub, post, stand, rod, occluders) with
-// the image rectangles they may cover, and the culling tiles (docs/rendering.md "Culling").
+// the image rectangles they may cover, and the culling tiles (docs/rendering.md "How it is fast").
 #include <algorithm>
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// Stages 4 and 5 of a camera's image (docs/rendering.md "Stages"): which pixels to ray-cast at
+// Stages 4 and 5 of a camera's image (docs/rendering.md "Code layout"): which pixels to ray-cast at
 // full resolution (the parts of the small objects' rectangles in culling blocks whose rays may
 // reach them, and every pixel of a disagreeing cell), and the sweep over them, row by row in
 // groups of 8: background pixels of disagreeing cells with their boxes traced 8 at a time

@@ -1,8 +1,9 @@
-// The pool seen along the reduced background rays of one row (PoolRow, docs/rendering.md
-// "Pool"): an arithmetic stage (exit of the pool box, hit point, merged-LED term) and a gather
-// stage (textures, transmittance tables, water). Each stage has its scalar reference and its
-// SSE2 and AVX2 kernels, doing the same operations in the same order (no FMA), so every path
-// gives the same bytes. Rays that reach the water surface go to pool_surface.cc.
+// The pool seen along the reduced background rays of one row (PoolRow; docs/rendering.md
+// "How it is fast", step 1): an arithmetic stage (exit of the pool box, hit point, merged-LED
+// term) and a gather stage (textures, transmittance tables, water). Each stage has its scalar
+// reference and its SSE2 and AVX2 kernels, doing the same operations in the same order (no
+// FMA), so every path gives the same bytes. Rays that reach the water surface go to
+// pool_surface.cc.
 #include <algorithm>
 #include <cmath>
 

@@ -65,7 +65,7 @@ struct SmallObject {
   float reach2 = 0.f; // sphere: (r + 1 px)², beyond it a ray neither hits nor covers
   unsigned occluders = 3;  // boxes that may be in front of it (bit 0 block, bit 1 plate)
   Cylinder cyl;
-  // Block culling (RenderCamera): a ray within angle θ of a block's axis a can reach the
+  // Block culling (CameraPass::MarkPixelsToCast): a ray within angle θ of a block's axis a can reach the
   // object only if some point p of it (sphere: the centre; cylinder: its axis segment) is
   // closer to the line of a than cull_r + cull_far · 2 sin(θ/2).
   float cull_r = 0.f, cull_far = 0.f;

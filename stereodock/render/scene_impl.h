@@ -144,7 +144,8 @@ struct SceneRenderer::Impl {
                     cv::Mat* out, RenderStats* st) const;
   class CameraPass;  // camera_pass.h
 
-  // Shading (all return camera radiance in DN, before vignetting and noise).
+  // Shading (shading.cc, water.cc; all return camera radiance in DN, before vignetting and
+  // noise).
   float Beam(const V3& dir_from_led, const V3& axis) const {
     const float ca = Dot(dir_from_led, axis);
     const float g = 1.0f - (1.0f - ca) * beam_inv_se;
@@ -152,6 +153,7 @@ struct SceneRenderer::Impl {
   }
   // Schlick's rational approximation of x^shininess (no pow in the inner loop).
   float Phong(float x) const { return x / (shininess - shininess * x + x); }
+  // L seen through the water over distance t along the camera ray d_C.
   V3 Water(const CameraFrame& f, const V3& L, float t, const V3& d_C) const;
   V3 ShadeC(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo, float spec,
             float ao, bool hole_shadow) const;
@@ -160,14 +162,10 @@ struct SceneRenderer::Impl {
   template <bool kShadows>
   V3 ShadeLit(const CameraFrame& f, const V3& d, float t, const V3& n, const V3& albedo, float spec, float ao,
               bool hole_shadow, const LightVis* vis) const;
-  // Shadows: the lights' visible fractions at the box point p_C (normal n_C).
-  LightVis BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const;
-  V3 ShadePoolFace(const CameraFrame& f, int face, const V3& p, float path, float cos_n) const;
-  V3 TracePool(const CameraFrame& f, const V3& d_C) const;
-  // TracePool for the rays j of `idx` (n of them; dxc.. their rays in C), 8 at a time with
-  // AVX2, writing each one's colour times vig[j], clamped to 255, into bgr + 3 j (3 floats).
-  void TracePoolRays(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
-                     const float* vig, const int* idx, int n, float* bgr) const;
+  // Small object k hit at distance t along d (s: the position along a cylinder's axis).
+  V3 ShadeSmall(const CameraFrame& f, const V3& d, float t, int k, float s) const;
+
+  // The pool (pool_rays.cc, pool_surface.cc).
   // The pool along `n` reduced rays of one row (camera frame, structure of arrays), written
   // as colour (3 floats per ray, vignetted, clamped to 255) into `bgr`. Rays that reach the
   // surface go through TracePool.
@@ -183,6 +181,16 @@ struct SceneRenderer::Impl {
   int PoolGatherIndexed(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
                         const float* vig, int n, Scratch* sc, float* bgr) const;
 #endif
+  // Light on pool face `face` at p (W), seen over a path of length `path` at cosine cos_n.
+  V3 ShadePoolFace(const CameraFrame& f, int face, const V3& p, float path, float cos_n) const;
+  // The pool along one camera ray (the scalar reference; surface rays included).
+  V3 TracePool(const CameraFrame& f, const V3& d_C) const;
+  // TracePool for the rays j of `idx` (n of them; dxc.. their rays in C), 8 at a time with
+  // AVX2, writing each one's colour times vig[j], clamped to 255, into bgr + 3 j (3 floats).
+  void TracePoolRays(const CameraFrame& f, const float* dxc, const float* dyc, const float* dzc,
+                     const float* vig, const int* idx, int n, float* bgr) const;
+
+  // The block and the plate (boxes.cc, shading.cc).
   // Boxes in M: nearest hit among `bits`; fills t, normal (C), albedo, id, ao.
   void TraceBoxes(const CameraFrame& f, const V3& d_C, unsigned bits, BoxHit* hit) const;
   // ShadeBox with shadows (out of line: the default path's code stays as it was).
@@ -191,9 +199,13 @@ struct SceneRenderer::Impl {
     if (__builtin_expect(shadows_on, 0)) return ShadeBoxShadowed(f, d_C, b);
     return ShadeC(f, d_C, b.t, b.n_C, b.albedo, 0.f, b.ao, b.in_hole);
   }
-  V3 ShadeSmall(const CameraFrame& f, const V3& d, float t, int k, float s) const;
-  RayEntry RayAt(int cam, float u, float v) const;
+  // Shadows: the lights' visible fractions at the box point p_C (normal n_C).
+  LightVis BoxLightVis(const CameraFrame& f, const V3& p_C, const V3& n_C) const;
+
+  // The reduced image read at pixel (u, v) (background_pass.cc), and the pixel ray at (u, v)
+  // interpolated from the ray table (edges.cc, for supersampling).
   V3 BackgroundAt(const Scratch& sc, float u, float v) const;
+  RayEntry RayAt(int cam, float u, float v) const;
 };
 
 }  // namespace stereodock::render

@@ -11,9 +11,10 @@
 
 namespace stereodock::render::internal {
 
-// Eight pixels of one row for the small-object path of RenderCamera: per lane the object
-// mask (0: not in the batch) and the pixel ray; then what SmallQueryAvx2 found (the front
-// object and its sample, as `cast` would choose them) and what ShadeAvx2 made of it.
+// Eight pixels of one row for the small objects (CameraPass::CastSmallLanes), or eight box
+// samples of the reduced pass: per lane the object mask (0: not in the batch) and the pixel
+// ray; then what SmallQueryAvx2 found (the front object and its sample, as Cast would choose
+// them) and what ShadeAvx2 made of it.
 struct SmallLanes {
   std::uint64_t mask[8];
   alignas(32) float dx[8], dy[8], dz[8];

@@ -108,11 +108,14 @@ STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl) {
   const __m256 nx = _mm256_load_ps(sl->nx), ny = _mm256_load_ps(sl->ny), nz = _mm256_load_ps(sl->nz);
   const __m256 spec = _mm256_load_ps(sl->spec);
   const __m256 px = _mm256_mul_ps(dx, t), py = _mm256_mul_ps(dy, t), pz = _mm256_mul_ps(dz, t);
-  const __m256 depth = Max0(_mm256_add_ps(Splat8(f.o_W.z), Dot8(Splat8(f.depth_row.x), Splat8(f.depth_row.y), Splat8(f.depth_row.z), px, py, pz)));
+  const __m256 depth = Max0(_mm256_add_ps(
+      Splat8(f.o_W.z), Dot8(Splat8(f.depth_row.x), Splat8(f.depth_row.y), Splat8(f.depth_row.z), px, py, pz)));
   __m256 tzb, tzg, tzr;
   Trans8(Tf, depth, tlast, &tzb, &tzg, &tzr);
   const float g = k.ground_fraction;
-  const __m256 hemi = _mm256_add_ps(Splat8(g), _mm256_mul_ps(Splat8(1.f - g), _mm256_add_ps(Splat8(0.5f), _mm256_mul_ps(Splat8(0.5f), Dot8(nx, ny, nz, Splat8(f.up_C.x), Splat8(f.up_C.y), Splat8(f.up_C.z))))));
+  const __m256 n_up = Dot8(nx, ny, nz, Splat8(f.up_C.x), Splat8(f.up_C.y), Splat8(f.up_C.z));
+  const __m256 hemi = _mm256_add_ps(
+      Splat8(g), _mm256_mul_ps(Splat8(1.f - g), _mm256_add_ps(Splat8(0.5f), _mm256_mul_ps(Splat8(0.5f), n_up))));
   const __m256 ns = Max0(Dot8(nx, ny, nz, Splat8(f.sky_C.x), Splat8(f.sky_C.y), Splat8(f.sky_C.z)));
   const __m256 e_sky = _mm256_add_ps(_mm256_mul_ps(Splat8(f.ambient), hemi), _mm256_mul_ps(Splat8(f.sky), ns));
   __m256 eb = _mm256_mul_ps(tzb, e_sky), eg = _mm256_mul_ps(tzg, e_sky), er = _mm256_mul_ps(tzr, e_sky);

@@ -32,14 +32,14 @@ using internal::Splat8;
 // SmallQuery and Cast's choice of the front object, for the lanes' masks at once: per
 // lane the front sample (first minimum of depth over the found samples, in object order),
 // how many samples were found and how many of them hit.
-STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float fxp, SmallLanes* sl) {
+STEREODOCK_AVX2 void SmallQueryAvx2(const SmallObject* small, float focal_px, SmallLanes* sl) {
   const __m256 zero = _mm256_setzero_ps(), one = Splat8(1.f), half = Splat8(0.5f);
   const __m256 dx = _mm256_load_ps(sl->dx), dy = _mm256_load_ps(sl->dy), dz = _mm256_load_ps(sl->dz);
   __m256 fdepth = zero, ft = zero, fs = zero, fcov = zero, fhit = zero, have = zero;
   __m256i fk = _mm256_set1_epi32(-1), nfound = _mm256_setzero_si256(), nhit = _mm256_setzero_si256();
   std::uint64_t any = 0;
   for (int i = 0; i < 8; ++i) any |= sl->mask[i];
-  const __m256 vfxp = Splat8(fxp);
+  const __m256 vfxp = Splat8(focal_px);
   for (std::uint64_t mm = any; mm; mm &= mm - 1) {
     const int k = __builtin_ctzll(mm);
     const std::uint64_t bit = std::uint64_t{1} << k;

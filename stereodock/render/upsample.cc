@@ -1,4 +1,4 @@
-// Stage 3 of a camera's image (docs/rendering.md "Stages"): the reduced background
+// Stage 3 of a camera's image (docs/rendering.md "Code layout"): the reduced background
 // interpolated to full size, as bilinear resizing would (x_src = (x + 0.5)/s - 0.5), with the
 // sensor's noise added and the result saturated to 8 bit. Horizontally in floats at the
 // reduced rows (DN × 4 in int16; SSE2 for background_scale 4, scalar otherwise), vertically
