@@ -23,27 +23,28 @@ stereodock_module(control
   PUBLIC stereodock_geometry)
 stereodock_module(docking
   PUBLIC stereodock_control)
+stereodock_module(pipeline
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry opencv_core)
 stereodock_module(world
   PUBLIC stereodock_geometry stereodock_marker)
 stereodock_module(render
-  PUBLIC stereodock_geometry stereodock_marker stereodock_world opencv_core
-  PRIVATE stereodock_common)
+  PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_world opencv_core)
 stereodock_module(sim
   PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
-         stereodock_marker stereodock_render stereodock_world Eigen3::Eigen
+         stereodock_marker stereodock_pipeline stereodock_render stereodock_world Eigen3::Eigen
   PRIVATE stereodock_common)
 # io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
 stereodock_module(io
   PUBLIC stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
          opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE stereodock_common opencv_imgcodecs opencv_videoio Threads::Threads)
+stereodock_module(runtime
+  PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report
   PUBLIC stereodock_estimation stereodock_geometry stereodock_io stereodock_marker
-         stereodock_render stereodock_sim stereodock_world opencv_core nlohmann_json::nlohmann_json
+         stereodock_pipeline stereodock_render stereodock_sim stereodock_world opencv_core
+         nlohmann_json::nlohmann_json
   PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc)
-# The real-camera runtime is configured with sim::Scenario for now (issue 17 changes it).
-stereodock_module(runtime
-  PUBLIC stereodock_docking stereodock_estimation stereodock_io stereodock_sim)
 
 get_property(STEREODOCK_MODULE_NAMES GLOBAL PROPERTY STEREODOCK_MODULES)
 foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
