@@ -54,6 +54,11 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
   if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
   if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
+  if (!(colour_edge_max_smear > 0.0)) return fail("colour_edge_max_smear must be positive");
+  if (!(colour_edge_clip_dn > 0.0 && colour_edge_clip_dn <= 255.0))
+    return fail("colour_edge_clip_dn must be in (0, 255]");
+  if (!(colour_edge_max_clipped >= 0.0 && colour_edge_max_clipped <= 1.0))
+    return fail("colour_edge_max_clipped must be in [0, 1]");
   if (!(partial_turn_max_deg > 0.0 && partial_turn_max_deg <= 90.0))
     return fail("partial_turn_max_deg must be in (0, 90]");
   if (partial_turn_min_edges < 3) return fail("partial_turn_min_edges must be at least 3");
@@ -208,15 +213,17 @@ Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int t
 // differs between the two viewpoints (docs/fitness.md §4). Profile: `half_px` inside to
 // `half_px` outside along the outward `dir`, every 0.25 px; plateaus are the medians of its
 // outer quarters. Empty (keep the mask's point) for a low contrast, an ambiguous profile (not
-// exactly one crossing) or a shift beyond colour_edge_max_shift_px.
+// exactly one crossing) or a shift beyond colour_edge_max_shift_px. `clipped` is set when a
+// plateau has a channel at colour_edge_clip_dn or above (whatever the shift).
 std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
-                                      double half_px, const RefineOptions& options) {
+                                      double half_px, const RefineOptions& options, bool* clipped) {
   constexpr double kStep = 0.25;
   const int n = static_cast<int>(std::lround(2.0 * half_px / kStep)) + 1;
   std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) c[static_cast<std::size_t>(j)] = SampleBgr(bgr, edge + (-half_px + j * kStep) * dir);
   const int k = std::max(2, n / 4);
   const Eigen::Vector3d inside = MedianBgr(c, 0, k), outside = MedianBgr(c, n - k, n);
+  *clipped = std::max(inside.maxCoeff(), outside.maxCoeff()) >= options.colour_edge_clip_dn;
   const Eigen::Vector3d d = inside - outside;
   if (d.norm() < options.colour_edge_min_contrast_dn) return std::nullopt;
   const double inv = 1.0 / d.squaredNorm();
@@ -235,13 +242,37 @@ std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, cons
   return shift;
 }
 
+// Amplitude of the second harmonic of `offset_px` against `angle_rad` (least squares over
+// harmonics 0-2); 0 with fewer than 12 points.
+double SecondHarmonic(const std::vector<double>& angle_rad, const std::vector<double>& offset_px) {
+  const std::size_t m = angle_rad.size();
+  if (m < 12) return 0.0;
+  Eigen::MatrixXd a(m, 5);
+  Eigen::VectorXd b(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double t = angle_rad[k];
+    a.row(static_cast<Eigen::Index>(k)) << 1.0, std::cos(t), std::sin(t), std::cos(2.0 * t), std::sin(2.0 * t);
+    b[static_cast<Eigen::Index>(k)] = offset_px[k];
+  }
+  const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
+  return std::hypot(x[3], x[4]);
+}
+
 }  // namespace
+
+bool SilhouetteEdgeStats::ColourModelHolds(const RefineOptions& options) const {
+  if (colour_half_px <= 0.0) return true;
+  return mask_smear_px <= options.colour_edge_max_smear * colour_half_px &&
+         clipped_profiles <= options.colour_edge_max_clipped * edge_points;
+}
 
 std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                       const cv::Mat& code, int index, const Vec3& center_C,
                                       double radius_m, double half_window_px,
-                                      const RefineOptions& options, const cv::Mat* bgr) {
+                                      const RefineOptions& options, const cv::Mat* bgr,
+                                      SilhouetteEdgeStats* stats) {
   std::vector<Vec2> edges;
+  if (stats) *stats = SilhouetteEdgeStats{};
   const auto e = geometry::SphereSilhouette(center_C, radius_m);
   if (!e) return edges;
   const std::uint8_t bit = static_cast<std::uint8_t>(1u << index);
@@ -258,6 +289,8 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
   // Profile samples j = 0 .. 2·steps at q0 + (j - steps)·step·dir, computed lazily (NaN:
   // not yet sampled).
   std::vector<double> prof(2 * steps + 1);
+  std::vector<double> normal_angle_rad, mask_offset_px;  // per point found, for stats
+  int clipped_profiles = 0;
   for (int k = 0; k < options.profile_directions; ++k) {
     const double t = 2.0 * M_PI * (k + 0.5) / options.profile_directions;
     const Vec2 p0 = e->center + e->semi_major * std::cos(t) * u + e->semi_minor * std::sin(t) * v;
@@ -309,9 +342,21 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     if (best_abs >= 1e29) continue;
     Vec2 edge = q0 + best_s * dir;
     if (colour_half_px > 0.0) {
-      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options)) edge += *shift * dir;
+      bool clipped = false;
+      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options, &clipped)) edge += *shift * dir;
+      clipped_profiles += clipped;
+    }
+    if (stats) {
+      normal_angle_rad.push_back(std::atan2(dir.y(), dir.x()));
+      mask_offset_px.push_back(best_s);
     }
     edges.push_back(edge);
+  }
+  if (stats) {
+    stats->edge_points = static_cast<int>(edges.size());
+    stats->clipped_profiles = clipped_profiles;
+    stats->colour_half_px = colour_half_px;
+    stats->mask_smear_px = SecondHarmonic(normal_angle_rad, mask_offset_px);
   }
   return edges;
 }
@@ -458,18 +503,32 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
     rays.clear();
     coverage = 1.0;
     const double r_now = options.fit_radius ? radius_m * std::exp(p[3]) : radius_m;
+    // Colour edges for this sphere in both cameras, or the mask's in both: where the blend
+    // model does not hold in either camera (SilhouetteEdgeStats::ColourModelHolds), both
+    // take the mask's, so that the two views' edges are found alike and the disparity keeps
+    // no bias from mixing the two kinds of point.
+    std::array<std::vector<Vec2>, 2> edges;
+    for (bool colour = images != nullptr;; colour = false) {
+      bool model_holds = true;
+      for (int c = 0; c < 2; ++c) {
+        const Side s = geometry::kSides[c];
+        const auto& cam = rig.camera(s);
+        const Vec3 c_C = rig.C_T_H(s) * Vec3(p.head<3>());
+        if (!(c_C.z() > r_now)) return std::nullopt;
+        const double r_px = cam.intrinsics().fx * r_now / c_C.z();
+        const double window = std::max(options.window_min_px, window_scale * r_px);
+        SilhouetteEdgeStats stats;
+        edges[c] = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
+                                       colour ? &(*images)[c] : nullptr, &stats);
+        if (static_cast<int>(edges[c].size()) < options.min_edges_per_camera) return std::nullopt;
+        model_holds = model_holds && stats.ColourModelHolds(options);
+      }
+      if (!colour || model_holds) break;
+    }
     for (int c = 0; c < 2; ++c) {
-      const Side s = geometry::kSides[c];
-      const auto& cam = rig.camera(s);
-      const Vec3 c_C = rig.C_T_H(s) * Vec3(p.head<3>());
-      if (!(c_C.z() > r_now)) return std::nullopt;
-      const double r_px = cam.intrinsics().fx * r_now / c_C.z();
-      const double window = std::max(options.window_min_px, window_scale * r_px);
-      const auto edges = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
-                                             images ? &(*images)[c] : nullptr);
-      if (static_cast<int>(edges.size()) < options.min_edges_per_camera) return std::nullopt;
-      coverage = std::min(coverage, static_cast<double>(edges.size()) / options.profile_directions);
-      for (const Vec2& q : edges) rays.push_back({c, cam.PixelRay(q)});
+      const auto& cam = rig.camera(geometry::kSides[c]);
+      coverage = std::min(coverage, static_cast<double>(edges[c].size()) / options.profile_directions);
+      for (const Vec2& q : edges[c]) rays.push_back({c, cam.PixelRay(q)});
     }
     window_scale *= 0.5;
     // Huber weights from the residuals at the current estimate (iteratively reweighted

@@ -45,6 +45,13 @@ struct RefineOptions {
   double colour_edge_max_px = 3.0;
   double colour_edge_min_contrast_dn = 10.0;  ///< |inside - outside colour| below this: keep the mask's point
   double colour_edge_max_shift_px = 1.5;      ///< a larger move: keep the mask's point
+  /// Where the blend model does not hold, a sphere keeps the mask's edges in both cameras
+  /// (docs/fitness.md §4, 2a): when in either camera its mask's outline is smeared (the
+  /// second harmonic of the mask's edge offsets around it above this × the colour profile's
+  /// half-width: a directional blur wider than the profile holds) ...
+  double colour_edge_max_smear = 0.3;
+  double colour_edge_clip_dn = 250.0;         ///< ... or a plateau channel at or above this DN
+  double colour_edge_max_clipped = 0.25;      ///< is clipped in more than this fraction of its profiles
   bool fit_radius = true;          ///< let each sphere's apparent radius float (absorbs
                                    ///< uniform mask erosion or dilation)
   double radius_prior_sigma = 0.05;///< prior std-dev of the log radius scale
@@ -145,15 +152,33 @@ geometry::Isometry3 FitMarkerPoseSubset(const marker::MarkerModel& marker,
                                         std::uint32_t used, bool yaw_only, PartialRoll roll,
                                         const geometry::Mat3& initial_R);
 
+/// What one edge search saw of a sphere in one camera, for the colour edges' model check
+/// (RefineOptions::colour_edge_max_smear, colour_edge_max_clipped).
+struct SilhouetteEdgeStats {
+  int edge_points = 0;         ///< points found (the returned vector's size)
+  int clipped_profiles = 0;    ///< colour profiles with a plateau channel >= colour_edge_clip_dn
+  double colour_half_px = 0.0; ///< the colour profiles' half-width (0: no colour profiles)
+  /// Amplitude of the second harmonic of the mask's edge offsets from the predicted outline,
+  /// against the normal's direction in the image, px (a least-squares fit of harmonics 0-2,
+  /// so that directions without a point do not leak the mean offset into it). A directional
+  /// blur of L px dilates the mask by ~L/2·|cos| along it: ~0.2·L; an ellipse predicted a
+  /// little off in size or place has none.
+  double mask_smear_px = 0.0;
+  /// True when the profiles fit the colour edges' two-plateau blend model.
+  bool ColourModelHolds(const RefineOptions& options) const;
+};
+
 /// Sub-pixel silhouette edge points of sphere `index` in one code image, searched along
 /// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`;
 /// with `bgr` (that camera's image) each point then moved to the colour profile's half-way
-/// point. Returns pixel positions. Exposed for tests and overlays.
+/// point. Returns pixel positions. Exposed for tests and overlays. `stats` (optional)
+/// receives what the search saw (SilhouetteEdgeStats).
 std::vector<geometry::Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                                 const cv::Mat& code, int index,
                                                 const geometry::Vec3& center_C,
                                                 double radius_m, double half_window_px,
                                                 const RefineOptions& options,
-                                                const cv::Mat* bgr = nullptr);
+                                                const cv::Mat* bgr = nullptr,
+                                                SilhouetteEdgeStats* stats = nullptr);
 
 }  // namespace stereodock::estimation

@@ -204,6 +204,35 @@ TEST_F(RefineTest, LazyEdgeSearchMatchesTheExhaustiveOneExactly) {
   EXPECT_GT(points, 3000) << "the cases must exercise the search";
 }
 
+// A red disc of radius `r_img` px at `q` (each pixel's coverage from 8x8 sub-samples), its rim
+// darkening by up to `dark` towards the direction `side`, on a grey `bg` DN background, blurred
+// by a Gaussian of `blur` px as a lens does (the colour-edge tests below).
+cv::Mat ShadedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
+                        double dark, double side, double bg) {
+  constexpr int kS = 8;
+  const int half = static_cast<int>(r_img) + 6;
+  const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
+  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
+  for (int y = 0; y < hi.rows; ++y)
+    for (int x = 0; x < hi.cols; ++x) {
+      // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
+      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
+      const double rho = std::hypot(px, py) / r_img;
+      if (rho > 1.0) continue;
+      const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
+      const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
+      hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
+                                         static_cast<float>(220 * shade));
+    }
+  cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
+  cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
+  lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
+  cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
+  cv::Mat bgr;
+  img.convertTo(bgr, CV_8UC3);
+  return bgr;
+}
+
 // Colour edges (docs/fitness.md §4, 2a): a sphere image whose rim darkens towards one side
 // (a light beside the camera), blurred as a lens does, on a grey background. The mask's edge
 // sits at a few per cent coverage, so it lies outside the outline by about the blur and by
@@ -225,28 +254,7 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
     const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
     const double blur = 0.5 + 0.5 * u(rng), dark = 0.5 * u(rng), side = 2.0 * M_PI * u(rng);
     const double bg = 60.0 + 140.0 * u(rng);
-    // The disc's neighbourhood at 8x, box-filtered down (each pixel's coverage), then blurred.
-    constexpr int kS = 8;
-    const int half = static_cast<int>(r_img) + 6;
-    const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
-    cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
-    for (int y = 0; y < hi.rows; ++y)
-      for (int x = 0; x < hi.cols; ++x) {
-        // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
-        const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
-        const double rho = std::hypot(px, py) / r_img;
-        if (rho > 1.0) continue;
-        const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
-        const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
-        hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
-                                           static_cast<float>(220 * shade));
-      }
-    cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
-    cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
-    lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
-    cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
-    cv::Mat bgr;
-    img.convertTo(bgr, CV_8UC3);
+    const cv::Mat bgr = ShadedDiscImage(cam, q, r_img, blur, dark, side, bg);
     vision::HueMasker masker(marker_);
     vision::StereoCodes codes;
     masker.ComputeStereo(bgr, bgr, &codes);
@@ -275,6 +283,65 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
   EXPECT_LT(rc, 0.5 * rm);
   EXPECT_LT(cc, 0.5 * cm);
   EXPECT_LT(cc, 0.05);
+}
+
+// The colour edges' model check (docs/fitness.md §4, 2a): the profile's half-way point is the
+// outline only for a transition the profile holds between plateaus that are linear blends.
+// Seeded lens-blurred discs as above (radius 8-30 px) hold it; the same discs smeared by a
+// motion blur of 9 px in a random direction (the mask's outline then has a second harmonic of
+// ~0.2 x 9 px), or brightened until their red channel clips, do not, and the refinement gives
+// such a sphere the mask's edges in both cameras.
+TEST_F(RefineTest, ColourEdgesAreRefusedWhereTheOutlineIsSmearedOrClipped) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
+  const double r_m = 0.02;
+  const RefineOptions o;
+  vision::HueMasker masker(marker_);
+  auto stats_of = [&](const cv::Mat& bgr, const Vec3& at_C) {
+    vision::StereoCodes codes;
+    masker.ComputeStereo(bgr, bgr, &codes);
+    SilhouetteEdgeStats stats;
+    const auto edges = FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o, &bgr, &stats);
+    EXPECT_EQ(stats.edge_points, static_cast<int>(edges.size()));
+    EXPECT_GE(edges.size(), 24u);
+    EXPECT_GT(stats.colour_half_px, 0.0);
+    return stats;
+  };
+  double sharp_smear_max = 0.0, smeared_smear_min = 1e9;
+  int sharp_refused = 0, smeared_held = 0, clipped_held = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double r_px = 8.0 + 22.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
+    const double r_img = cam.intrinsics().fx * r_m / std::sqrt(z * z - r_m * r_m);
+    const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
+    const double blur = 0.5 + 0.5 * u(rng), dark = 0.5 * u(rng), side = 2.0 * M_PI * u(rng);
+    const double bg = 60.0 + 40.0 * u(rng), motion_rad = M_PI * u(rng);
+    const Vec3 at_C((q.x() - cam.intrinsics().cx) / cam.intrinsics().fx * z,
+                    (q.y() - cam.intrinsics().cy) / cam.intrinsics().fy * z, z);
+    const cv::Mat bgr = ShadedDiscImage(cam, q, r_img, blur, dark, side, bg);
+    const SilhouetteEdgeStats sharp = stats_of(bgr, at_C);
+    sharp_smear_max = std::max(sharp_smear_max, sharp.mask_smear_px);
+    sharp_refused += !sharp.ColourModelHolds(o);
+    // A 9-px line kernel at motion_rad (normalized, so that colours stay as they are).
+    cv::Mat kernel = cv::Mat::zeros(9, 9, CV_32F);
+    const cv::Point reach(static_cast<int>(std::lround(4 * std::cos(motion_rad))),
+                          static_cast<int>(std::lround(4 * std::sin(motion_rad))));
+    cv::line(kernel, cv::Point(4, 4) - reach, cv::Point(4, 4) + reach, cv::Scalar(1.0));
+    kernel /= cv::sum(kernel)[0];
+    cv::Mat smeared, bright;
+    cv::filter2D(bgr, smeared, -1, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+    const SilhouetteEdgeStats smeared_stats = stats_of(smeared, at_C);
+    smeared_smear_min = std::min(smeared_smear_min, smeared_stats.mask_smear_px);
+    smeared_held += smeared_stats.ColourModelHolds(o);
+    bgr.convertTo(bright, CV_8UC3, 1.6);  // red 220 DN -> clipped at 255
+    clipped_held += stats_of(bright, at_C).ColourModelHolds(o);
+  }
+  std::printf("mask outline smear: sharp discs max %.2f px, motion-blurred min %.2f px\n", sharp_smear_max,
+              smeared_smear_min);
+
+  EXPECT_EQ(sharp_refused, 0);
+  EXPECT_EQ(smeared_held, 0);
+  EXPECT_EQ(clipped_held, 0);
 }
 
 TEST_F(RefineTest, RecoversThePoseFromPerturbedStarts) {
