@@ -80,6 +80,9 @@ int RunSweep(const SweepArgs& a) {
   std::string csv = report::SweepCsvHeader() + "\n";
   for (const auto& r : all) csv += report::SweepCsvRow(r) + "\n";
   io::WriteFileBytes((out / "sweep.csv").string(), csv, "--out");
+  std::string poses_csv = report::SweepPosesCsvHeader() + "\n";
+  for (const auto& r : all) poses_csv += report::SweepPosesCsvRows(r);
+  io::WriteFileBytes((out / "sweep_poses.csv").string(), poses_csv, "--out");
   std::string md = "# Robustness sweep\n\nConfig: `" + a.config + "`" +
                    (config.calibration.empty() ? std::string(" (default rig)") : ", rig `" + config.calibration + "`") +
                    ", " + std::to_string(jobs.size()) +
@@ -88,7 +91,7 @@ int RunSweep(const SweepArgs& a) {
   io::WriteFileBytes((out / "sweep.md").string(), md, "--out");
   std::cout << "sweep: " << jobs.size() << " cells x " << config.estimators.size() << " estimators, "
             << config.poses << " poses each, " << static_cast<int>(wall) << " s; wrote "
-            << (out / "sweep.csv").string() << " and " << (out / "sweep.md").string() << "\n";
+            << (out / "sweep.csv").string() << ", sweep_poses.csv and " << (out / "sweep.md").string() << "\n";
   if (!a.no_plots) {
     const std::string problem = RunPlotScript("plot_sweep.py", {(out / "sweep.csv").string(), out.string()});
     if (!problem.empty()) std::cerr << "warning: plots not written: " << problem << "\n";
@@ -102,7 +105,7 @@ Command AddSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sub = app.add_subcommand("sweep", "robustness sweep of both estimators over disturbances (sweeps/*.yaml)");
   sub->add_option("config", args->config, "sweep file (YAML, see sweeps/default.yaml)")->required();
-  sub->add_option("--out", args->out, "output directory (sweep.csv, sweep.md, PNG plots)")->required();
+  sub->add_option("--out", args->out, "output directory (sweep.csv, sweep_poses.csv, sweep.md, PNG plots)")->required();
   sub->add_option("--threads", args->threads, "cells evaluated in parallel (times per frame then include contention)")
       ->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_flag("--no-plots", args->no_plots, "skip the matplotlib plots");

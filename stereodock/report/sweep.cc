@@ -555,6 +555,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
 
   struct Acc {
     std::vector<double> pos_mm, rot_deg, depth_pct;
+    std::vector<PoseOutcome> outcomes;
     int detected = 0, false_locks = 0;
     double time_s = 0.0;
     long frames = 0;
@@ -680,13 +681,21 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     }
     for (std::size_t e = 0; e < estimators.size(); ++e) {
       const auto& est = last[e];
+      PoseOutcome& po = acc[e].outcomes.emplace_back();
+      po.pose = i;
+      po.true_position_H = H_T_M.translation();
+      po.detected = est.detected;
       if (!est.detected) continue;
       ++acc[e].detected;
       if (kind == DisturbanceKind::kNoMarkerAway) continue;  // no truth to compare with
-      const double pos_mm = 1e3 * (est.H_T_M.translation() - H_T_M.translation()).norm();
+      const Vec3 d_m = est.H_T_M.translation() - H_T_M.translation();
+      const double pos_mm = 1e3 * d_m.norm();
+      po.error_mm = pos_mm;
+      po.along_mm = 1e3 * d_m.dot(H_T_M.translation().normalized());
+      po.rotation_deg = geometry::RotationAngleBetween(est.H_T_M.rotation(), H_T_M.rotation()) / kDegToRad;
       acc[e].pos_mm.push_back(pos_mm);
       acc[e].depth_pct.push_back(100.0 * (est.H_T_M.translation().x() - H_T_M.translation().x()) / H_T_M.translation().x());
-      acc[e].rot_deg.push_back(geometry::RotationAngleBetween(est.H_T_M.rotation(), H_T_M.rotation()) / kDegToRad);
+      acc[e].rot_deg.push_back(po.rotation_deg);
       if (present && pos_mm > config_.false_lock_mm) ++acc[e].false_locks;
     }
   }
@@ -716,6 +725,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       r.pred_pos_median_mm = Quantile(pred_pos_mm, 0.5);
       r.pred_depth_rel_median_pct = Quantile(pred_depth_pct, 0.5);
     }
+    r.pose_outcomes = std::move(acc[e].outcomes);
     out.push_back(r);
   }
   return out;
@@ -741,6 +751,21 @@ std::string SweepCsvRow(const CellResult& r) {
      << Num(r.rot_median_deg, 3) << ',' << Num(r.rot_p95_deg, 3) << ',' << Num(r.time_ms, 3) << ','
      << r.measure_name << ',' << Num(r.measure, 4) << ',' << Num(r.depth_rel_median_pct, 4) << ','
      << Num(r.pred_pos_median_mm, 3) << ',' << Num(r.pred_depth_rel_median_pct, 4);
+  return os.str();
+}
+
+std::string SweepPosesCsvHeader() {
+  return "disturbance,kind,severity,estimator,pose,x_m,y_m,z_m,detected,error_mm,along_mm,rotation_error_deg";
+}
+
+std::string SweepPosesCsvRows(const CellResult& r) {
+  std::ostringstream os;
+  for (const PoseOutcome& p : r.pose_outcomes)
+    os << r.disturbance << ',' << DisturbanceKindName(r.kind) << ',' << io::FormatDouble(r.severity) << ','
+       << estimation::EstimatorKindName(r.estimator) << ',' << p.pose << ',' << Num(p.true_position_H.x(), 4)
+       << ',' << Num(p.true_position_H.y(), 4) << ',' << Num(p.true_position_H.z(), 4) << ','
+       << (p.detected ? 1 : 0) << ',' << Num(p.error_mm, 3) << ',' << Num(p.along_mm, 3) << ','
+       << Num(p.rotation_deg, 3) << '\n';
   return os.str();
 }
 

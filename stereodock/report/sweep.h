@@ -138,6 +138,17 @@ void ApplyMotionBlur(cv::Mat* bgr, int length_px);
 double BubbleCoverage(const geometry::StereoRig& rig, const marker::MarkerModel& marker,
                       const geometry::Isometry3& H_T_M, const std::vector<render::Bubble>& bubbles);
 
+/// One pose of a cell (the `sweep_poses.csv` rows): what the estimator's last frame gave.
+struct PoseOutcome {
+  int pose = 0;                ///< index into the cell's poses
+  geometry::Vec3 true_position_H = geometry::Vec3::Zero();  ///< of H_T_M, m
+  bool detected = false;
+  /// |p_est - p_true| (mm), its signed part along the viewing direction p_true/|p_true|
+  /// (mm, > 0: estimate too far) and the rotation error (deg); NaN when not detected or
+  /// when the cell has no truth (no_marker_away).
+  double error_mm = NAN, along_mm = NAN, rotation_deg = NAN;
+};
+
 /// One cell: a disturbance at one severity, one estimator.
 struct CellResult {
   std::string disturbance;  ///< DisturbanceSpec::name
@@ -161,6 +172,7 @@ struct CellResult {
   /// Mismatch kinds (NaN otherwise): the geometric prediction's median position error (mm)
   /// and signed median depth error (%) over the same poses (report/mismatch_prediction.h).
   double pred_pos_median_mm = NAN, pred_depth_rel_median_pct = NAN;
+  std::vector<PoseOutcome> pose_outcomes;  ///< one per pose, in pose order
 };
 
 /// Evaluates cells: holds the rig, the world and the default renderer. Const, thread-safe.
@@ -191,6 +203,9 @@ class SweepEvaluator {
 
 std::string SweepCsvHeader();
 std::string SweepCsvRow(const CellResult& r);
+/// `sweep_poses.csv`: one row per pose of every cell (the tails of a cell's statistics).
+std::string SweepPosesCsvHeader();
+std::string SweepPosesCsvRows(const CellResult& r);  ///< newline-terminated rows
 /// Markdown: one table per disturbance (severity, measure, both estimators side by side).
 std::string SweepMarkdown(const SweepConfig& config, const std::vector<CellResult>& results);
 

@@ -272,6 +272,22 @@ TEST_F(TinySweep, CleanCellBothDetectWithinThreeMillimetres) {
     // One CSV field per header column.
     const std::string row = SweepCsvRow(r), head = SweepCsvHeader();
     EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(head.begin(), head.end(), ','));
+    // One outcome per pose, in order, whose errors make the cell's statistics.
+    ASSERT_EQ(r.pose_outcomes.size(), 2u);
+    std::vector<double> errors;
+    for (std::size_t i = 0; i < r.pose_outcomes.size(); ++i) {
+      const PoseOutcome& p = r.pose_outcomes[i];
+      EXPECT_EQ(p.pose, static_cast<int>(i));
+      EXPECT_TRUE(p.detected);
+      EXPECT_LE(std::abs(p.along_mm), p.error_mm + 1e-9);
+      EXPECT_GT(p.true_position_H.x(), 0.3);
+      errors.push_back(p.error_mm);
+    }
+    EXPECT_NEAR(testing::Quantile(errors, 0.95), r.pos_p95_mm, 1e-9);
+    const std::string rows_csv = SweepPosesCsvRows(r), poses_head = SweepPosesCsvHeader();
+    EXPECT_EQ(std::count(rows_csv.begin(), rows_csv.end(), '\n'), 2);
+    const std::string first = rows_csv.substr(0, rows_csv.find('\n'));
+    EXPECT_EQ(std::count(first.begin(), first.end(), ','), std::count(poses_head.begin(), poses_head.end(), ','));
   }
   const std::string md = SweepMarkdown(*config_, rows);
   EXPECT_NE(md.find("### clean"), std::string::npos) << md;
