@@ -46,8 +46,18 @@ class ScenarioParser {
  public:
   explicit ScenarioParser(const std::string& source) : r_(source) {}
 
-  Scenario Parse(const std::string& text) {
+  Scenario Parse(const std::string& text, const std::vector<YamlOverride>& overrides) {
     const YAML::Node root = r_.LoadMap(text);
+    ApplyYamlOverrides(root, overrides, r_.source());
+    try {
+      return ParseRoot(root);
+    } catch (const InputError& e) {
+      throw AttributeToOverrides(e, overrides);
+    }
+  }
+
+ private:
+  Scenario ParseRoot(const YAML::Node& root) {
     r_.CheckKeys(root, "", {"name", "description", "mode", "duration_s", "stop_after_docked_s",
                             "seed", "start", "marker_pose", "estimator", "controller", "docking",
                             "image", "thruster", "vehicle", "disturbances", "faults", "mismatch"});
@@ -88,7 +98,6 @@ class ScenarioParser {
     return s;
   }
 
- private:
   geometry::Isometry3 Pose(const YAML::Node& n, const std::string& prefix) {
     const Vec3 p = r_.Vec3(r_.Required(n, "position_m", prefix + "position_m"), prefix + "position_m");
     double yaw_deg = 0.0;
@@ -492,11 +501,18 @@ void EmitWindow(YAML::Emitter& e, const sim::TimeWindow& w) {
 
 }  // namespace
 
-Scenario ParseScenario(const std::string& text, const std::string& source) {
-  return ScenarioParser(source).Parse(text);
+Scenario ParseScenario(const std::string& text, const std::string& source,
+                       const std::vector<YamlOverride>& overrides) {
+  return ScenarioParser(source).Parse(text, overrides);
 }
 
-Scenario LoadScenario(const std::string& path) { return ParseScenario(ReadFileBytes(path), path); }
+Scenario ParseScenario(const std::string& text, const std::string& source) { return ParseScenario(text, source, {}); }
+
+Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& overrides) {
+  return ParseScenario(ReadFileBytes(path), path, overrides);
+}
+
+Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
 
 std::string FormatScenario(const Scenario& s) {
   YAML::Emitter e;

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "stereodock/io/yaml_overrides.h"
 #include "stereodock/sim/scenario.h"
 
 namespace stereodock::io {
@@ -14,6 +16,12 @@ namespace stereodock::io {
 sim::Scenario LoadScenario(const std::string& path);
 /// Same, from text; `source` names it in errors.
 sim::Scenario ParseScenario(const std::string& text, const std::string& source);
+/// Both with command-line overrides (`--set KEY=VALUE`) set in the file's YAML tree before it
+/// is read, so that they are checked as the file is; an error about an overridden key names
+/// the option (field `--set KEY`, io/yaml_overrides.h).
+sim::Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& overrides);
+sim::Scenario ParseScenario(const std::string& text, const std::string& source,
+                            const std::vector<YamlOverride>& overrides);
 /// The resolved scenario as YAML that ParseScenario reads back to the same scenario.
 std::string FormatScenario(const sim::Scenario& s);
 
