@@ -196,27 +196,46 @@ std::string& RecordedCommandLine() {
   static std::string line;
   return line;
 }
+
+// `arg` as one /bin/sh word: as is when it holds no special character, else single-quoted.
+std::string ShellWord(const std::string& arg) {
+  const bool plain = !arg.empty() && arg.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789_-./=:,+%@") == std::string::npos;
+  if (plain) return arg;
+  std::string word = "'";
+  for (char c : arg) word += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return word + "'";
+}
 }  // namespace
 
 void RecordCommandLine(int argc, char** argv) {
   std::string line;
   for (int i = 0; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool plain = !arg.empty() && arg.find_first_not_of(
-                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                           "0123456789_-./=:,+%@") == std::string::npos;
     if (i > 0) line += ' ';
-    if (plain) {
-      line += arg;
-      continue;
-    }
-    line += '\'';
-    for (char c : arg) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += '\'';
+    line += ShellWord(argv[i]);
   }
   RecordedCommandLine() = line;
 }
 
 const std::string& CommandLine() { return RecordedCommandLine(); }
+
+void AddSetOption(CLI::App* sub, std::vector<std::string>* sets) {
+  sub->add_option("--set", *sets,
+                  "override one scenario key as if the file said so (repeatable; later wins): KEY is its "
+                  "dotted path as written in the file (controller.kp_surge_v_per_m, docking.no_progress_s), "
+                  "VALUE YAML (0.4, true, pd, [0.1, 0.2], ~ for the default); checked like the file")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // one assignment per --set: a positional argument after it stays one
+}
+
+std::string SetArguments(const std::vector<std::string>& sets) {
+  std::string out;
+  for (const auto& a : sets) {
+    out += " --set ";
+    out += ShellWord(a);
+  }
+  return out;
+}
 
 }  // namespace stereodock::apps

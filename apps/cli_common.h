@@ -116,4 +116,12 @@ void RecordCommandLine(int argc, char** argv);
 /// The recorded command line, each argument that needs it single-quoted for /bin/sh.
 const std::string& CommandLine();
 
+/// Registers `--set KEY=VALUE` on `sub` (simulate, run): repeatable, one assignment per
+/// occurrence, kept as given in `sets`; io::ParseYamlOverrides reads them and io::LoadScenario
+/// applies them (docs/scenarios.md "Overriding keys from the command line").
+void AddSetOption(CLI::App* sub, std::vector<std::string>* sets);
+/// " --set A --set B" for the assignments `sets`, each quoted for /bin/sh where needed; ""
+/// without any (for the command lines the runs write).
+std::string SetArguments(const std::vector<std::string>& sets);
+
 }  // namespace stereodock::apps

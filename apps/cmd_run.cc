@@ -43,6 +43,7 @@ extern "C" void OnRunSigint(int) { g_stop = true; }
 
 struct RunArgs {
   std::string left, right, sbs, calib, marker, scenario, out, commands, estimator;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, as given
   double fps = 0.0;
   long first_index = 0;
   long max_frames = 0;
@@ -66,7 +67,10 @@ void Event(std::ofstream& ev, double t, const std::string& kind, const std::stri
 int RunCameras(const RunArgs& a) {
   // Configuration: the scenario's estimator, controller and docking sections (the rest of
   // a scenario describes the simulator and is not used here).
-  sim::Scenario s = a.scenario.empty() ? sim::Scenario{} : io::LoadScenario(a.scenario);
+  const std::vector<io::YamlOverride> overrides = io::ParseYamlOverrides(a.sets);
+  if (a.scenario.empty() && !overrides.empty())
+    throw InputError(a.sets.front(), "--set", "needs --scenario FILE (the keys are a scenario file's)");
+  sim::Scenario s = a.scenario.empty() ? sim::Scenario{} : io::LoadScenario(a.scenario, overrides);
   if (a.seed >= 0) s.seed = static_cast<std::uint64_t>(a.seed);
   if (!a.estimator.empty()) s.estimator.kind = estimation::ParseEstimatorKind(a.estimator);
   if (a.generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(a.generations);
@@ -96,7 +100,7 @@ int RunCameras(const RunArgs& a) {
   {
     std::ofstream f = OpenForWrite(out / "config.yaml");
     f << "# configuration of this run (" << (a.scenario.empty() ? std::string("built-in defaults") : a.scenario)
-      << "); only estimator, controller, docking and mode are used on camera images\n"
+      << SetArguments(a.sets) << "); only estimator, controller, docking and mode are used on camera images\n"
       << "# source: " << source.Describe() << "\n"
       << io::FormatScenario(s);
   }
@@ -279,6 +283,7 @@ Command AddRunCommand(CLI::App& app) {
   sub->add_option("--marker", args->marker, "marker model YAML (default: the scenario's marker)");
   sub->add_option("--scenario", args->scenario,
                   "scenario YAML whose estimator, controller, docking and mode are used (default: built-in)");
+  AddSetOption(sub, &args->sets);
   sub->add_option("--fps", args->fps, "recordings: frame rate (default: the video's; sequences 30)")
       ->check(CLI::Range(0.1, 1000.0));
   sub->add_option("--first-index", args->first_index, "image sequences: number of the first image")

@@ -35,6 +35,7 @@ extern "C" void OnSigint(int) { g_interrupted = true; }
 
 struct SimulateArgs {
   std::string scenario, out, calib, estimator, record;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, as given
   long long seed = -1;
   int generations = 0;
   double budget_ms = 0.0;
@@ -57,7 +58,7 @@ void Progress(const sim::ClosedLoop& loop, const sim::TelemetryRow& r, double du
 /// Runs a scenario and writes its outputs; returns the exit code (0 whatever the outcome:
 /// a failed docking is a result, summarised in summary.json).
 int RunSimulation(const SimulateArgs& a) {
-  sim::Scenario s = io::LoadScenario(a.scenario);
+  sim::Scenario s = io::LoadScenario(a.scenario, io::ParseYamlOverrides(a.sets));
   if (a.seed >= 0) {
     s.seed = static_cast<std::uint64_t>(a.seed);
     s.disturbances.current.seed = s.seed * 7919 + 1;
@@ -74,7 +75,8 @@ int RunSimulation(const SimulateArgs& a) {
   const fs::path out = MakeOutputDir(a.out);
   {
     std::ofstream f = OpenForWrite(out / "scenario.yaml");
-    f << "# resolved scenario of this run (from " << a.scenario << ")\n" << io::FormatScenario(s);
+    f << "# resolved scenario of this run (from " << a.scenario << SetArguments(a.sets) << ")\n"
+      << io::FormatScenario(s);
   }
   std::ofstream csv = OpenForWrite(out / "telemetry.csv");
   csv << sim::CsvHeader() << '\n' << std::flush;
@@ -93,7 +95,7 @@ int RunSimulation(const SimulateArgs& a) {
       << s.control_period_s << " s control period (" << 1.0 / s.control_period_s << " frames/s).\n"
       << "Replay: stereodock run --left " << (record / "left" / "%06d.png").string() << " --right "
       << (record / "right" / "%06d.png").string() << " --fps " << 1.0 / s.control_period_s << " --scenario "
-      << a.scenario << " --seed " << s.seed << " --out DIR\n";
+      << a.scenario << SetArguments(a.sets) << " --seed " << s.seed << " --out DIR\n";
   }
   std::unique_ptr<cv::VideoWriter> video;
   if (a.video) {
@@ -182,7 +184,8 @@ Command AddSimulateCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "run a closed-loop docking or regulation scenario headless");
   sub->add_option("scenario", args->scenario, "scenario YAML file (scenarios/*.yaml)")->required();
   sub->add_option("--out", args->out, "output directory (created)")->required();
-  sub->add_option("--seed", args->seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  AddSetOption(sub, &args->sets);
+  sub->add_option("--seed", args->seed, "override the scenario's seed (after --set)")->check(CLI::NonNegativeNumber);
   auto* gen = sub->add_option("--generations", args->generations, "fixed RM-GA generations per frame")
                   ->check(CLI::Range(1, 100000));
   auto* bud = sub->add_option("--budget-ms", args->budget_ms,
