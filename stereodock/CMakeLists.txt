@@ -35,9 +35,9 @@ stereodock_module(sim
   PRIVATE stereodock_common)
 # io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
 stereodock_module(io
-  PUBLIC stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
+  PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
          opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE stereodock_common opencv_imgcodecs opencv_videoio Threads::Threads)
+  PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report
