@@ -526,6 +526,57 @@ SweepEvaluator::SweepEvaluator(const SweepConfig& config, const geometry::Stereo
 
 SweepEvaluator::~SweepEvaluator() = default;
 
+namespace {
+
+// One estimator's tally over the poses of a cell: each pose's outcome, the errors of the
+// detected ones, and the estimator's time.
+struct EstimatorTally {
+  std::vector<double> pos_mm, rot_deg, depth_pct;
+  std::vector<PoseOutcome> outcomes;
+  int detected = 0, false_locks = 0;
+  double time_s = 0.0;
+  long frames = 0;
+
+  // The last frame's estimate `est` of pose `pose` (true H_T_M). `has_truth`: false where the
+  // cell has no pose to compare with (no_marker_away); `false_lock_mm` > 0 counts false locks.
+  void Score(int pose, const Isometry3& H_T_M, const estimation::FrameEstimate& est, bool has_truth,
+             double false_lock_mm) {
+    PoseOutcome& po = outcomes.emplace_back();
+    po.pose = pose;
+    po.true_position_H = H_T_M.translation();
+    po.detected = est.detected;
+    if (!est.detected) return;
+    ++detected;
+    if (!has_truth) return;
+    const Vec3 d_m = est.H_T_M.translation() - H_T_M.translation();
+    po.error_mm = 1e3 * d_m.norm();
+    po.along_mm = 1e3 * d_m.dot(H_T_M.translation().normalized());
+    po.rotation_deg = geometry::RotationAngleBetween(est.H_T_M.rotation(), H_T_M.rotation()) / kDegToRad;
+    pos_mm.push_back(po.error_mm);
+    depth_pct.push_back(100.0 * d_m.x() / H_T_M.translation().x());
+    rot_deg.push_back(po.rotation_deg);
+    if (false_lock_mm > 0.0 && po.error_mm > false_lock_mm) ++false_locks;
+  }
+
+  // The cell's per-estimator figures from the tally (the outcomes are moved out).
+  void Fill(bool present, int n, CellResult* r) {
+    r->poses = n;
+    r->detected = detected;
+    r->false_locks = false_locks;
+    r->detection_rate = present ? static_cast<double>(detected) / n : NAN;
+    r->false_detection_rate = present ? static_cast<double>(false_locks) / n : static_cast<double>(detected) / n;
+    r->pos_median_mm = Quantile(pos_mm, 0.5);
+    r->pos_p95_mm = Quantile(pos_mm, 0.95);
+    r->rot_median_deg = Quantile(rot_deg, 0.5);
+    r->rot_p95_deg = Quantile(rot_deg, 0.95);
+    r->time_ms = frames ? 1e3 * time_s / static_cast<double>(frames) : NAN;
+    r->depth_rel_median_pct = Quantile(depth_pct, 0.5);
+    r->pose_outcomes = std::move(outcomes);
+  }
+};
+
+}  // namespace
+
 std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, double severity) const {
   const DisturbanceKind kind = spec.kind;
   // A renderer of its own where the disturbance is a renderer option.
@@ -553,14 +604,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
                       : kind == DisturbanceKind::kNoMarkerFar ? far_poses_ : poses_;
   const int n = static_cast<int>(poses.size());
 
-  struct Acc {
-    std::vector<double> pos_mm, rot_deg, depth_pct;
-    std::vector<PoseOutcome> outcomes;
-    int detected = 0, false_locks = 0;
-    double time_s = 0.0;
-    long frames = 0;
-  };
-  std::vector<Acc> acc(config_.estimators.size());
+  std::vector<EstimatorTally> acc(config_.estimators.size());
   double measure_sum = 0.0;
   long measure_count = 0;
   std::vector<double> pred_pos_mm, pred_depth_pct;
@@ -679,25 +723,8 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
         ++acc[e].frames;
       }
     }
-    for (std::size_t e = 0; e < estimators.size(); ++e) {
-      const auto& est = last[e];
-      PoseOutcome& po = acc[e].outcomes.emplace_back();
-      po.pose = i;
-      po.true_position_H = H_T_M.translation();
-      po.detected = est.detected;
-      if (!est.detected) continue;
-      ++acc[e].detected;
-      if (kind == DisturbanceKind::kNoMarkerAway) continue;  // no truth to compare with
-      const Vec3 d_m = est.H_T_M.translation() - H_T_M.translation();
-      const double pos_mm = 1e3 * d_m.norm();
-      po.error_mm = pos_mm;
-      po.along_mm = 1e3 * d_m.dot(H_T_M.translation().normalized());
-      po.rotation_deg = geometry::RotationAngleBetween(est.H_T_M.rotation(), H_T_M.rotation()) / kDegToRad;
-      acc[e].pos_mm.push_back(pos_mm);
-      acc[e].depth_pct.push_back(100.0 * (est.H_T_M.translation().x() - H_T_M.translation().x()) / H_T_M.translation().x());
-      acc[e].rot_deg.push_back(po.rotation_deg);
-      if (present && pos_mm > config_.false_lock_mm) ++acc[e].false_locks;
-    }
+    for (std::size_t e = 0; e < estimators.size(); ++e)
+      acc[e].Score(i, H_T_M, last[e], kind != DisturbanceKind::kNoMarkerAway, present ? config_.false_lock_mm : 0.0);
   }
 
   std::vector<CellResult> out;
@@ -708,24 +735,13 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     r.severity = severity;
     r.estimator = config_.estimators[e];
     r.marker_present = present;
-    r.poses = n;
-    r.detected = acc[e].detected;
-    r.false_locks = acc[e].false_locks;
-    r.detection_rate = present ? static_cast<double>(r.detected) / n : NAN;
-    r.false_detection_rate = present ? static_cast<double>(r.false_locks) / n : static_cast<double>(r.detected) / n;
-    r.pos_median_mm = Quantile(acc[e].pos_mm, 0.5);
-    r.pos_p95_mm = Quantile(acc[e].pos_mm, 0.95);
-    r.rot_median_deg = Quantile(acc[e].rot_deg, 0.5);
-    r.rot_p95_deg = Quantile(acc[e].rot_deg, 0.95);
-    r.time_ms = acc[e].frames ? 1e3 * acc[e].time_s / static_cast<double>(acc[e].frames) : NAN;
+    acc[e].Fill(present, n, &r);
     r.measure_name = measure_name;
     r.measure = measure_count ? measure_sum / static_cast<double>(measure_count) : NAN;
-    r.depth_rel_median_pct = Quantile(acc[e].depth_pct, 0.5);
     if (mismatch) {
       r.pred_pos_median_mm = Quantile(pred_pos_mm, 0.5);
       r.pred_depth_rel_median_pct = Quantile(pred_depth_pct, 0.5);
     }
-    r.pose_outcomes = std::move(acc[e].outcomes);
     out.push_back(r);
   }
   return out;
