@@ -519,7 +519,7 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
         const double window = std::max(options.window_min_px, window_scale * r_px);
         SilhouetteEdgeStats stats;
         edges[c] = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
-                                       colour ? &(*images)[c] : nullptr, &stats);
+                                       colour ? &(*images)[c] : nullptr, colour ? &stats : nullptr);
         if (static_cast<int>(edges[c].size()) < options.min_edges_per_camera) return std::nullopt;
         model_holds = model_holds && stats.ColourModelHolds(options);
       }
