@@ -4,6 +4,7 @@
 // three distorted rigs, whose candidates are scored on ideal views (docs/fitness.md §2a);
 // BM_IdealViewRemap is that per-frame remap alone. All seeds fixed; the GA is warmed up so
 // that its population tracks the marker, the state it spends its frames in.
+#include <array>
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -139,6 +140,30 @@ void BM_Refine(benchmark::State& state) {
   state.SetLabel(BenchRigName(rig));
 }
 BENCHMARK(BM_Refine)->ArgName("rig")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+// The refinement as the estimator runs it, with the camera images (the colour edges), pinhole
+// rig: local_passes 0 is the half-way point between the profile's outer quarters alone (before
+// the local plateaus), 2 the default (RefineOptions::colour_edge_local_passes). Old against
+// new in one run.
+void BM_RefineColourEdges(benchmark::State& state) {
+  const BenchScene& s = Scene(BenchRig::kPinhole);
+  const estimation::FitnessFunction fitness(s.rig, s.marker, estimation::FitnessOptions{});
+  geometry::Isometry3 start = s.H_T_M_true;
+  start.translation() += geometry::Vec3(0.006, -0.003, 0.002);
+  estimation::RefineOptions options;
+  options.colour_edge_local_passes = static_cast<int>(state.range(0));
+  const std::array<cv::Mat, 2> images{s.images.image[0], s.images.image[1]};
+  bool ok = true;
+  for (auto _ : state) {
+    const estimation::RefineResult r =
+        estimation::RefinePose(fitness, s.codes, s.rig, s.codes, start, options, /*yaw_only=*/false, &images);
+    ok &= r.ok;
+    benchmark::DoNotOptimize(r.H_T_M);
+  }
+  if (!ok) state.SkipWithError("refinement failed");
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RefineColourEdges)->ArgName("local_passes")->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // The refinement with one sphere wholly hidden (its bit cleared in both code images): the
 // hidden sphere's local search and failed edge fit, then the partial pose from the other

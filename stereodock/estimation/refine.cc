@@ -54,6 +54,10 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
   if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
   if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
+  if (!(colour_edge_plateau_gap_px >= 0.25 && colour_edge_plateau_width_px >= 0.0))
+    return fail("colour_edge_plateau_gap_px must be >= 0.25 and colour_edge_plateau_width_px >= 0");
+  if (!(colour_edge_local_passes >= 0 && colour_edge_local_passes <= 8))
+    return fail("colour_edge_local_passes must be in [0, 8]");
   if (!(colour_edge_max_smear > 0.0)) return fail("colour_edge_max_smear must be positive");
   if (!(colour_edge_clip_dn > 0.0 && colour_edge_clip_dn <= 255.0))
     return fail("colour_edge_clip_dn must be in (0, 255]");
@@ -205,40 +209,86 @@ Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int t
   return m;
 }
 
-// Moves an edge point found on the binary mask to where the colour profile across it is
-// half-way between the sphere's colour just inside and the background's just outside (the
-// "two-plateau" edge; for a blend of the two that is half the pixel covered, whatever the
-// two colours are). The mask's own edge sits where the blend first passes the colour gates,
-// a few per cent of coverage, and so moves with the sphere's shading at its rim, which
-// differs between the two viewpoints (docs/fitness.md §4). Profile: `half_px` inside to
-// `half_px` outside along the outward `dir`, every 0.25 px; plateaus are the medians of its
-// outer quarters. Empty (keep the mask's point) for a low contrast, an ambiguous profile (not
-// exactly one crossing) or a shift beyond colour_edge_max_shift_px. `clipped` is set when a
-// plateau has a channel at colour_edge_clip_dn or above (whatever the shift).
-std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
-                                      double half_px, const RefineOptions& options, bool* clipped) {
-  constexpr double kStep = 0.25;
-  const int n = static_cast<int>(std::lround(2.0 * half_px / kStep)) + 1;
-  std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) c[static_cast<std::size_t>(j)] = SampleBgr(bgr, edge + (-half_px + j * kStep) * dir);
-  const int k = std::max(2, n / 4);
-  const Eigen::Vector3d inside = MedianBgr(c, 0, k), outside = MedianBgr(c, n - k, n);
-  *clipped = std::max(inside.maxCoeff(), outside.maxCoeff()) >= options.colour_edge_clip_dn;
+// Bilinear BGR samples along the normal through an edge point: s px outwards along `dir`.
+struct ColourProfile {
+  const cv::Mat& bgr;
+  Vec2 edge, dir;
+  Eigen::Vector3d At(double s_px) const { return SampleBgr(bgr, edge + s_px * dir); }
+};
+
+constexpr double kColourStepPx = 0.25;  // the colour profiles' sample spacing
+
+// Per-channel median of the profile's samples at from, from + step, ... up to `to`.
+Eigen::Vector3d MedianAlong(const ColourProfile& p, double from_px, double to_px) {
+  std::vector<Eigen::Vector3d> c;
+  const int n = static_cast<int>(std::floor((to_px - from_px) / kColourStepPx + 1e-9)) + 1;
+  for (int j = 0; j < n; ++j) c.push_back(p.At(from_px + j * kColourStepPx));
+  return MedianBgr(c, 0, static_cast<int>(c.size()));
+}
+
+// Where the profile, sampled every step over [from, to], is half-way between `inside` and
+// `outside` (projected on their difference); empty for a contrast below `min_contrast_dn`
+// or not exactly one crossing.
+std::optional<double> HalfwayCrossing(const ColourProfile& p, double from_px, double to_px,
+                                      const Eigen::Vector3d& inside, const Eigen::Vector3d& outside,
+                                      double min_contrast_dn) {
   const Eigen::Vector3d d = inside - outside;
-  if (d.norm() < options.colour_edge_min_contrast_dn) return std::nullopt;
+  if (d.norm() < min_contrast_dn) return std::nullopt;
   const double inv = 1.0 / d.squaredNorm();
+  const int n = static_cast<int>(std::floor((to_px - from_px) / kColourStepPx + 1e-9)) + 1;
   int crossings = 0;
-  double shift = 0.0;
-  double f0 = (c[0] - outside).dot(d) * inv;
+  double at_px = 0.0;
+  double f0 = (p.At(from_px) - outside).dot(d) * inv;
   for (int j = 0; j + 1 < n; ++j) {
-    const double f1 = (c[static_cast<std::size_t>(j + 1)] - outside).dot(d) * inv;
+    const double f1 = (p.At(from_px + (j + 1) * kColourStepPx) - outside).dot(d) * inv;
     if ((f0 >= 0.5) != (f1 >= 0.5)) {
       if (++crossings > 1) return std::nullopt;
-      shift = -half_px + (j + (f0 - 0.5) / (f0 - f1)) * kStep;
+      at_px = from_px + (j + (f0 - 0.5) / (f0 - f1)) * kColourStepPx;
     }
     f0 = f1;
   }
-  if (crossings != 1 || std::abs(shift) > options.colour_edge_max_shift_px) return std::nullopt;
+  if (crossings != 1) return std::nullopt;
+  return at_px;
+}
+
+// Moves an edge point found on the binary mask to where the colour profile across it is
+// half-way between the sphere's colour just inside the transition and the background's just
+// outside (for a blend of the two that is half the pixel covered, whatever the two colours
+// are). The mask's own edge sits where the blend first passes the colour gates, a few per
+// cent of coverage, and so moves with the sphere's shading at its rim, which differs between
+// the two viewpoints (docs/fitness.md §4). First the transition is located between the
+// plateaus of the profile's outer quarters (`half_px` inside to `half_px` outside along the
+// outward `dir`); then, colour_edge_local_passes times, the plateaus are taken again just
+// beside it (colour_edge_plateau_gap_px from the crossing, colour_edge_plateau_width_px
+// wide) and the crossing found between them within the gap: a sphere darkening towards its
+// rim (the limb's shading) or a background that changes away from the edge no longer moves
+// the half-way point. Empty (keep the mask's point) for a low contrast, an ambiguous profile
+// (not exactly one crossing) or a shift beyond colour_edge_max_shift_px. `clipped` is set
+// when an outer plateau has a channel at colour_edge_clip_dn or above (whatever the shift).
+std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
+                                      double half_px, const RefineOptions& options, bool* clipped) {
+  const ColourProfile p{bgr, edge, dir};
+  const int n = static_cast<int>(std::lround(2.0 * half_px / kColourStepPx)) + 1;
+  const double quarter_px = (std::max(2, n / 4) - 1) * kColourStepPx;  // its samples' span
+  const Eigen::Vector3d inside = MedianAlong(p, -half_px, -half_px + quarter_px);
+  const double last_px = -half_px + (n - 1) * kColourStepPx;  // about half_px
+  const Eigen::Vector3d outside = MedianAlong(p, last_px - quarter_px, last_px);
+  *clipped = std::max(inside.maxCoeff(), outside.maxCoeff()) >= options.colour_edge_clip_dn;
+  const auto first = HalfwayCrossing(p, -half_px, last_px, inside, outside, options.colour_edge_min_contrast_dn);
+  auto within = [&](const std::optional<double>& s) { return s && std::abs(*s) <= options.colour_edge_max_shift_px; };
+  if (!within(first)) return std::nullopt;
+  // The local passes; where one finds no single crossing or moves it beyond the limit (a
+  // transition wider than the gap, e.g. a lens blur of σ ≳ 0.8 px), the last crossing found
+  // stands.
+  double shift = *first;
+  const double gap = options.colour_edge_plateau_gap_px, width = options.colour_edge_plateau_width_px;
+  for (int pass = 0; pass < options.colour_edge_local_passes; ++pass) {
+    const auto local = HalfwayCrossing(p, shift - gap, shift + gap, MedianAlong(p, shift - gap - width, shift - gap),
+                                       MedianAlong(p, shift + gap, shift + gap + width),
+                                       options.colour_edge_min_contrast_dn);
+    if (!within(local)) break;
+    shift = *local;
+  }
   return shift;
 }
 

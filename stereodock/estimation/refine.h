@@ -45,6 +45,14 @@ struct RefineOptions {
   double colour_edge_max_px = 3.0;
   double colour_edge_min_contrast_dn = 10.0;  ///< |inside - outside colour| below this: keep the mask's point
   double colour_edge_max_shift_px = 1.5;      ///< a larger move: keep the mask's point
+  /// The half-way point between local plateaus: after the transition is found between the
+  /// profile's outer quarters, this many times the plateaus are taken again just beside it,
+  /// `gap` px from the crossing on either side and `width` px wide, and the crossing found
+  /// between them (0: the outer quarters only). The gap is a sharp edge's transition
+  /// half-width: a pixel's footprint (½ px) and the bilinear sampling's (½ px).
+  int colour_edge_local_passes = 2;
+  double colour_edge_plateau_gap_px = 1.0;
+  double colour_edge_plateau_width_px = 0.5;
   /// Where the blend model does not hold, a sphere keeps the mask's edges in both cameras
   /// (docs/fitness.md §4, 2a): when in either camera its mask's outline is smeared (the
   /// second harmonic of the mask's edge offsets around it above this × the colour profile's

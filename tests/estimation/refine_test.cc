@@ -285,6 +285,102 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
   EXPECT_LT(cc, 0.05);
 }
 
+// A red sphere of image radius `r_img` px at `q` lit from the camera (Lambertian: each
+// sub-sample's brightness is ambient + (1 - ambient)·cos of its normal to the view, so the rim
+// darkens steeply to `ambient` at the limb), on a uniform `bg_bgr` background, Gaussian
+// blur `blur` px (the local-plateau test below).
+cv::Mat LimbDarkenedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
+                              double ambient, const cv::Vec3f& bg_bgr, double band_x_px = 1e9,
+                              const cv::Vec3f& band_bgr = cv::Vec3f(0, 0, 0)) {
+  constexpr int kS = 8;
+  const int half = static_cast<int>(r_img) + 6;
+  const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
+  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, bg_bgr);
+  for (int y = 0; y < hi.rows; ++y)
+    for (int x = 0; x < hi.cols; ++x) {
+      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
+      const double rho = std::hypot(px, py) / r_img;
+      if (rho > 1.0) continue;
+      const double shade = ambient + (1.0 - ambient) * std::sqrt(1.0 - rho * rho);
+      hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(25 * shade), static_cast<float>(40 * shade),
+                                         static_cast<float>(230 * shade));
+    }
+  for (int y = 0; y < hi.rows; ++y)
+    for (int x = 0; x < hi.cols; ++x) {
+      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
+      if (std::hypot(px, py) > r_img && px > band_x_px) hi.at<cv::Vec3f>(y, x) = band_bgr;
+    }
+  cv::Mat img(cam.height(), cam.width(), CV_32FC3, bg_bgr), lo;
+  if (band_x_px < 1e8) cv::rectangle(img, cv::Rect(bx + 2 * half, 0, img.cols, img.rows), band_bgr, cv::FILLED);
+  cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
+  lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
+  if (blur > 0.0) cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
+  cv::Mat bgr;
+  img.convertTo(bgr, CV_8UC3);
+  return bgr;
+}
+
+// The local plateaus (RefineOptions::colour_edge_local_passes, docs/fitness.md §4, 2a). A
+// sphere's rim darkens towards its limb, so the colour of the profile's inner quarter is
+// brighter than the sphere's colour at the outline and the half-way point between the outer
+// quarters lies inside it; and the outer quarter (up to 3 px out) takes in whatever lies
+// beside the sphere, such as the edge of the dark docking hole, which shifts the crossing on
+// that side only (in one camera and not the other, by parallax: a disparity error). Seeded
+// spheres (radius 7-25 px, blur σ 0.3-0.7 px, ambient 0.1-0.5) on a dark and on a pale
+// background, and on the pale one with a dark band from 1.5-2.5 px beside the outline
+// outwards: taking the plateaus just beside the transition keeps the edges nearer the outline
+// and the band moves them at most 0.7 times as much (measured 0.56).
+TEST_F(RefineTest, LocalPlateausKeepTheColourEdgeOnTheOutlineBesideTheLimbAndOtherObjects) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
+  const double r_m = 0.02;
+  RefineOptions local, quarters;
+  quarters.colour_edge_local_passes = 0;
+  std::vector<double> gap_local, gap_quarters, off_local, off_quarters;
+  for (int k = 0; k < 30; ++k) {
+    const double r_px = 7.0 + 18.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
+    const double r_img = cam.intrinsics().fx * r_m / std::sqrt(z * z - r_m * r_m);
+    const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
+    const double blur = 0.3 + 0.4 * u(rng), ambient = 0.1 + 0.4 * u(rng);
+    const Vec3 at_C((q.x() - cam.intrinsics().cx) / cam.intrinsics().fx * z,
+                    (q.y() - cam.intrinsics().cy) / cam.intrinsics().fy * z, z);
+    // The edge points' mean signed distance from the outline (> 0: outside) and their mean
+    // x minus the centre's (a shift of the sphere's image), px.
+    auto edge_offsets = [&](const cv::Mat& bgr, const RefineOptions& o) {
+      vision::HueMasker masker(marker_);
+      vision::StereoCodes codes;
+      masker.ComputeStereo(bgr, bgr, &codes);
+      const auto edges = FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o, &bgr);
+      EXPECT_GE(edges.size(), 60u) << k;
+      double radial = 0.0, x = 0.0;
+      for (const Vec2& e : edges) {
+        radial += (e - q).norm() - r_img;
+        x += e.x() - q.x();
+      }
+      const double n = static_cast<double>(std::max<std::size_t>(1, edges.size()));
+      return std::pair<double, double>(radial / n, x / n);
+    };
+    const cv::Vec3f dark(12, 14, 10), pale(170, 180, 160);
+    const cv::Mat on_dark = LimbDarkenedDiscImage(cam, q, r_img, blur, ambient, dark);
+    const cv::Mat on_pale = LimbDarkenedDiscImage(cam, q, r_img, blur, ambient, pale);
+    const cv::Mat banded = LimbDarkenedDiscImage(cam, q, r_img, blur, ambient, pale, r_img + 1.5 + u(rng), dark);
+    for (const auto* o : {&local, &quarters}) {
+      const auto d = edge_offsets(on_dark, *o), p = edge_offsets(on_pale, *o), b = edge_offsets(banded, *o);
+      (o == &local ? off_local : off_quarters).push_back(std::abs(d.first));
+      (o == &local ? off_local : off_quarters).push_back(std::abs(p.first));
+      (o == &local ? gap_local : gap_quarters).push_back(std::abs(b.second - p.second));
+    }
+  }
+  const double gl = testing::Quantile(gap_local, 0.5), gq = testing::Quantile(gap_quarters, 0.5);
+  const double ol = testing::Quantile(off_local, 0.5), oq = testing::Quantile(off_quarters, 0.5);
+  std::printf("median |mean edge offset from the outline|: local %.3f px, outer quarters %.3f px; "
+              "median |shift of the edges' x| by a dark band beside the sphere: local %.3f px, "
+              "outer quarters %.3f px\n", ol, oq, gl, gq);
+  EXPECT_LT(ol, oq);
+  EXPECT_LT(gl, 0.7 * gq);
+}
+
 // The colour edges' model check (docs/fitness.md §4, 2a): the profile's half-way point is the
 // outline only for a transition the profile holds between plateaus that are linear blends.
 // Seeded lens-blurred discs as above (radius 8-30 px) hold it; the same discs smeared by a
