@@ -1,6 +1,8 @@
 // `stereodock report`: runs the paper's experiments (paper §6, Figs. 16–31) in simulation and writes
 // docs/results.md with a side-by-side table against the paper, plus the plots of one
 // representative run of each experiment. Runs are independent and spread over threads.
+// `stereodock report --merge DIR... --out DIR` merges the shards of a sweep
+// (report/sweep_shard.h, docs/campaigns.md).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -30,6 +32,8 @@
 #include "stereodock/report/paper_method.h"
 #include "stereodock/report/pooled_error.h"
 #include "stereodock/report/run_summary.h"
+#include "stereodock/report/sweep_output.h"
+#include "stereodock/report/sweep_shard.h"
 #include "stereodock/sim/closed_loop.h"
 
 namespace stereodock::apps {
@@ -768,6 +772,22 @@ int RunReport(const ReportArgs& a) {
   return 0;
 }
 
+// The merge of sweep shards into `out`: the files of the whole sweep, then its plots.
+int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
+  const report::MergedSweep merged = report::MergeSweepShards(dirs);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError(out, "--out", "cannot create the directory: " + ec.message());
+  report::WriteSweepFiles(out, report::FormatSweepFiles(merged.info, merged.config, merged.results));
+  std::cout << "merged " << dirs.size() << " shards of " << merged.info.config_path << " (" << merged.info.cells_total
+            << " cells) into " << out << "/sweep.csv, sweep_poses.csv and sweep.md\n";
+  if (plots) {
+    const std::string problem = RunPlotScript("plot_sweep.py", {(fs::path(out) / "sweep.csv").string(), out});
+    if (!problem.empty()) std::cerr << "warning: plots not written: " << problem << "\n";
+  }
+  return 0;
+}
+
 Command AddReportCommand(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* sub = app.add_subcommand("report", "run the paper's experiments in simulation and write docs/results.md");
@@ -787,7 +807,18 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--stress-seeds", args->stress_seeds, "seeds per stress scenario")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  return {sub, [args, sub] {
+  auto merge = std::make_shared<std::vector<std::string>>();
+  auto no_plots = std::make_shared<bool>(false);
+  sub->add_option("--merge", *merge,
+                  "merge the shard directories of a sweep (`stereodock sweep FILE --shard K/N --out DIR`) into "
+                  "--out: the files of the whole sweep (docs/campaigns.md)")
+      ->expected(1, -1);
+  sub->add_flag("--no-plots", *no_plots, "with --merge: skip the matplotlib plots");
+  return {sub, [args, sub, merge, no_plots] {
+            if (sub->count("--merge")) {
+              if (!sub->count("--out")) throw InputError("--merge", "--out", "must be given: the directory for the merged files");
+              return RunMerge(*merge, args->out, !*no_plots);
+            }
             ReportArgs a = *args;
             if (a.suite == "stress" && sub->count("--doc") == 0) a.doc = "docs/stress.md";
             if (a.suite == "mismatch" && sub->count("--doc") == 0) a.doc = (fs::path(a.out) / "mismatch.md").string();

@@ -1,14 +1,12 @@
-// `stereodock sweep SWEEP.yaml --out DIR`: the robustness sweep (issue 4). Both estimators on
-// rendered frames with known truth, per disturbance and severity (report/sweep.h); writes
-// DIR/sweep.csv, DIR/sweep.md and one PNG per disturbance (scripts/plot_sweep.py).
-#include <atomic>
+// `stereodock sweep SWEEP.yaml --out DIR [--shard K/N]`: the robustness sweep (issue 4). Both
+// estimators on rendered frames with known truth, per disturbance and severity
+// (report/sweep.h); writes DIR/sweep.csv, sweep_poses.csv, sweep.md (report/sweep_output.h)
+// and one PNG per disturbance (scripts/plot_sweep.py). With --shard, only that shard's cells
+// and its manifest for `stereodock report --merge` (report/sweep_shard.h, docs/campaigns.md).
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <mutex>
-#include <thread>
 
 #include "apps/cli_common.h"
 #include "apps/commands.h"
@@ -17,6 +15,8 @@
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/report/sweep.h"
+#include "stereodock/report/sweep_output.h"
+#include "stereodock/report/sweep_shard.h"
 
 namespace stereodock::apps {
 
@@ -27,12 +27,17 @@ namespace {
 struct SweepArgs {
   std::string config;
   std::string out;
+  std::string shard;  ///< "K/N", "" for the whole sweep
   int threads = 1;
   bool no_plots = false;
+  bool no_timing = false;
 };
 
 int RunSweep(const SweepArgs& a) {
-  const report::SweepConfig config = report::LoadSweepConfig(a.config);
+  const bool sharded = !a.shard.empty();
+  const report::ShardSpec shard = sharded ? report::ParseShardSpec(a.shard) : report::ShardSpec{};
+  const std::string text = io::ReadFileBytes(a.config);
+  const report::SweepConfig config = report::ParseSweepFile(text, a.config);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec) throw InputError(a.out, "--out", "cannot create the directory: " + ec.message());
@@ -44,55 +49,53 @@ int RunSweep(const SweepArgs& a) {
   report::CheckSweepFitsRig(config, rig, a.config);
   const report::SweepEvaluator evaluator(config, rig, world::DefaultWorld());
 
-  struct Job {
-    const report::DisturbanceSpec* spec;
-    double severity;
-    std::vector<report::CellResult> results;
-  };
-  std::vector<Job> jobs;
-  for (const auto& d : config.disturbances)
-    for (double s : d.severities) jobs.push_back({&d, s, {}});
-  std::atomic<std::size_t> next{0};
-  std::mutex log_mutex;
+  const std::vector<report::SweepCell> all_cells = report::SweepCells(config);
+  report::SweepShardManifest manifest;
+  if (sharded) manifest = report::MakeSweepShardManifest(a.config, text, config, shard, SourceRevision());
+  std::vector<report::SweepCell> cells;
+  for (std::size_t i : sharded ? manifest.cells : report::ShardCellIndices({1, 1}, all_cells.size()))
+    cells.push_back(all_cells[i]);
   const auto t0 = std::chrono::steady_clock::now();
-  auto work = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      jobs[i].results = evaluator.Evaluate(*jobs[i].spec, jobs[i].severity);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::lock_guard<std::mutex> lock(log_mutex);
-      std::cerr << "[" << i + 1 << "/" << jobs.size() << ", " << static_cast<int>(wall) << " s] "
-                << jobs[i].spec->name << " " << io::FormatDouble(jobs[i].severity) << ":";
-      for (const auto& r : jobs[i].results)
-        std::cerr << "  " << estimation::EstimatorKindName(r.estimator) << " " << r.detected << "/" << r.poses
-                  << " p95 " << r.pos_p95_mm << " mm";
-      std::cerr << "\n";
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < a.threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  const auto per_cell = report::RunSweepCells(
+      evaluator, config, cells, a.threads, [&](std::size_t i, const std::vector<report::CellResult>& results) {
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const auto& spec = config.disturbances[cells[i].disturbance];
+        std::cerr << "[" << i + 1 << "/" << cells.size() << ", " << static_cast<int>(wall) << " s] " << spec.name
+                  << " " << io::FormatDouble(spec.severities[cells[i].severity]) << ":";
+        for (const auto& r : results)
+          std::cerr << "  " << estimation::EstimatorKindName(r.estimator) << " " << r.detected << "/" << r.poses
+                    << " p95 " << r.pos_p95_mm << " mm";
+        std::cerr << "\n";
+      });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<report::CellResult> all;
-  for (const auto& j : jobs) all.insert(all.end(), j.results.begin(), j.results.end());
+  for (const auto& r : per_cell) all.insert(all.end(), r.begin(), r.end());
+  report::SweepRunInfo info;
+  info.config_path = a.config;
+  info.cells_total = all_cells.size();
+  info.cells_here = cells.size();
+  info.shard_k = sharded ? shard.k : 0;
+  info.shard_n = sharded ? shard.n : 0;
+  info.timing = !a.no_timing;
+  info.wall_s = wall;
+  info.threads = a.threads;
   const fs::path out(a.out);
-  std::string csv = report::SweepCsvHeader() + "\n";
-  for (const auto& r : all) csv += report::SweepCsvRow(r) + "\n";
-  io::WriteFileBytes((out / "sweep.csv").string(), csv, "--out");
-  std::string poses_csv = report::SweepPosesCsvHeader() + "\n";
-  for (const auto& r : all) poses_csv += report::SweepPosesCsvRows(r);
-  io::WriteFileBytes((out / "sweep_poses.csv").string(), poses_csv, "--out");
-  std::string md = "# Robustness sweep\n\nConfig: `" + a.config + "`" +
-                   (config.calibration.empty() ? std::string(" (default rig)") : ", rig `" + config.calibration + "`") +
-                   ", " + std::to_string(jobs.size()) +
-                   " cells, " + std::to_string(static_cast<int>(wall)) + " s wall on " +
-                   std::to_string(a.threads) + " thread(s).\n\n" + report::SweepMarkdown(config, all);
-  io::WriteFileBytes((out / "sweep.md").string(), md, "--out");
-  std::cout << "sweep: " << jobs.size() << " cells x " << config.estimators.size() << " estimators, "
-            << config.poses << " poses each, " << static_cast<int>(wall) << " s; wrote "
-            << (out / "sweep.csv").string() << ", sweep_poses.csv and " << (out / "sweep.md").string() << "\n";
-  if (!a.no_plots) {
+  report::WriteSweepFiles(a.out, report::FormatSweepFiles(info, config, all));
+  if (sharded) {
+    manifest.timing = info.timing;
+    manifest.wall_s = info.timing ? wall : 0.0;
+    manifest.threads = a.threads;
+    report::WriteSweepShard(a.out, manifest, per_cell);
+  }
+  std::cout << "sweep: " << (sharded ? "shard " + a.shard + ", " : std::string()) << cells.size() << " of "
+            << all_cells.size() << " cells x " << config.estimators.size() << " estimators, " << config.poses
+            << " poses each, " << static_cast<int>(wall) << " s; wrote " << (out / "sweep.csv").string()
+            << ", sweep_poses.csv and " << (out / "sweep.md").string()
+            << (sharded ? std::string(" and the shard files ") + report::kShardManifestFile + ", " + report::kShardCellsFile
+                        : std::string())
+            << "\n";
+  if (!a.no_plots && !sharded) {
     const std::string problem = RunPlotScript("plot_sweep.py", {(out / "sweep.csv").string(), out.string()});
     if (!problem.empty()) std::cerr << "warning: plots not written: " << problem << "\n";
   }
@@ -108,7 +111,13 @@ Command AddSweepCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "output directory (sweep.csv, sweep_poses.csv, sweep.md, PNG plots)")->required();
   sub->add_option("--threads", args->threads, "cells evaluated in parallel (times per frame then include contention)")
       ->check(CLI::Range(1, 64))->capture_default_str();
-  sub->add_flag("--no-plots", args->no_plots, "skip the matplotlib plots");
+  sub->add_flag("--no-plots", args->no_plots, "skip the matplotlib plots (a shard never plots: the merge does)");
+  sub->add_option("--shard", args->shard,
+                  "run shard K of N only (cells i with i mod N = K-1) and write its manifest for "
+                  "`stereodock report --merge` (docs/campaigns.md)");
+  sub->add_flag("--no-timing", args->no_timing,
+                "write no measured time (time_ms empty, no wall time): the files then depend on the sweep file "
+                "and the code alone, byte for byte");
   return {sub, [args] { return RunSweep(*args); }};
 }
 

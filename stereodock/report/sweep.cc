@@ -428,7 +428,11 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
 }
 
 SweepConfig LoadSweepConfig(const std::string& path, const marker::MarkerModel& marker) {
-  SweepConfig c = ParseSweepConfig(io::ReadFileBytes(path), path, marker);
+  return ParseSweepFile(io::ReadFileBytes(path), path, marker);
+}
+
+SweepConfig ParseSweepFile(const std::string& text, const std::string& path, const marker::MarkerModel& marker) {
+  SweepConfig c = ParseSweepConfig(text, path, marker);
   if (!c.calibration.empty() && std::filesystem::path(c.calibration).is_relative())
     c.calibration = (std::filesystem::path(path).parent_path() / c.calibration).lexically_normal().string();
   return c;

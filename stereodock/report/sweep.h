@@ -114,6 +114,10 @@ SweepConfig ParseSweepConfig(const std::string& yaml_text, const std::string& so
                              const marker::MarkerModel& marker = marker::MarkerModel::Default());
 SweepConfig LoadSweepConfig(const std::string& path,
                             const marker::MarkerModel& marker = marker::MarkerModel::Default());
+/// LoadSweepConfig of a file's text already read (`path` names it and anchors a relative
+/// `calibration`): a sweep shard's manifest carries the text (report/sweep_shard.h).
+SweepConfig ParseSweepFile(const std::string& yaml_text, const std::string& path,
+                           const marker::MarkerModel& marker = marker::MarkerModel::Default());
 /// Checks the mismatch cells against the rig they will run on: every calibration mismatch
 /// must leave a rig (sim::CalibrationMismatch::FitsRig), and kMismatchDistortion needs a rig
 /// with lens distortion. Throws InputError(source, "disturbances[i]...", reason).
