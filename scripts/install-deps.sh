@@ -8,6 +8,9 @@
 #                docs/cameras.md). A 96 MB download (104 MB with libjs-mathjax, fonts-mathjax,
 #                libjs-jquery) and 320 MB installed for 0.7 MB of photographs: not needed to build
 #                or run stereodock, so not installed without the flag; the test skips without it.
+#                And slurm-wlm, munge and parallel for the campaign tests (ctest campaign.slurm,
+#                campaign.parallel; tests/campaign/campaign_test.sh starts its own single-node
+#                Slurm on loopback; docs/campaigns.md): skipped, saying so, without them.
 set -euo pipefail
 
 packages=(
@@ -20,7 +23,7 @@ packages=(
   python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev libomp-dev
 )
-test_data_packages=(opencv-doc)
+test_data_packages=(opencv-doc slurm-wlm munge parallel)
 case "${1:-}" in
   --test-data) packages+=("${test_data_packages[@]}") ;;
   "") ;;

@@ -38,3 +38,13 @@ set_tests_properties(layering.fixture layering.modules layering.links layering.d
 add_test(NAME RepositoryStandsAlone
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-standalone.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(RepositoryStandsAlone PROPERTIES TIMEOUT 60)
+
+# Campaigns (docs/campaigns.md): a 4-cell sweep as 3 shards through a single-node Slurm the
+# test starts on loopback (munged, slurmctld, slurmd; skipped with the reason, after running
+# the campaign through GNU parallel, where Slurm cannot start), and through GNU parallel; the
+# merged files must be byte-identical to one process's. Seconds each.
+add_test(NAME campaign.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_test.sh $<TARGET_FILE:stereodock_cli> ${PROJECT_SOURCE_DIR})
+add_test(NAME campaign.parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_test.sh $<TARGET_FILE:stereodock_cli> ${PROJECT_SOURCE_DIR} parallel)
+set_tests_properties(campaign.slurm campaign.parallel PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

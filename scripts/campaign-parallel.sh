@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs a sweep as N shards under GNU parallel (Debian `parallel`) and merges them: the merged
+# OUT/sweep.csv, sweep_poses.csv and sweep.md are byte-identical to one process's
+# `stereodock sweep SWEEP --out OUT --no-timing` (docs/campaigns.md).
+#
+# Usage: scripts/campaign-parallel.sh [--timing] [--no-plots] SWEEP.yaml OUT N [PARALLEL_OPTION...]
+#   SWEEP.yaml  the sweep file; the path is passed as given (sweep.md names it), so give the
+#               one-process run the same path to compare bytes
+#   OUT         OUT/shards/K holds shard K/N, OUT/logs/K.log its log; the merge writes OUT
+#   N           shard count (cells i with i mod N = K-1 go to shard K)
+#   --timing    keep the measured times (time_ms, wall time): then only sweep_poses.csv is
+#               byte-identical to another run
+#   --no-plots  no matplotlib plots at the merge
+#   PARALLEL_OPTION...  passed to parallel, e.g. `-j 4`, or across hosts
+#               `--sshlogin 8/alice@host1,8/host2 --sshdelay 0.1` (see docs/campaigns.md: the
+#               binary and the sweep file at the same path on every host, OUT on a shared
+#               file system, or add `--basefile SWEEP --return OUT/shards/{} --cleanup`)
+# Environment: STEREODOCK, the stereodock binary (default build/release/bin/stereodock of this
+#   checkout, else `stereodock` on PATH); STEREODOCK_SHARD_THREADS, --threads of each shard (1).
+set -euo pipefail
+
+timing=(--no-timing)
+plots=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --timing) timing=(); shift ;;
+    --no-plots) plots=(--no-plots); shift ;;
+    *) break ;;
+  esac
+done
+if [ $# -lt 3 ]; then
+  sed -n '2,/^set -euo/p' "$0" | sed '$d' >&2
+  exit 2
+fi
+sweep=$1 out=$2 n=$3
+shift 3
+case "$n" in '' | *[!0-9]* | 0) echo "campaign-parallel.sh: N must be a whole number >= 1, got '$n'" >&2; exit 2 ;; esac
+command -v parallel >/dev/null || { echo "campaign-parallel.sh: GNU parallel not found (apt-get install parallel)" >&2; exit 2; }
+
+here=$(cd "$(dirname "$0")/.." && pwd)
+bin=${STEREODOCK:-}
+if [ -z "$bin" ]; then
+  if [ -x "$here/build/release/bin/stereodock" ]; then bin=$here/build/release/bin/stereodock; else bin=stereodock; fi
+fi
+threads=${STEREODOCK_SHARD_THREADS:-1}
+
+mkdir -p "$out/shards" "$out/logs"
+q() { printf '%q' "$1"; }
+# One job per shard; --halt stops the campaign at the first failed shard (its log says why).
+seq 1 "$n" | parallel --will-cite --halt now,fail=1 "$@" \
+  "$(q "$bin") sweep $(q "$sweep") --shard {}/$n --threads $threads --out $(q "$out")/shards/{} ${timing[*]:-} > $(q "$out")/logs/{}.log 2>&1"
+dirs=()
+for k in $(seq 1 "$n"); do dirs+=("$out/shards/$k"); done
+"$bin" report --merge "${dirs[@]}" --out "$out" "${plots[@]}"

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Submits a sweep to Slurm (Debian `slurm-wlm`) as a job array of N shards, one shard per
+# array task, and a merge job that starts when every task has ended well (afterok). The
+# merged OUT/sweep.csv, sweep_poses.csv and sweep.md are byte-identical to one process's
+# `stereodock sweep SWEEP --out OUT --no-timing` (docs/campaigns.md).
+#
+# Usage: scripts/campaign-slurm.sh [--wait] [--timing] [--no-plots] SWEEP.yaml OUT N [SBATCH_OPTION...]
+#   SWEEP.yaml  the sweep file; the path is passed as given (sweep.md names it) and read by
+#               the tasks in the submit directory: give an absolute path or one under a file
+#               system every node shares
+#   OUT         on a shared file system: OUT/shards/K holds shard K/N, OUT/logs/ the tasks'
+#               and the merge's output; the merge writes OUT
+#   N           shard count = array size (cells i with i mod N = K-1 go to shard K)
+#   --wait      return when the merge job has ended, with its exit code (sbatch --wait)
+#   --timing    keep the measured times (time_ms, wall time): then only sweep_poses.csv is
+#               byte-identical to another run
+#   --no-plots  no matplotlib plots at the merge
+#   SBATCH_OPTION...  passed to both sbatch calls, e.g. `--partition=batch --time=02:00:00`;
+#               `--array=1-N%8` style limits: set STEREODOCK_ARRAY_LIMIT=8
+# Environment: STEREODOCK, the stereodock binary, at the same path on every node (default
+#   build/release/bin/stereodock of this checkout, else `stereodock` on PATH);
+#   STEREODOCK_SHARD_THREADS, --threads of each shard and its --cpus-per-task (1).
+# Prints the array's and the merge's job ids.
+set -euo pipefail
+
+wait=() timing=(--no-timing) plots=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --wait) wait=(--wait); shift ;;
+    --timing) timing=(); shift ;;
+    --no-plots) plots=(--no-plots); shift ;;
+    *) break ;;
+  esac
+done
+if [ $# -lt 3 ]; then
+  sed -n '2,/^set -euo/p' "$0" | sed '$d' >&2
+  exit 2
+fi
+sweep=$1 out=$2 n=$3
+shift 3
+case "$n" in '' | *[!0-9]* | 0) echo "campaign-slurm.sh: N must be a whole number >= 1, got '$n'" >&2; exit 2 ;; esac
+command -v sbatch >/dev/null || { echo "campaign-slurm.sh: sbatch not found (apt-get install slurm-wlm)" >&2; exit 2; }
+
+here=$(cd "$(dirname "$0")/.." && pwd)
+bin=${STEREODOCK:-}
+if [ -z "$bin" ]; then
+  if [ -x "$here/build/release/bin/stereodock" ]; then bin=$here/build/release/bin/stereodock; else bin=stereodock; fi
+fi
+threads=${STEREODOCK_SHARD_THREADS:-1}
+limit=${STEREODOCK_ARRAY_LIMIT:+%$STEREODOCK_ARRAY_LIMIT}
+
+mkdir -p "$out/shards" "$out/logs"
+q() { printf '%q' "$1"; }
+shard_cmd="exec $(q "$bin") sweep $(q "$sweep") --shard \$SLURM_ARRAY_TASK_ID/$n --threads $threads"
+shard_cmd+=" --out $(q "$out")/shards/\$SLURM_ARRAY_TASK_ID ${timing[*]:-}"
+array=$(sbatch --parsable --job-name=stereodock-shards --array="1-$n$limit" --cpus-per-task="$threads" \
+  --output="$out/logs/shard-%a.log" "$@" --wrap "$shard_cmd")
+array=${array%%;*}  # "id;cluster" on federated set-ups
+merge_cmd="exec $(q "$bin") report --merge"
+for k in $(seq 1 "$n"); do merge_cmd+=" $(q "$out/shards/$k")"; done
+merge_cmd+=" --out $(q "$out") ${plots[*]:-}"
+echo "campaign-slurm.sh: shards: job array $array (1-$n), logs in $out/logs/"
+if [ ${#wait[@]} -gt 0 ]; then
+  echo "campaign-slurm.sh: merge job submitted after the array; waiting for it"
+fi
+merge=$(sbatch --parsable --job-name=stereodock-merge --dependency="afterok:$array" \
+  --output="$out/logs/merge.log" "${wait[@]}" "$@" --wrap "$merge_cmd") || true
+merge=${merge%%;*}
+[ -n "$merge" ] || { echo "campaign-slurm.sh: the merge job was not submitted" >&2; exit 1; }
+if [ ${#wait[@]} -eq 0 ]; then
+  echo "campaign-slurm.sh: merge: job $merge (after every shard ended with exit 0), writes $out/sweep.csv"
+  exit 0
+fi
+# sbatch --wait returns 0 for a merge that never ran (a shard failed, the dependency could not
+# be met): the job's state says what happened.
+state() { scontrol show job -o "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 | sort | uniq -c | tr -s ' ' | tr '\n' ' '; }
+merge_state=$(state "$merge")
+if [ "$merge_state" != " 1 COMPLETED " ]; then
+  echo "campaign-slurm.sh: merge job $merge: ${merge_state:-state unknown}; shard tasks: $(state "$array")(logs in $out/logs/)" >&2
+  exit 1
+fi
+echo "campaign-slurm.sh: merge: job $merge completed, wrote $out/sweep.csv"
