@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "stereodock/common/cpu_features.h"
 #include "stereodock/common/errors.h"
 #include "stereodock/io/file_util.h"
 
@@ -27,6 +28,15 @@ int ShardNumber(const std::string& s) {
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || end != s.data() + s.size() || v < 1 || v > 100000) return -1;
   return v;
+}
+
+// The widest SIMD kernels of this CPU (common/cpu_features.h).
+std::string CpuSimd() {
+#if defined(__x86_64__)
+  return internal::CpuHasAvx512() ? "avx512" : internal::CpuHasAvx2() ? "avx2" : "sse2";
+#else
+  return "scalar";
+#endif
 }
 
 // NaN (no value) is JSON null; other doubles are written with the digits that read back exactly.
@@ -117,6 +127,7 @@ ordered_json ManifestJson(const SweepShardManifest& m) {
   j["format"] = kFormat;
   j["shard"] = std::to_string(m.shard.k) + "/" + std::to_string(m.shard.n);
   j["revision"] = m.revision;
+  j["cpu_simd"] = m.cpu_simd;
   j["sweep_file"] = m.sweep_path;
   j["sweep_fnv1a64"] = m.sweep_hash;
   j["calibration_fnv1a64"] = m.calibration_hash;
@@ -148,6 +159,7 @@ SweepShardManifest ManifestOf(const ordered_json& j) {
   SweepShardManifest m;
   m.shard = ParseShardSpec(j.at("shard").get<std::string>());
   m.revision = j.at("revision").get<std::string>();
+  m.cpu_simd = j.value("cpu_simd", "");
   m.sweep_path = j.at("sweep_file").get<std::string>();
   m.sweep_hash = j.at("sweep_fnv1a64").get<std::string>();
   m.calibration_hash = j.at("calibration_fnv1a64").get<std::string>();
@@ -271,6 +283,7 @@ SweepShardManifest MakeSweepShardManifest(const std::string& sweep_path, const s
   m.cells_total = SweepCells(config).size();
   m.cells = ShardCellIndices(shard, m.cells_total);
   m.revision = revision;
+  m.cpu_simd = CpuSimd();
   return m;
 }
 

@@ -44,6 +44,9 @@ struct SweepShardManifest {
   std::size_t cells_total = 0;
   std::vector<std::size_t> cells;  ///< this shard's cell numbers
   std::string revision;            ///< the binary's source revision
+  /// The widest SIMD kernels this CPU ran ("sse2", "avx2", "avx512"): for the reader, not
+  /// checked (the run-time dispatched kernels give the same bytes on every path).
+  std::string cpu_simd;
   bool timing = true;
   double wall_s = 0.0;
   int threads = 1;
