@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ctest `campaign.slurm`: a small campaign (tests/data/sweeps/shard.yaml, 4 cells, 3 shards)
-# through a single-node Slurm that this test starts on this machine (munged, slurmctld,
-# slurmd; loopback only, ports, key, sockets and state in a temporary directory, stopped on
-# every exit), submitted by scripts/campaign-slurm.sh; the merged files must be
+# through a single-node Slurm that this test starts on this machine with
+# scripts/slurm-local.sh (munged, slurmctld, slurmd; loopback only; key, sockets, state in a
+# temporary directory; a trap stops them on every exit), submitted by
+# scripts/campaign-slurm.sh; the merged files must be
 # byte-identical to one `stereodock sweep` process. When Slurm cannot start here the test
 # says why and runs the same campaign through scripts/campaign-parallel.sh instead, then
 # exits 77 (ctest: skipped, with that reason in its output); with neither Slurm nor GNU
@@ -20,28 +21,14 @@ sweep=shard.yaml
 cp "$src/tests/data/sweeps/shard.yaml" "$work/$sweep"
 cd "$work"
 
-pids=()
-stop_daemons() {
-  # This test's jobs (SLURM_CONF names its own controller), then slurmd and slurmctld (they
-  # talk through munged), then munged, each by the pid it wrote.
-  if [ -n "${SLURM_CONF:-}" ] && [ -s "$work/slurm/slurmctld.pid" ]; then
-    timeout 5 scancel --quiet --user=root 2>/dev/null || true
-  fi
-  for f in slurm/slurmd.pid slurm/slurmctld.pid munge/munged.pid; do
-    [ -s "$work/$f" ] || continue
-    local pid
-    pid=$(cat "$work/$f")
-    kill "$pid" 2>/dev/null || continue
-    for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -9 "$pid" 2>/dev/null || true
-  done
-}
+cluster=$work/cluster
+stop_daemons() { bash "$src/scripts/slurm-local.sh" stop "$cluster" || true; }
 cleanup() {
   local rc=$?
   stop_daemons
   if [ "$rc" -ne 0 ] && [ "$rc" -ne 77 ]; then
     echo "campaign test: failed (exit $rc); logs:" >&2
-    for f in "$work"/slurm/log/*.log "$work"/campaign/logs/*.log "$work"/munge/munged.log; do
+    for f in "$cluster"/slurm/log/*.log "$cluster"/munge/munged.log "$work"/campaign/logs/*.log; do
       [ -f "$f" ] && { echo "--- $f" >&2; tail -n 15 "$f" >&2; }
     done
   fi
@@ -51,71 +38,14 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# A free TCP port on 127.0.0.1 (bound and released: the daemons bind it right after).
-free_port() {
-  python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
-}
-
-# Starts munged, slurmctld and slurmd for this test; on failure prints why and returns 1.
+# Starts this test's single-node Slurm (scripts/slurm-local.sh); on failure sets why_not.
 why_not=""
 start_slurm() {
-  for tool in munged slurmctld slurmd sbatch sinfo python3; do
-    command -v "$tool" >/dev/null || { why_not="$tool is not installed (apt-get install slurm-wlm munge)"; return 1; }
-  done
-  [ "$(id -u)" -eq 0 ] || { why_not="not root (slurmd must run as root to start jobs as their user)"; return 1; }
-  mkdir -p munge slurm/state slurm/spool slurm/log
-  chmod 700 munge
-  head -c 1024 /dev/urandom > munge/munge.key
-  chmod 400 munge/munge.key
-  if ! munged --force --key-file="$work/munge/munge.key" --socket="$work/munge/socket" \
-       --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" \
-       --seed-file="$work/munge/seed" 2>"$work/munge/start.err"; then
-    why_not="munged did not start: $(cat munge/start.err munge/munged.log 2>/dev/null | tail -n 3 | tr '\n' ' ')"; return 1
+  if why_not=$(bash "$src/scripts/slurm-local.sh" start "$cluster" 2>&1 >/dev/null); then
+    export SLURM_CONF=$cluster/slurm/slurm.conf
+    return 0
   fi
-  local ctld_port slurmd_port cpus
-  ctld_port=$(free_port) slurmd_port=$(free_port)
-  cpus=$(nproc)
-  cat > slurm/slurm.conf <<EOF
-# Single-node Slurm of tests/campaign/campaign_test.sh: loopback only, state under $work.
-ClusterName=stereodock-test
-SlurmctldHost=localhost(127.0.0.1)
-SlurmctldPort=$ctld_port
-SlurmdPort=$slurmd_port
-CommunicationParameters=NoCtldInAddrAny,NoInAddrAny
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-AuthInfo=socket=$work/munge/socket
-CredType=cred/munge
-StateSaveLocation=$work/slurm/state
-SlurmdSpoolDir=$work/slurm/spool
-SlurmctldPidFile=$work/slurm/slurmctld.pid
-SlurmdPidFile=$work/slurm/slurmd.pid
-SlurmctldLogFile=$work/slurm/log/slurmctld.log
-SlurmdLogFile=$work/slurm/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-MpiDefault=none
-SwitchType=switch/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-DependencyParameters=kill_invalid_depend
-ReturnToService=2
-MailProg=/bin/true
-NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
-PartitionName=campaign Nodes=localhost Default=YES MaxTime=10 State=UP
-EOF
-  export SLURM_CONF=$work/slurm/slurm.conf
-  slurmctld -f "$SLURM_CONF" -i 2>slurm/log/slurmctld.err || { why_not="slurmctld did not start: $(tr '\n' ' ' < slurm/log/slurmctld.err)"; return 1; }
-  slurmd -f "$SLURM_CONF" -N localhost 2>slurm/log/slurmd.err || { why_not="slurmd did not start: $(tr '\n' ' ' < slurm/log/slurmd.err)"; return 1; }
-  for _ in $(seq 1 100); do
-    [ "$(sinfo -h -n localhost -o %T 2>/dev/null)" = idle ] && return 0
-    sleep 0.2
-  done
-  why_not="the node did not come up idle in 20 s (sinfo: $(sinfo -h -o '%T %E' 2>&1 | tr '\n' ' ')); $(tail -n 3 slurm/log/slurmd.log 2>/dev/null | tr '\n' ' ')"
+  why_not=${why_not#slurm-local.sh: cannot start: }
   return 1
 }
 
