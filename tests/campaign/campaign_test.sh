@@ -25,6 +25,9 @@ cluster=$work/cluster
 stop_daemons() { bash "$src/scripts/slurm-local.sh" stop "$cluster" || true; }
 cleanup() {
   local rc=$?
+  # Whatever happens to our output now (a closed pipe), the daemons stop and $work goes.
+  set +e
+  trap '' INT TERM HUP PIPE
   stop_daemons
   if [ "$rc" -ne 0 ] && [ "$rc" -ne 77 ]; then
     echo "campaign test: failed (exit $rc); logs:" >&2
@@ -36,7 +39,7 @@ cleanup() {
   exit "$rc"
 }
 trap cleanup EXIT
-trap 'exit 130' INT TERM
+trap 'exit 130' INT TERM HUP PIPE
 
 # Starts this test's single-node Slurm (scripts/slurm-local.sh); on failure sets why_not.
 why_not=""
