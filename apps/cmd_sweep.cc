@@ -52,7 +52,7 @@ int RunSweep(const SweepArgs& a) {
   const std::vector<report::SweepCell> all_cells = report::SweepCells(config);
   report::SweepShardManifest manifest;
   if (sharded) manifest = report::MakeSweepShardManifest(a.config, text, config, shard, SourceRevision());
-  std::vector<report::SweepCell> cells;
+  std::vector<report::SweepCell> cells;  // this run's: the shard's, or (shard 1/1) every cell
   for (std::size_t i : sharded ? manifest.cells : report::ShardCellIndices({1, 1}, all_cells.size()))
     cells.push_back(all_cells[i]);
   const auto t0 = std::chrono::steady_clock::now();
