@@ -14,6 +14,7 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/file_util.h"
+#include "stereodock/io/yaml_overrides.h"
 #include "stereodock/report/sweep.h"
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
@@ -31,13 +32,19 @@ struct SweepArgs {
   int threads = 1;
   bool no_plots = false;
   bool no_timing = false;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, as given
 };
 
 int RunSweep(const SweepArgs& a) {
   const bool sharded = !a.shard.empty();
   const report::ShardSpec shard = sharded ? report::ParseShardSpec(a.shard) : report::ShardSpec{};
-  const std::string text = io::ReadFileBytes(a.config);
-  const report::SweepConfig config = report::ParseSweepFile(text, a.config);
+  const std::vector<io::YamlOverride> overrides = io::ParseYamlOverrides(a.sets);
+  // With --set the run's sweep is the file with the overrides: that text is what a shard's
+  // manifest records, so shards of different overrides do not merge.
+  const std::string file_text = io::ReadFileBytes(a.config);
+  const report::SweepConfig config =
+      report::ParseSweepFile(file_text, a.config, marker::MarkerModel::Default(), overrides);
+  const std::string text = report::SweepTextWithOverrides(file_text, a.config, overrides);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec) throw InputError(a.out, "--out", "cannot create the directory: " + ec.message());
@@ -115,6 +122,11 @@ Command AddSweepCommand(CLI::App& app) {
   sub->add_option("--shard", args->shard,
                   "run shard K of N only (cells i with i mod N = K-1) and write its manifest for "
                   "`stereodock report --merge` (docs/campaigns.md)");
+  sub->add_option("--set", args->sets,
+                  "KEY=VALUE: override a key of the sweep file (dotted path, e.g. poses=20 or "
+                  "disturbances='[{kind: clean}]'), checked like the file; repeatable, later wins")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   sub->add_flag("--no-timing", args->no_timing,
                 "write no measured time (time_ms empty, no wall time): the files then depend on the sweep file "
                 "and the code alone, byte for byte");

@@ -16,6 +16,7 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 #include "stereodock/io/file_util.h"
+#include "stereodock/io/yaml_overrides.h"
 #include "stereodock/io/yaml_reader.h"
 #include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
@@ -318,10 +319,10 @@ void CheckSweepFitsRig(const SweepConfig& config, const geometry::StereoRig& rig
   }
 }
 
-SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
-                             const marker::MarkerModel& marker) {
-  const io::YamlReader r(source);
-  const YAML::Node root = r.LoadMap(text);
+namespace {
+
+// The sweep file's map `root`, read with `r` (ParseSweepConfig).
+SweepConfig ReadSweepTree(const io::YamlReader& r, const YAML::Node& root, const marker::MarkerModel& marker) {
   r.CheckKeys(root, "", {"seed", "poses", "frames", "generations", "marker_distance_m", "yaw_abs_deg",
                          "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "rmga_partial_pose", "estimators",
                          "disturbances", "calibration"});
@@ -427,15 +428,42 @@ SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
   return c;
 }
 
+}  // namespace
+
+SweepConfig ParseSweepConfig(const std::string& text, const std::string& source,
+                             const marker::MarkerModel& marker, const std::vector<io::YamlOverride>& overrides) {
+  const io::YamlReader r(source);
+  YAML::Node root = r.LoadMap(text);
+  io::ApplyYamlOverrides(root, overrides, source);
+  try {
+    return ReadSweepTree(r, root, marker);
+  } catch (const InputError& e) {
+    throw io::AttributeToOverrides(e, overrides);
+  }
+}
+
 SweepConfig LoadSweepConfig(const std::string& path, const marker::MarkerModel& marker) {
   return ParseSweepFile(io::ReadFileBytes(path), path, marker);
 }
 
-SweepConfig ParseSweepFile(const std::string& text, const std::string& path, const marker::MarkerModel& marker) {
-  SweepConfig c = ParseSweepConfig(text, path, marker);
+SweepConfig ParseSweepFile(const std::string& text, const std::string& path, const marker::MarkerModel& marker,
+                           const std::vector<io::YamlOverride>& overrides) {
+  SweepConfig c = ParseSweepConfig(text, path, marker, overrides);
   if (!c.calibration.empty() && std::filesystem::path(c.calibration).is_relative())
     c.calibration = (std::filesystem::path(path).parent_path() / c.calibration).lexically_normal().string();
   return c;
+}
+
+std::string SweepTextWithOverrides(const std::string& text, const std::string& path,
+                                   const std::vector<io::YamlOverride>& overrides) {
+  if (overrides.empty()) return text;
+  YAML::Node root = io::YamlReader(path).LoadMap(text);
+  io::ApplyYamlOverrides(root, overrides, path);
+  YAML::Emitter e;
+  e << root;
+  std::string header = "# " + path + " with";
+  for (const auto& o : overrides) header += " " + o.option + " " + o.key + "=" + o.value_text;
+  return header + "\n" + e.c_str() + "\n";
 }
 
 std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRig& rig,

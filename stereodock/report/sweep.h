@@ -17,6 +17,7 @@
 
 #include "stereodock/estimation/estimator_select.h"
 #include "stereodock/geometry/stereo_rig.h"
+#include "stereodock/io/yaml_overrides.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/sim/model_mismatch.h"
 #include "stereodock/world/world.h"
@@ -110,14 +111,27 @@ struct SweepConfig {
 
 /// Parses a sweep file's text (`source` names it in errors). Unknown keys, wrong types,
 /// out-of-range severities and unknown sphere names are InputErrors naming file and field.
+/// `overrides` (`--set KEY=VALUE`, io/yaml_overrides.h) are set in the file's map before it
+/// is read, and errors about them name `--set KEY`.
 SweepConfig ParseSweepConfig(const std::string& yaml_text, const std::string& source,
-                             const marker::MarkerModel& marker = marker::MarkerModel::Default());
+                             const marker::MarkerModel& marker = marker::MarkerModel::Default(),
+                             const std::vector<io::YamlOverride>& overrides = {});
 SweepConfig LoadSweepConfig(const std::string& path,
                             const marker::MarkerModel& marker = marker::MarkerModel::Default());
 /// LoadSweepConfig of a file's text already read (`path` names it and anchors a relative
 /// `calibration`): a sweep shard's manifest carries the text (report/sweep_shard.h).
 SweepConfig ParseSweepFile(const std::string& yaml_text, const std::string& path,
-                           const marker::MarkerModel& marker = marker::MarkerModel::Default());
+                           const marker::MarkerModel& marker = marker::MarkerModel::Default(),
+                           const std::vector<io::YamlOverride>& overrides = {});
+/// The text of a sweep file with `--set KEY=VALUE` overrides applied (io/yaml_overrides.h;
+/// dotted keys as in the file, e.g. `poses=20`, `disturbances=[{kind: clean}]`): the file's
+/// map with each key set, emitted as YAML under a comment naming the file and the overrides.
+/// Without overrides, `yaml_text` unchanged. What a shard's manifest records (so that shards
+/// of different overrides do not merge); the run itself reads the file with ParseSweepFile and
+/// the overrides, whose errors keep the file's line numbers. Throws InputError for a
+/// malformed file (path) or an override through a non-map value.
+std::string SweepTextWithOverrides(const std::string& yaml_text, const std::string& path,
+                                   const std::vector<io::YamlOverride>& overrides);
 /// Checks the mismatch cells against the rig they will run on: every calibration mismatch
 /// must leave a rig (sim::CalibrationMismatch::FitsRig), and kMismatchDistortion needs a rig
 /// with lens distortion. Throws InputError(source, "disturbances[i]...", reason).
