@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <random>
 
@@ -204,33 +205,49 @@ TEST_F(RefineTest, LazyEdgeSearchMatchesTheExhaustiveOneExactly) {
   EXPECT_GT(points, 3000) << "the cases must exercise the search";
 }
 
-// A red disc of radius `r_img` px at `q` (each pixel's coverage from 8x8 sub-samples), its rim
-// darkening by up to `dark` towards the direction `side`, on a grey `bg` DN background, blurred
-// by a Gaussian of `blur` px as a lens does (the colour-edge tests below).
-cv::Mat ShadedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
-                        double dark, double side, double bg) {
+// A disc of radius `r_img` px at `q`, blurred by a Gaussian of `blur` px as a lens does (none
+// for 0): each pixel's coverage from 8x8 sub-samples, which take sphere(px, py, rho) inside the
+// disc (px, py: offsets from q in px; rho: the fraction of the radius) and background(px, py)
+// outside it, as does every pixel beyond the disc's neighbourhood (the colour-edge tests below).
+using ColourAt = std::function<cv::Vec3f(double px, double py, double rho)>;
+using BackgroundAt = std::function<cv::Vec3f(double px, double py)>;
+cv::Mat DiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
+                  const ColourAt& sphere, const BackgroundAt& background) {
   constexpr int kS = 8;
   const int half = static_cast<int>(r_img) + 6;
   const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
-  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, cv::Scalar(bg, bg, bg));
+  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3);
   for (int y = 0; y < hi.rows; ++y)
     for (int x = 0; x < hi.cols; ++x) {
       // Pixel (i, j) covers [i - 0.5, i + 0.5): sub-sample centres in pixel coordinates.
       const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
       const double rho = std::hypot(px, py) / r_img;
-      if (rho > 1.0) continue;
-      const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
-      const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
-      hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade),
-                                         static_cast<float>(220 * shade));
+      hi.at<cv::Vec3f>(y, x) = rho > 1.0 ? background(px, py) : sphere(px, py, rho);
     }
-  cv::Mat img(cam.height(), cam.width(), CV_32FC3, cv::Scalar(bg, bg, bg)), lo;
+  cv::Mat img(cam.height(), cam.width(), CV_32FC3), lo;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) img.at<cv::Vec3f>(y, x) = background(x - q.x(), y - q.y());
   cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
   lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
-  cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
+  if (blur > 0.0) cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
   cv::Mat bgr;
   img.convertTo(bgr, CV_8UC3);
   return bgr;
+}
+
+// A red disc (DiscImage), its rim darkening by up to `dark` towards the direction `side`, on a
+// grey `bg` DN background.
+cv::Mat ShadedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
+                        double dark, double side, double bg) {
+  const cv::Vec3f grey(static_cast<float>(bg), static_cast<float>(bg), static_cast<float>(bg));
+  return DiscImage(
+      cam, q, r_img, blur,
+      [&](double px, double py, double rho) {
+        const double towards = std::max(0.0, std::cos(std::atan2(py, px) - side));
+        const double shade = 1.0 - dark * towards * rho * rho * rho * rho;
+        return cv::Vec3f(static_cast<float>(30 * shade), static_cast<float>(30 * shade), static_cast<float>(220 * shade));
+      },
+      [&](double, double) { return grey; });
 }
 
 // Colour edges (docs/fitness.md §4, 2a): a sphere image whose rim darkens towards one side
@@ -292,32 +309,13 @@ TEST_F(RefineTest, ColourEdgesFollowTheOutlineWhereTheMaskFollowsTheShading) {
 cv::Mat LimbDarkenedDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur,
                               double ambient, const cv::Vec3f& bg_bgr, double band_x_px = 1e9,
                               const cv::Vec3f& band_bgr = cv::Vec3f(0, 0, 0)) {
-  constexpr int kS = 8;
-  const int half = static_cast<int>(r_img) + 6;
-  const int bx = static_cast<int>(std::floor(q.x())) - half, by = static_cast<int>(std::floor(q.y())) - half;
-  cv::Mat hi(2 * half * kS, 2 * half * kS, CV_32FC3, bg_bgr);
-  for (int y = 0; y < hi.rows; ++y)
-    for (int x = 0; x < hi.cols; ++x) {
-      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
-      const double rho = std::hypot(px, py) / r_img;
-      if (rho > 1.0) continue;
-      const double shade = ambient + (1.0 - ambient) * std::sqrt(1.0 - rho * rho);
-      hi.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(25 * shade), static_cast<float>(40 * shade),
-                                         static_cast<float>(230 * shade));
-    }
-  for (int y = 0; y < hi.rows; ++y)
-    for (int x = 0; x < hi.cols; ++x) {
-      const double px = bx + (x + 0.5) / kS - 0.5 - q.x(), py = by + (y + 0.5) / kS - 0.5 - q.y();
-      if (std::hypot(px, py) > r_img && px > band_x_px) hi.at<cv::Vec3f>(y, x) = band_bgr;
-    }
-  cv::Mat img(cam.height(), cam.width(), CV_32FC3, bg_bgr), lo;
-  if (band_x_px < 1e8) cv::rectangle(img, cv::Rect(bx + 2 * half, 0, img.cols, img.rows), band_bgr, cv::FILLED);
-  cv::resize(hi, lo, cv::Size(2 * half, 2 * half), 0, 0, cv::INTER_AREA);
-  lo.copyTo(img(cv::Rect(bx, by, 2 * half, 2 * half)));
-  if (blur > 0.0) cv::GaussianBlur(img, img, cv::Size(0, 0), blur);
-  cv::Mat bgr;
-  img.convertTo(bgr, CV_8UC3);
-  return bgr;
+  return DiscImage(
+      cam, q, r_img, blur,
+      [&](double, double, double rho) {
+        const double shade = ambient + (1.0 - ambient) * std::sqrt(1.0 - rho * rho);
+        return cv::Vec3f(static_cast<float>(25 * shade), static_cast<float>(40 * shade), static_cast<float>(230 * shade));
+      },
+      [&](double px, double) { return px > band_x_px ? band_bgr : bg_bgr; });
 }
 
 // The local plateaus (RefineOptions::colour_edge_local_passes, docs/fitness.md §4, 2a). A
