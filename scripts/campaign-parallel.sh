@@ -3,7 +3,7 @@
 # OUT/sweep.csv, sweep_poses.csv and sweep.md are byte-identical to one process's
 # `stereodock sweep SWEEP --out OUT --no-timing` (docs/campaigns.md).
 #
-# Usage: scripts/campaign-parallel.sh [--timing] [--no-plots] SWEEP.yaml OUT N [PARALLEL_OPTION...]
+# Usage: scripts/campaign-parallel.sh [--timing] [--no-plots] [--set KEY=VALUE ...] SWEEP.yaml OUT N [PARALLEL_OPTION...]
 #   SWEEP.yaml  the sweep file; the path is passed as given (sweep.md names it), so give the
 #               one-process run the same path to compare bytes
 #   OUT         OUT/shards/K holds shard K/N, OUT/logs/K.log its log; the merge writes OUT
@@ -11,6 +11,8 @@
 #   --timing    keep the measured times (time_ms, wall time): then only sweep_poses.csv is
 #               byte-identical to another run
 #   --no-plots  no matplotlib plots at the merge
+#   --set KEY=VALUE  override a key of the sweep file in every shard (`stereodock sweep --set`,
+#               docs/scenarios.md); repeatable. The manifests record it, so the merge checks it
 #   PARALLEL_OPTION...  passed to parallel, e.g. `-j 4`, or across hosts
 #               `--sshlogin 8/alice@host1,8/host2 --sshdelay 0.1` (see docs/campaigns.md: the
 #               binary and the sweep file at the same path on every host, OUT on a shared
@@ -21,10 +23,14 @@ set -euo pipefail
 
 timing=(--no-timing)
 plots=()
+sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --timing) timing=(); shift ;;
     --no-plots) plots=(--no-plots); shift ;;
+    --set) [ $# -ge 2 ] || { echo "$(basename "$0"): --set needs KEY=VALUE" >&2; exit 2; }
+           sets+=(--set "$2"); shift 2 ;;
+    --set=*) sets+=(--set "${1#--set=}"); shift ;;
     *) break ;;
   esac
 done
@@ -46,9 +52,11 @@ threads=${STEREODOCK_SHARD_THREADS:-1}
 
 mkdir -p "$out/shards" "$out/logs"
 q() { printf '%q' "$1"; }
+set_args=""
+for a in "${sets[@]}"; do set_args+=" $(q "$a")"; done
 # One job per shard; --halt stops the campaign at the first failed shard (its log says why).
 seq 1 "$n" | parallel --will-cite --halt now,fail=1 "$@" \
-  "$(q "$bin") sweep $(q "$sweep") --shard {}/$n --threads $threads --out $(q "$out")/shards/{} ${timing[*]:-} > $(q "$out")/logs/{}.log 2>&1"
+  "$(q "$bin") sweep $(q "$sweep") --shard {}/$n --threads $threads --out $(q "$out")/shards/{} ${timing[*]:-}$set_args > $(q "$out")/logs/{}.log 2>&1"
 dirs=()
 for k in $(seq 1 "$n"); do dirs+=("$out/shards/$k"); done
 "$bin" report --merge "${dirs[@]}" --out "$out" "${plots[@]}"

@@ -4,7 +4,7 @@
 # merged OUT/sweep.csv, sweep_poses.csv and sweep.md are byte-identical to one process's
 # `stereodock sweep SWEEP --out OUT --no-timing` (docs/campaigns.md).
 #
-# Usage: scripts/campaign-slurm.sh [--wait] [--timing] [--no-plots] SWEEP.yaml OUT N [SBATCH_OPTION...]
+# Usage: scripts/campaign-slurm.sh [--wait] [--timing] [--no-plots] [--set KEY=VALUE ...] SWEEP.yaml OUT N [SBATCH_OPTION...]
 #   SWEEP.yaml  the sweep file; the path is passed as given (sweep.md names it) and read by
 #               the tasks in the submit directory: give an absolute path or one under a file
 #               system every node shares
@@ -15,6 +15,8 @@
 #   --timing    keep the measured times (time_ms, wall time): then only sweep_poses.csv is
 #               byte-identical to another run
 #   --no-plots  no matplotlib plots at the merge
+#   --set KEY=VALUE  override a key of the sweep file in every shard (`stereodock sweep --set`,
+#               docs/scenarios.md); repeatable. The manifests record it, so the merge checks it
 #   SBATCH_OPTION...  passed to both sbatch calls, e.g. `--partition=batch --time=02:00:00`;
 #               `--array=1-N%8` style limits: set STEREODOCK_ARRAY_LIMIT=8
 # Environment: STEREODOCK, the stereodock binary, at the same path on every node (default
@@ -23,12 +25,15 @@
 # Prints the array's and the merge's job ids.
 set -euo pipefail
 
-wait=() timing=(--no-timing) plots=()
+wait=() timing=(--no-timing) plots=() sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --wait) wait=(--wait); shift ;;
     --timing) timing=(); shift ;;
     --no-plots) plots=(--no-plots); shift ;;
+    --set) [ $# -ge 2 ] || { echo "$(basename "$0"): --set needs KEY=VALUE" >&2; exit 2; }
+           sets+=(--set "$2"); shift 2 ;;
+    --set=*) sets+=(--set "${1#--set=}"); shift ;;
     *) break ;;
   esac
 done
@@ -51,8 +56,10 @@ limit=${STEREODOCK_ARRAY_LIMIT:+%$STEREODOCK_ARRAY_LIMIT}
 
 mkdir -p "$out/shards" "$out/logs"
 q() { printf '%q' "$1"; }
+set_args=""
+for a in "${sets[@]}"; do set_args+=" $(q "$a")"; done
 shard_cmd="exec $(q "$bin") sweep $(q "$sweep") --shard \$SLURM_ARRAY_TASK_ID/$n --threads $threads"
-shard_cmd+=" --out $(q "$out")/shards/\$SLURM_ARRAY_TASK_ID ${timing[*]:-}"
+shard_cmd+=" --out $(q "$out")/shards/\$SLURM_ARRAY_TASK_ID ${timing[*]:-}$set_args"
 array=$(sbatch --parsable --job-name=stereodock-shards --array="1-$n$limit" --cpus-per-task="$threads" \
   --output="$out/logs/shard-%a.log" "$@" --wrap "$shard_cmd")
 array=${array%%;*}  # "id;cluster" on federated set-ups

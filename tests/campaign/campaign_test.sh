@@ -52,7 +52,8 @@ start_slurm() {
   return 1
 }
 
-"$bin" sweep "$sweep" --out one --no-timing --no-plots > one.log 2>&1 || { cat one.log >&2; exit 1; }
+# One key overridden in both runs (--set passes through the campaign scripts to every shard).
+"$bin" sweep "$sweep" --set poses=3 --out one --no-timing --no-plots > one.log 2>&1 || { cat one.log >&2; exit 1; }
 
 way=$force fallback=0
 if [ -z "$way" ] || [ "$way" = slurm ]; then
@@ -75,10 +76,10 @@ fi
 t0=$(date +%s)
 export STEREODOCK=$bin
 if [ "$way" = slurm ]; then
-  timeout 50 "$src/scripts/campaign-slurm.sh" --wait --no-plots "$sweep" campaign 3 --time=2
+  timeout 50 "$src/scripts/campaign-slurm.sh" --wait --no-plots --set poses=3 "$sweep" campaign 3 --time=2
   echo "campaign test: ran through single-node Slurm $(sinfo -V 2>/dev/null | cut -d' ' -f2) (job array of 3 shards + merge job)"
 else
-  timeout 50 "$src/scripts/campaign-parallel.sh" --no-plots "$sweep" campaign 3 -j 2
+  timeout 50 "$src/scripts/campaign-parallel.sh" --no-plots --set poses=3 "$sweep" campaign 3 -j 2
   echo "campaign test: ran through GNU parallel (3 shards + merge)"
 fi
 for f in sweep.csv sweep_poses.csv sweep.md; do
