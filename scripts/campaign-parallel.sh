@@ -21,39 +21,12 @@
 #   checkout, else `stereodock` on PATH); STEREODOCK_SHARD_THREADS, --threads of each shard (1).
 set -euo pipefail
 
-timing=(--no-timing)
-plots=()
-sets=()
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --timing) timing=(); shift ;;
-    --no-plots) plots=(--no-plots); shift ;;
-    --set) [ $# -ge 2 ] || { echo "$(basename "$0"): --set needs KEY=VALUE" >&2; exit 2; }
-           sets+=(--set "$2"); shift 2 ;;
-    --set=*) sets+=(--set "${1#--set=}"); shift ;;
-    *) break ;;
-  esac
-done
-if [ $# -lt 3 ]; then
-  sed -n '2,/^set -euo/p' "$0" | sed '$d' >&2
-  exit 2
-fi
-sweep=$1 out=$2 n=$3
-shift 3
-case "$n" in '' | *[!0-9]* | 0) echo "campaign-parallel.sh: N must be a whole number >= 1, got '$n'" >&2; exit 2 ;; esac
+. "$(dirname "$0")/campaign-common.sh"
+campaign_parse 0 "$@"
+set -- "${rest[@]}"
 command -v parallel >/dev/null || { echo "campaign-parallel.sh: GNU parallel not found (apt-get install parallel)" >&2; exit 2; }
 
-here=$(cd "$(dirname "$0")/.." && pwd)
-bin=${STEREODOCK:-}
-if [ -z "$bin" ]; then
-  if [ -x "$here/build/release/bin/stereodock" ]; then bin=$here/build/release/bin/stereodock; else bin=stereodock; fi
-fi
-threads=${STEREODOCK_SHARD_THREADS:-1}
-
 mkdir -p "$out/shards" "$out/logs"
-q() { printf '%q' "$1"; }
-set_args=""
-for a in "${sets[@]}"; do set_args+=" $(q "$a")"; done
 # One job per shard; --halt stops the campaign at the first failed shard (its log says why).
 seq 1 "$n" | parallel --will-cite --halt now,fail=1 "$@" \
   "$(q "$bin") sweep $(q "$sweep") --shard {}/$n --threads $threads --out $(q "$out")/shards/{} ${timing[*]:-}$set_args > $(q "$out")/logs/{}.log 2>&1"

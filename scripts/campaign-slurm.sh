@@ -25,39 +25,13 @@
 # Prints the array's and the merge's job ids.
 set -euo pipefail
 
-wait=() timing=(--no-timing) plots=() sets=()
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --wait) wait=(--wait); shift ;;
-    --timing) timing=(); shift ;;
-    --no-plots) plots=(--no-plots); shift ;;
-    --set) [ $# -ge 2 ] || { echo "$(basename "$0"): --set needs KEY=VALUE" >&2; exit 2; }
-           sets+=(--set "$2"); shift 2 ;;
-    --set=*) sets+=(--set "${1#--set=}"); shift ;;
-    *) break ;;
-  esac
-done
-if [ $# -lt 3 ]; then
-  sed -n '2,/^set -euo/p' "$0" | sed '$d' >&2
-  exit 2
-fi
-sweep=$1 out=$2 n=$3
-shift 3
-case "$n" in '' | *[!0-9]* | 0) echo "campaign-slurm.sh: N must be a whole number >= 1, got '$n'" >&2; exit 2 ;; esac
+. "$(dirname "$0")/campaign-common.sh"
+campaign_parse 1 "$@"
+set -- "${rest[@]}"
 command -v sbatch >/dev/null || { echo "campaign-slurm.sh: sbatch not found (apt-get install slurm-wlm)" >&2; exit 2; }
-
-here=$(cd "$(dirname "$0")/.." && pwd)
-bin=${STEREODOCK:-}
-if [ -z "$bin" ]; then
-  if [ -x "$here/build/release/bin/stereodock" ]; then bin=$here/build/release/bin/stereodock; else bin=stereodock; fi
-fi
-threads=${STEREODOCK_SHARD_THREADS:-1}
 limit=${STEREODOCK_ARRAY_LIMIT:+%$STEREODOCK_ARRAY_LIMIT}
 
 mkdir -p "$out/shards" "$out/logs"
-q() { printf '%q' "$1"; }
-set_args=""
-for a in "${sets[@]}"; do set_args+=" $(q "$a")"; done
 shard_cmd="exec $(q "$bin") sweep $(q "$sweep") --shard \$SLURM_ARRAY_TASK_ID/$n --threads $threads"
 shard_cmd+=" --out $(q "$out")/shards/\$SLURM_ARRAY_TASK_ID ${timing[*]:-}$set_args"
 array=$(sbatch --parsable --job-name=stereodock-shards --array="1-$n$limit" --cpus-per-task="$threads" \
