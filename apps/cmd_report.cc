@@ -35,6 +35,7 @@
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::apps {
 

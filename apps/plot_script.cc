@@ -1,5 +1,6 @@
 // Running the plotting scripts.
 #include "apps/plot_script.h"
+#include "stereodock_source_dir.h"
 
 #include <spawn.h>
 #include <sys/wait.h>

@@ -61,8 +61,12 @@ foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
 endforeach()
 target_link_libraries(stereodock INTERFACE
   Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)
-target_compile_definitions(stereodock INTERFACE
-  STEREODOCK_SOURCE_DIR="${STEREODOCK_SOURCE_DIR}")
+# The source tree's path as a generated header (stereodock_source_dir.h), not a -D on every
+# command line, so that only the files that include it differ between two checkouts and a
+# compiler cache (ccache with base_dir) serves the rest.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/stereodock_source_dir.h.in
+  ${PROJECT_BINARY_DIR}/generated/stereodock_source_dir.h @ONLY)
+target_include_directories(stereodock INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
 # Every module library as one build target (an INTERFACE library is none), for
 # scripts/compare-render.sh.

@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/apps/cli_runner.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::testing {
 namespace {

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/test_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::testing {
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/apps/cli_runner.h"
+#include "stereodock_source_dir.h"
 
 extern char** environ;
 

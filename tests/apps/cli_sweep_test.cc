@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "tests/apps/cli_runner.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::testing {
 namespace {

@@ -12,6 +12,7 @@
 
 #include "stereodock/report/validation.h"
 #include "tests/apps/cli_runner.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::testing {
 namespace {

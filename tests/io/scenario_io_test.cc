@@ -10,6 +10,7 @@
 
 #include "stereodock/common/errors.h"
 #include "stereodock/io/file_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::io {
 namespace {

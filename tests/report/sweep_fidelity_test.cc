@@ -9,6 +9,7 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/marker/marker_view.h"
 #include "tests/test_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::report {
 namespace {

@@ -14,6 +14,7 @@
 #include "stereodock/marker/marker_view.h"
 #include "stereodock/render/occluder_placement.h"
 #include "tests/test_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::report {
 namespace {

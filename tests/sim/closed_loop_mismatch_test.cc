@@ -14,6 +14,7 @@
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/sim/closed_loop.h"
 #include "tests/test_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::sim {
 namespace {

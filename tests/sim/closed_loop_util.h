@@ -9,6 +9,7 @@
 #include "stereodock/io/scenario_io.h"
 #include "stereodock/report/run_summary.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::sim::testing_util {
 

@@ -18,6 +18,7 @@
 #include "stereodock/report/mismatch_prediction.h"
 #include "stereodock/world/world.h"
 #include "tests/test_util.h"
+#include "stereodock_source_dir.h"
 
 namespace stereodock::sim {
 namespace {
