@@ -207,6 +207,24 @@ class DockingStateMachine {
   /// A pose the approach hold's sway may steer on: fresh and finite, F >= approach_hold_fitness
   /// and every sphere partly on its colour in both cameras (approach_hold_min_cover).
   bool HoldPose(const Measurement& m) const;
+  // The steps of Update, in its order.
+  /// A fresh detection's bearing, yaw and side, for the search after a loss.
+  void RememberDetection(const Measurement& m, double t);
+  /// The transitions that need no pose: approach (detected, timed out), safe, search, back-off.
+  void AdvanceWithoutPose(const Measurement& m, bool fresh, double t);
+  /// The safe hold has elapsed: search towards where the marker went, or back off.
+  void SearchOrBackOff(double t);
+  /// A pose-using state's command from a fresh pose, after its transitions and the watchdog
+  /// (aborted: neutral thrust with this period's setpoint).
+  DockingCommand SteerOnPose(const Measurement& m, double t, double dt);
+  /// Servoing and docking on the pose error `e`: settle, dock, suspend, advance x_d, docked.
+  void AdvanceOnPose(const control::PoseError& e, double t, double dt);
+  /// Why the watchdog aborts now (no progress, too many suspensions), empty if it does not.
+  std::string AbortCause(double misalignment_m, double t) const;
+  /// The approach's surge, with the approach hold's sway (and yaw) when it steers.
+  DockingCommand ApproachCommand(const Measurement& m, bool fresh, double t);
+  /// The search's sway or yaw towards the side where the marker was last seen.
+  control::AxisVoltages SearchVoltages(double t) const;
 
   DockingOptions options_;
   control::PController controller_;

@@ -157,6 +157,113 @@ struct BlobCandidate {
   std::string problem;  // why it did not triangulate (empty when it did)
 };
 
+// The rig's geometry that pairs blobs across the cameras and triangulates their centres.
+class BlobTriangulator {
+ public:
+  BlobTriangulator(const geometry::StereoRig& rig, const BlobEstimatorOptions& options)
+      : rig_(rig), options_(options) {
+    // Epipolar line in the right normalized plane of a left normalized point x_L:
+    // l = [t]x R (x_L, 1)  (X_R = R X_L + t).
+    const Vec3& t = rig.t_R_L();
+    geometry::Mat3 tx;
+    tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+    E_ = tx * rig.R_R_L();
+    const auto& right = rig.camera(Side::kRight).intrinsics();
+    f_right_px_ = 0.5 * (right.fx + right.fy);
+    for (int c = 0; c < 2; ++c) {
+      const Eigen::Matrix<double, 3, 4> m = rig.C_T_H(geometry::kSides[c]).matrix().topRows<3>();
+      P_[c] = cv::Mat(3, 4, CV_64F);
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 4; ++k) P_[c].at<double>(r, k) = m(r, k);
+    }
+  }
+
+  // The right image's epipolar line of a left pixel, in the right normalized plane (unit
+  // normal where it has one).
+  Vec3 EpipolarLine(const Vec2& left_px) const {
+    const Vec2 xl = rig_.camera(Side::kLeft).PixelToNormalized(left_px);
+    Vec3 line = E_ * Vec3(xl.x(), xl.y(), 1.0);
+    const double norm = std::hypot(line.x(), line.y());
+    if (norm > 0.0) line /= norm;
+    return line;
+  }
+
+  // Distance of a right pixel from that line, px of the right camera.
+  double EpipolarDistancePx(const Vec3& line, const Vec2& right_px) const {
+    const Vec2 xr = rig_.camera(Side::kRight).PixelToNormalized(right_px);
+    return std::abs(line.dot(Vec3(xr.x(), xr.y(), 1.0))) * f_right_px_;
+  }
+
+  // Triangulation with the perspective-bias correction: the blob centre is the centre of
+  // the silhouette ellipse, not the projection of the sphere centre (docs/fitness.md §2); the offset
+  // depends on the (unknown) centre, so iterate: triangulate, predict the offset at that
+  // centre, subtract it from the measurement, triangulate again. Then plausibility: in
+  // front of both cameras, reprojecting onto both blobs.
+  void TriangulateSphere(const marker::SphereSpec& spec, BlobCandidate* cand) const {
+    BlobSphere& s = cand->sphere;
+    const double r = spec.radius_m;
+    Vec2 px[2] = {s.centre_px[0], s.centre_px[1]};
+    Vec3 X_H;
+    bool ok = TriangulatePixels(px, &X_H);
+    for (int it = 0; ok && it < options_.bias_iterations; ++it) {
+      for (int c = 0; c < 2 && ok; ++c) {
+        const Side side = geometry::kSides[c];
+        const Vec3 c_C = rig_.C_T_H(side) * X_H;
+        const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
+        const auto proj = rig_.camera(side).Project(c_C);
+        ok = pred && proj;
+        if (ok) px[c] = s.centre_px[c] - (*pred - *proj);
+      }
+      ok = ok && TriangulatePixels(px, &X_H);
+    }
+    if (!ok) {
+      cand->problem = "sphere " + spec.name + " did not triangulate";
+      return;
+    }
+    double reproj = 0.0;
+    for (int c = 0; c < 2 && ok; ++c) {
+      const Side side = geometry::kSides[c];
+      const Vec3 c_C = rig_.C_T_H(side) * X_H;
+      if (!(c_C.z() > std::max(options_.min_depth_m, r))) {
+        ok = false;
+        break;
+      }
+      const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
+      ok = pred.has_value();
+      if (ok) reproj = std::max(reproj, (*pred - s.centre_px[c]).norm());
+    }
+    s.centre_H = X_H;
+    s.reprojection_px = reproj;
+    if (!ok) {
+      cand->problem = "sphere " + spec.name + " behind a camera";
+    } else if (reproj > options_.max_reprojection_px) {
+      cand->problem = "sphere " + spec.name + " reprojects " + std::to_string(reproj) + " px off";
+    } else {
+      s.triangulated = true;
+    }
+  }
+
+ private:
+  bool TriangulatePixels(const Vec2 px[2], Vec3* X_H) const {
+    cv::Mat pts[2], X;
+    for (int c = 0; c < 2; ++c) {
+      const Vec2 xn = rig_.camera(geometry::kSides[c]).PixelToNormalized(px[c]);
+      pts[c] = (cv::Mat_<double>(2, 1) << xn.x(), xn.y());
+    }
+    cv::triangulatePoints(P_[0], P_[1], pts[0], pts[1], X);
+    const double w = X.at<double>(3, 0);
+    if (!(std::abs(w) > 1e-12)) return false;
+    *X_H = Vec3(X.at<double>(0, 0), X.at<double>(1, 0), X.at<double>(2, 0)) / w;
+    return X_H->allFinite();
+  }
+
+  const geometry::StereoRig& rig_;
+  const BlobEstimatorOptions& options_;
+  geometry::Mat3 E_;
+  double f_right_px_ = 0.0;
+  cv::Mat P_[2];  // C_T_H of each camera, 3x4 (normalized coordinates)
+};
+
 // The combination of one candidate per sphere whose triangulated centres best keep the
 // marker's inter-centre distances (smallest worst error; equal: the larger blobs). `choice`
 // gets the candidate index per sphere; returns the worst distance error, m.
@@ -190,7 +297,59 @@ double ChooseConsistent(const marker::MarkerModel& marker, const std::vector<std
   return best;
 }
 
+// Rigid fit of the model centres onto the chosen triangulated ones (least squares, no
+// scale); fills the fit's RMS and worst inter-centre distance error into `detail`.
+geometry::Isometry3 FitRigid(const marker::MarkerModel& marker, BlobDetail* detail) {
+  const int n = marker.size();
+  Eigen::Matrix3Xd src(3, n), dst(3, n);
+  for (int i = 0; i < n; ++i) {
+    src.col(i) = marker.spheres[i].center_M;
+    dst.col(i) = detail->spheres[i].centre_H;
+  }
+  const geometry::Isometry3 H_T_M(Eigen::umeyama(src, dst, false));
+  double sq = 0.0;
+  for (int i = 0; i < n; ++i) sq += (H_T_M * src.col(i) - dst.col(i)).squaredNorm();
+  detail->fit_rms_m = std::sqrt(sq / n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double d = (dst.col(i) - dst.col(j)).norm() - (src.col(i) - src.col(j)).norm();
+      detail->max_distance_error_m = std::max(detail->max_distance_error_m, std::abs(d));
+    }
+  return H_T_M;
+}
+
 }  // namespace
+
+// A connected component of one sphere's colour bit: its area, the centre the options ask
+// for, and the plain centroid (for the epipolar test).
+struct BlobEstimator::ColourBlob {
+  int area;
+  Vec2 centre_px, centroid_px;
+};
+
+std::vector<BlobEstimator::ColourBlob> BlobEstimator::ColourBlobs(int sphere, int camera) {
+  cv::bitwise_and(codes_.code[camera], cv::Scalar(1 << sphere), plane_);
+  const int count = cv::connectedComponentsWithStats(plane_, labels_, stats_, centroids_, 8, CV_32S);
+  std::vector<int> order;
+  for (int k = 1; k < count; ++k)
+    if (stats_.at<int>(k, cv::CC_STAT_AREA) >= options_.min_area_px) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return stats_.at<int>(a, cv::CC_STAT_AREA) > stats_.at<int>(b, cv::CC_STAT_AREA);
+  });
+  // The left image's few largest; in the right image every one may be someone's match.
+  if (camera == 0 && static_cast<int>(order.size()) > options_.candidates_per_colour)
+    order.resize(static_cast<std::size_t>(options_.candidates_per_colour));
+  std::vector<ColourBlob> blobs;
+  for (const int k : order) {
+    const cv::Rect box(stats_.at<int>(k, cv::CC_STAT_LEFT), stats_.at<int>(k, cv::CC_STAT_TOP),
+                       stats_.at<int>(k, cv::CC_STAT_WIDTH), stats_.at<int>(k, cv::CC_STAT_HEIGHT));
+    blobs.push_back({stats_.at<int>(k, cv::CC_STAT_AREA),
+                     ComponentCentre(labels_, k, box, options_.centre, rig_.camera(geometry::kSides[camera]),
+                                     options_.auto_fill_ratio),
+                     Vec2(centroids_.at<double>(k, 0), centroids_.at<double>(k, 1))});
+  }
+  return blobs;
+}
 
 FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                                           BlobDetail* detail_out) {
@@ -206,135 +365,27 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
   out.mask_s = std::chrono::duration<double>(Clock::now() - t0).count();
   out.status = FrameStatus::kOk;
 
-  const int n = marker_.size();
-  // Epipolar line in the right normalized plane of a left normalized point x_L:
-  // l = [t]x R (x_L, 1)  (X_R = R X_L + t).
-  const geometry::Mat3& R = rig_.R_R_L();
-  const Vec3& t = rig_.t_R_L();
-  geometry::Mat3 tx;
-  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-  const geometry::Mat3 E = tx * R;
-  const auto& camL = rig_.camera(Side::kLeft);
-  const auto& camR = rig_.camera(Side::kRight);
-  const double f_right = 0.5 * (camR.intrinsics().fx + camR.intrinsics().fy);
-
-  cv::Mat P[2];
-  for (int c = 0; c < 2; ++c) {
-    const Eigen::Matrix<double, 3, 4> m = rig_.C_T_H(geometry::kSides[c]).matrix().topRows<3>();
-    P[c] = cv::Mat(3, 4, CV_64F);
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 4; ++k) P[c].at<double>(r, k) = m(r, k);
-  }
-  auto triangulate = [&](const Vec2 px[2], Vec3* X_H) {
-    cv::Mat pts[2], X;
-    for (int c = 0; c < 2; ++c) {
-      const Vec2 xn = rig_.camera(geometry::kSides[c]).PixelToNormalized(px[c]);
-      pts[c] = (cv::Mat_<double>(2, 1) << xn.x(), xn.y());
-    }
-    cv::triangulatePoints(P[0], P[1], pts[0], pts[1], X);
-    const double w = X.at<double>(3, 0);
-    if (!(std::abs(w) > 1e-12)) return false;
-    *X_H = Vec3(X.at<double>(0, 0), X.at<double>(1, 0), X.at<double>(2, 0)) / w;
-    return X_H->allFinite();
-  };
-  // Triangulation with the perspective-bias correction: the blob centre is the centre of
-  // the silhouette ellipse, not the projection of the sphere centre (docs/fitness.md §2); the offset
-  // depends on the (unknown) centre, so iterate: triangulate, predict the offset at that
-  // centre, subtract it from the measurement, triangulate again. Then plausibility: in
-  // front of both cameras, reprojecting onto both blobs.
-  auto triangulate_sphere = [&](int i, BlobCandidate* cand) {
-    BlobSphere& s = cand->sphere;
-    const std::string& name = marker_.spheres[i].name;
-    const double r = marker_.spheres[i].radius_m;
-    Vec2 px[2] = {s.centre_px[0], s.centre_px[1]};
-    Vec3 X_H;
-    bool ok = triangulate(px, &X_H);
-    for (int it = 0; ok && it < options_.bias_iterations; ++it) {
-      for (int c = 0; c < 2 && ok; ++c) {
-        const Side side = geometry::kSides[c];
-        const Vec3 c_C = rig_.C_T_H(side) * X_H;
-        const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
-        const auto proj = rig_.camera(side).Project(c_C);
-        ok = pred && proj;
-        if (ok) px[c] = s.centre_px[c] - (*pred - *proj);
-      }
-      ok = ok && triangulate(px, &X_H);
-    }
-    if (!ok) {
-      cand->problem = "sphere " + name + " did not triangulate";
-      return;
-    }
-    double reproj = 0.0;
-    for (int c = 0; c < 2 && ok; ++c) {
-      const Side side = geometry::kSides[c];
-      const Vec3 c_C = rig_.C_T_H(side) * X_H;
-      if (!(c_C.z() > std::max(options_.min_depth_m, r))) {
-        ok = false;
-        break;
-      }
-      const auto pred = PredictedBlobCentre(rig_.camera(side), c_C, r);
-      ok = pred.has_value();
-      if (ok) reproj = std::max(reproj, (*pred - s.centre_px[c]).norm());
-    }
-    s.centre_H = X_H;
-    s.reprojection_px = reproj;
-    if (!ok) {
-      cand->problem = "sphere " + name + " behind a camera";
-    } else if (reproj > options_.max_reprojection_px) {
-      cand->problem = "sphere " + name + " reprojects " + std::to_string(reproj) + " px off";
-    } else {
-      s.triangulated = true;
-    }
-  };
-
   // 1. Candidates per sphere: the largest `candidates_per_colour` components of its bit in
   // the left image; for each, the largest component in the right image inside its epipolar
   // band; triangulated.
+  const int n = marker_.size();
+  const BlobTriangulator triangulator(rig_, options_);
   std::vector<std::vector<BlobCandidate>> cands(static_cast<std::size_t>(n));
   std::string problem;
   for (int i = 0; i < n; ++i) {
-    struct Blob {
-      int area;
-      Vec2 centre_px, centroid_px;
-    };
-    std::vector<Blob> blobs[2];
-    for (int c = 0; c < 2; ++c) {
-      cv::bitwise_and(codes_.code[c], cv::Scalar(1 << i), plane_);
-      const int count = cv::connectedComponentsWithStats(plane_, labels_, stats_, centroids_, 8, CV_32S);
-      std::vector<int> order;
-      for (int k = 1; k < count; ++k)
-        if (stats_.at<int>(k, cv::CC_STAT_AREA) >= options_.min_area_px) order.push_back(k);
-      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return stats_.at<int>(a, cv::CC_STAT_AREA) > stats_.at<int>(b, cv::CC_STAT_AREA);
-      });
-      // The left image's few largest; in the right image every one may be someone's match.
-      if (c == 0 && static_cast<int>(order.size()) > options_.candidates_per_colour)
-        order.resize(static_cast<std::size_t>(options_.candidates_per_colour));
-      for (const int k : order) {
-        const cv::Rect box(stats_.at<int>(k, cv::CC_STAT_LEFT), stats_.at<int>(k, cv::CC_STAT_TOP),
-                           stats_.at<int>(k, cv::CC_STAT_WIDTH), stats_.at<int>(k, cv::CC_STAT_HEIGHT));
-        blobs[c].push_back({stats_.at<int>(k, cv::CC_STAT_AREA),
-                            ComponentCentre(labels_, k, box, options_.centre, rig_.camera(geometry::kSides[c]),
-                                            options_.auto_fill_ratio),
-                            Vec2(centroids_.at<double>(k, 0), centroids_.at<double>(k, 1))});
-      }
-    }
+    const std::vector<ColourBlob> blobs[2] = {ColourBlobs(i, 0), ColourBlobs(i, 1)};
+    const std::string& name = marker_.spheres[i].name;
     if (blobs[0].empty() || blobs[1].empty()) {
       if (problem.empty())
-        problem = "sphere " + marker_.spheres[i].name + " not found in the " + (blobs[0].empty() ? "left" : "right") +
-                  " image";
+        problem = "sphere " + name + " not found in the " + (blobs[0].empty() ? "left" : "right") + " image";
       continue;
     }
-    for (const Blob& left : blobs[0]) {
-      const Blob* match = nullptr;
+    for (const ColourBlob& left : blobs[0]) {
+      const ColourBlob* match = nullptr;
       if (options_.epipolar_band_px > 0.0) {
-        const Vec2 xl = camL.PixelToNormalized(left.centre_px);
-        Vec3 line = E * Vec3(xl.x(), xl.y(), 1.0);
-        const double norm = std::hypot(line.x(), line.y());
-        if (norm > 0.0) line /= norm;
-        for (const Blob& right : blobs[1]) {  // largest first: the first in the band wins
-          const Vec2 xr = camR.PixelToNormalized(right.centroid_px);
-          if (std::abs(line.dot(Vec3(xr.x(), xr.y(), 1.0))) * f_right <= options_.epipolar_band_px) {
+        const Vec3 line = triangulator.EpipolarLine(left.centre_px);
+        for (const ColourBlob& right : blobs[1]) {  // largest first: the first in the band wins
+          if (triangulator.EpipolarDistancePx(line, right.centroid_px) <= options_.epipolar_band_px) {
             match = &right;
             break;
           }
@@ -343,7 +394,7 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
         match = &blobs[1].front();
       }
       if (!match) {
-        if (problem.empty()) problem = "sphere " + marker_.spheres[i].name + " not found in the right image";
+        if (problem.empty()) problem = "sphere " + name + " not found in the right image";
         continue;
       }
       BlobCandidate cand;
@@ -352,7 +403,7 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
       cand.sphere.area_px[1] = match->area;
       cand.sphere.centre_px[0] = left.centre_px;
       cand.sphere.centre_px[1] = match->centre_px;
-      triangulate_sphere(i, &cand);
+      triangulator.TriangulateSphere(marker_.spheres[i], &cand);
       if (cand.sphere.triangulated) {
         cands[i].push_back(cand);
       } else {
@@ -369,26 +420,11 @@ FrameEstimate BlobEstimator::ProcessFrame(const cv::Mat& left_bgr, const cv::Mat
     }
   }
 
-  // 2. The candidates that together keep the marker's geometry best.
+  // 2. The candidates that together keep the marker's geometry best; 3. the rigid fit.
   std::vector<int> choice;
   ChooseConsistent(marker_, cands, &choice);
   for (int i = 0; i < n; ++i) detail.spheres[i] = cands[i][choice[i]].sphere;
-
-  // 3. Rigid fit of the model centres onto the triangulated ones (least squares, no scale).
-  Eigen::Matrix3Xd src(3, n), dst(3, n);
-  for (int i = 0; i < n; ++i) {
-    src.col(i) = marker_.spheres[i].center_M;
-    dst.col(i) = detail.spheres[i].centre_H;
-  }
-  out.H_T_M = geometry::Isometry3(Eigen::umeyama(src, dst, false));
-  double sq = 0.0;
-  for (int i = 0; i < n; ++i) sq += (out.H_T_M * src.col(i) - dst.col(i)).squaredNorm();
-  detail.fit_rms_m = std::sqrt(sq / n);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const double d = (dst.col(i) - dst.col(j)).norm() - (src.col(i) - src.col(j)).norm();
-      detail.max_distance_error_m = std::max(detail.max_distance_error_m, std::abs(d));
-    }
+  out.H_T_M = FitRigid(marker_, &detail);
   out.fitness = fitness_.Evaluate(codes_, out.H_T_M);
   if (detail.max_distance_error_m > options_.distance_tolerance_m) {
     out.message = "inter-centre distances off the model's by " +

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -124,6 +125,12 @@ class BlobEstimator {
   vision::HueMasker masker_;
   vision::StereoCodes codes_;
   cv::Mat plane_, labels_, stats_, centroids_;  ///< scratch of the component labelling
+
+  struct ColourBlob;
+  /// The components of sphere `sphere`'s colour bit in camera `camera` (0 left, 1 right) of
+  /// the last codes at least min_area_px large, largest first (the left: only the
+  /// candidates_per_colour largest).
+  std::vector<ColourBlob> ColourBlobs(int sphere, int camera);
 };
 
 }  // namespace stereodock::estimation

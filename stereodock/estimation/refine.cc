@@ -772,6 +772,183 @@ std::optional<double> TurnFromMissingSphere(const geometry::StereoRig& rig, cons
   return phi;
 }
 
+// The marker pose from the refined sphere centres in a RefineResult: from all of them, or
+// from all but one (the partial pose, docs/occlusion.md), with the checks that decide which.
+class PoseFromCentres {
+ public:
+  PoseFromCentres(const marker::MarkerModel& marker, const geometry::StereoRig& rig, const vision::StereoCodes& codes,
+                  const std::array<cv::Mat, 2>* images, const Isometry3& initial_H_T_M, const RefineOptions& options,
+                  bool yaw_only, RefineResult* out)
+      : marker_(marker), rig_(rig), codes_(codes), images_(images), initial_H_T_M_(initial_H_T_M),
+        options_(options), yaw_only_(yaw_only), out_(*out), n_(marker.size()), all_((1u << n_) - 1u) {}
+
+  // `good` of the n >= 3 spheres were localised (out.sphere_ok).
+  void Solve(int good) {
+    RefineResult& out = out_;
+    if (good == n_) {
+      out.H_T_M = FitMarkerPose(marker_, out.centers_H, yaw_only_);
+      out.fit_rms_m = FitRms(out.H_T_M, all_);
+      if (out.fit_rms_m <= options_.max_fit_rms_m) {
+        out.spheres_used = all_;
+        out.ok = true;
+        if (options_.partial_pose) TurnByWeakSphere();
+        return;
+      }
+      out.why_failed = "refined centres do not fit the marker geometry";
+    } else {
+      out.why_failed = "a sphere could not be localised";
+    }
+    if (!options_.partial_pose || good < n_ - 1) return;
+    PartialPose(good);
+  }
+
+ private:
+  // RMS distance of the used centres from the fitted marker's (m).
+  double FitRms(const Isometry3& T, std::uint32_t used) const {
+    double sq = 0.0;
+    int k = 0;
+    for (int i = 0; i < n_; ++i) {
+      if (!(used & (1u << i))) continue;
+      sq += (T * marker_.spheres[i].center_M - out_.centers_H[i]).squaredNorm();
+      ++k;
+    }
+    return k ? std::sqrt(sq / k) : 0.0;
+  }
+
+  // A sphere's image radius, the larger of the two cameras' (px).
+  double RadiusPx(int i) const {
+    double r_px = 0.0;
+    for (const geometry::Side s : {geometry::Side::kLeft, geometry::Side::kRight}) {
+      const double z = (rig_.C_T_H(s) * out_.centers_H[i]).z();
+      if (z > 0.0) r_px = std::max(r_px, rig_.camera(s).intrinsics().fx * marker_.spheres[i].radius_m / z);
+    }
+    return r_px;
+  }
+
+  // A sphere the partial pose may rest on must be clearly seen.
+  bool Strong(int i) const {
+    return out_.sphere_ok[i] && out_.coverage[i] >= options_.partial_min_coverage &&
+           out_.rms_px[i] <= std::max(options_.partial_max_rms_px, options_.partial_max_rms_frac * RadiusPx(i));
+  }
+
+  // The pose from all spheres but `m`, and its error measure (pair distance error, or
+  // subset fit RMS), when the others are strong and consistent with the marker.
+  std::optional<std::pair<Isometry3, double>> PartialWithout(int m) const {
+    const std::uint32_t used = all_ & ~(1u << m);
+    for (int i = 0; i < n_; ++i)
+      if (i != m && !Strong(i)) return std::nullopt;
+    double err = 0.0;
+    if (n_ - 1 == 2) {
+      const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
+      const double model = (marker_.spheres[a].center_M - marker_.spheres[b].center_M).norm();
+      err = std::abs((out_.centers_H[a] - out_.centers_H[b]).norm() - model);
+      if (err > options_.partial_pair_tol_m) return std::nullopt;
+      // A level marker (roll = pitch = 0) keeps each axis's elevation; two spheres whose
+      // axis is tilted away from the model's are not the marker's pair (e.g. two
+      // distractors) or the level prior would be wrong for them.
+      const Vec3 u = (marker_.spheres[b].center_M - marker_.spheres[a].center_M).normalized();
+      const Vec3 h = (out_.centers_H[b] - out_.centers_H[a]).normalized();
+      const double tilt = std::abs(std::asin(std::clamp(h.z(), -1.0, 1.0)) -
+                                   std::asin(std::clamp(u.z(), -1.0, 1.0)));
+      if (tilt > options_.partial_max_tilt_deg * M_PI / 180.0) return std::nullopt;
+    }
+    const Isometry3 T = FitMarkerPoseSubset(marker_, out_.centers_H, used, yaw_only_, options_.partial_roll,
+                                            initial_H_T_M_.linear());
+    const double rms = FitRms(T, used);
+    if (n_ - 1 > 2) {
+      err = rms;
+      if (err > options_.max_fit_rms_m) return std::nullopt;
+    } else if (yaw_only_ && rms > options_.max_fit_rms_m) {
+      return std::nullopt;  // the pair's axis is not level enough for a yaw-only marker
+    }
+    return std::make_pair(T, err);
+  }
+
+  // The two-sphere pose without `m`, turned by m's visible outline (empty if it shows too little).
+  std::optional<Isometry3> TurnedWithout(int m, const Isometry3& T) const {
+    if (n_ - 1 != 2 || yaw_only_ || !options_.partial_turn_from_missing) return std::nullopt;
+    const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
+    const Vec3 pivot = 0.5 * (out_.centers_H[a] + out_.centers_H[b]);
+    const Vec3 axis = (out_.centers_H[b] - out_.centers_H[a]).normalized();
+    const auto phi = TurnFromMissingSphere(rig_, marker_, codes_, images_, T, pivot, axis, m, options_);
+    if (!phi) return std::nullopt;
+    return TurnAbout(T, pivot, axis, *phi);
+  }
+
+  void TakePartial(int m, const Isometry3& T_pair, const std::optional<Isometry3>& turned) {
+    out_.H_T_M = turned ? *turned : T_pair;
+    out_.turn_from_missing = turned.has_value();
+    out_.missing = m;
+    out_.spheres_used = all_ & ~(1u << m);
+    out_.fit_rms_m = FitRms(T_pair, out_.spheres_used);
+    out_.why_failed.clear();
+    out_.ok = true;
+  }
+
+  // One sphere seen poorly (an occluder over part of it: its edge fit follows the
+  // occluder's border) beside two clearly seen ones: its centre would set the turn about
+  // the other two's axis. Its outline, taken occlusion-aware, sets it instead.
+  void TurnByWeakSphere() {
+    int weak = -1, weak_count = 0;
+    for (int i = 0; i < n_; ++i)
+      if (!Strong(i)) {
+        weak = i;
+        ++weak_count;
+      }
+    if (weak_count != 1) return;
+    if (const auto pair = PartialWithout(weak)) {
+      if (const auto turned = TurnedWithout(weak, pair->first)) TakePartial(weak, pair->first, turned);
+    }
+  }
+
+  // All spheres but one: the one not localised, or, when all were, each in turn (the
+  // one whose centre does not fit the others).
+  void PartialPose(int good) {
+    int best_missing = -1;
+    double best_err = 0.0;
+    Isometry3 best_T = Isometry3::Identity();
+    for (int m = 0; m < n_; ++m) {
+      if (good < n_ && out_.sphere_ok[m]) continue;  // the one not localised is left out
+      const auto cand = PartialWithout(m);
+      if (!cand) continue;
+      if (best_missing < 0 || cand->second < best_err) {
+        best_missing = m;
+        best_err = cand->second;
+        best_T = cand->first;
+      }
+    }
+    if (best_missing < 0) {
+      out_.why_failed += "; no partial pose from the others";
+      return;
+    }
+    TakePartial(best_missing, best_T, TurnedWithout(best_missing, best_T));
+  }
+
+  const marker::MarkerModel& marker_;
+  const geometry::StereoRig& rig_;
+  const vision::StereoCodes& codes_;
+  const std::array<cv::Mat, 2>* images_;
+  const Isometry3& initial_H_T_M_;
+  const RefineOptions& options_;
+  const bool yaw_only_;
+  RefineResult& out_;
+  const int n_;
+  const std::uint32_t all_;  // every sphere's bit
+};
+
+// Whether each camera's codes have the size of its rig (the edges' and the fitness's).
+bool CodesFitRigs(const vision::StereoCodes& codes, const geometry::StereoRig& rig,
+                  const vision::StereoCodes& fitness_codes, const geometry::StereoRig& scored) {
+  for (int c = 0; c < 2; ++c) {
+    const cv::Mat& a = codes.code[c];
+    const cv::Mat& b = fitness_codes.code[c];
+    if (a.empty() || a.type() != CV_8UC1 || a.cols != rig.width() || a.rows != rig.height() || b.empty() ||
+        b.type() != CV_8UC1 || b.cols != scored.width() || b.rows != scored.height())
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCodes& codes,
@@ -792,15 +969,9 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
   out.edge_points.assign(n, 0);
   out.rms_px.assign(n, 0.0);
   out.acquired.assign(n, false);
-  const geometry::StereoRig& scored = fitness.rig();
-  for (int c = 0; c < 2; ++c) {
-    const cv::Mat& a = codes.code[c];
-    const cv::Mat& b = fitness_codes.code[c];
-    if (a.empty() || a.type() != CV_8UC1 || a.cols != rig.width() || a.rows != rig.height() || b.empty() ||
-        b.type() != CV_8UC1 || b.cols != scored.width() || b.rows != scored.height()) {
-      out.why_failed = "colour codes do not match the rig";
-      return out;
-    }
+  if (!CodesFitRigs(codes, rig, fitness_codes, fitness.rig())) {
+    out.why_failed = "colour codes do not match the rig";
+    return out;
   }
   out.coverage.assign(n, 0.0);
   int good = 0;
@@ -829,134 +1000,7 @@ RefineResult RefinePose(const FitnessFunction& fitness, const vision::StereoCode
     out.why_failed = "fewer than 3 spheres";
     return out;
   }
-  const std::uint32_t all = (1u << n) - 1u;
-  // RMS distance of the used centres from the fitted marker's (m).
-  auto fit_rms = [&](const Isometry3& T, std::uint32_t used) {
-    double sq = 0.0;
-    int k = 0;
-    for (int i = 0; i < n; ++i) {
-      if (!(used & (1u << i))) continue;
-      sq += (T * marker.spheres[i].center_M - out.centers_H[i]).squaredNorm();
-      ++k;
-    }
-    return k ? std::sqrt(sq / k) : 0.0;
-  };
-  // A sphere the partial pose may rest on must be clearly seen. Its image radius is the
-  // larger of the two cameras' (px).
-  auto radius_px = [&](int i) {
-    double r_px = 0.0;
-    for (const geometry::Side s : {geometry::Side::kLeft, geometry::Side::kRight}) {
-      const double z = (rig.C_T_H(s) * out.centers_H[i]).z();
-      if (z > 0.0) r_px = std::max(r_px, rig.camera(s).intrinsics().fx * marker.spheres[i].radius_m / z);
-    }
-    return r_px;
-  };
-  auto strong = [&](int i) {
-    return out.sphere_ok[i] && out.coverage[i] >= options.partial_min_coverage &&
-           out.rms_px[i] <= std::max(options.partial_max_rms_px, options.partial_max_rms_frac * radius_px(i));
-  };
-  // The pose from all spheres but `m`, and its error measure (pair distance error, or
-  // subset fit RMS), when the others are strong and consistent with the marker.
-  auto partial_for = [&](int m) -> std::optional<std::pair<Isometry3, double>> {
-    const std::uint32_t used = all & ~(1u << m);
-    for (int i = 0; i < n; ++i)
-      if (i != m && !strong(i)) return std::nullopt;
-    double err = 0.0;
-    if (n - 1 == 2) {
-      const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
-      const double model = (marker.spheres[a].center_M - marker.spheres[b].center_M).norm();
-      err = std::abs((out.centers_H[a] - out.centers_H[b]).norm() - model);
-      if (err > options.partial_pair_tol_m) return std::nullopt;
-      // A level marker (roll = pitch = 0) keeps each axis's elevation; two spheres whose
-      // axis is tilted away from the model's are not the marker's pair (e.g. two
-      // distractors) or the level prior would be wrong for them.
-      const Vec3 u = (marker.spheres[b].center_M - marker.spheres[a].center_M).normalized();
-      const Vec3 h = (out.centers_H[b] - out.centers_H[a]).normalized();
-      const double tilt = std::abs(std::asin(std::clamp(h.z(), -1.0, 1.0)) -
-                                   std::asin(std::clamp(u.z(), -1.0, 1.0)));
-      if (tilt > options.partial_max_tilt_deg * M_PI / 180.0) return std::nullopt;
-    }
-    const Isometry3 T = FitMarkerPoseSubset(marker, out.centers_H, used, yaw_only, options.partial_roll,
-                                            initial_H_T_M.linear());
-    const double rms = fit_rms(T, used);
-    if (n - 1 > 2) {
-      err = rms;
-      if (err > options.max_fit_rms_m) return std::nullopt;
-    } else if (yaw_only && rms > options.max_fit_rms_m) {
-      return std::nullopt;  // the pair's axis is not level enough for a yaw-only marker
-    }
-    return std::make_pair(T, err);
-  };
-  // The two-sphere pose without `m`, turned by m's visible outline (empty if it shows too little).
-  auto turned_without = [&](int m, const Isometry3& T) -> std::optional<Isometry3> {
-    if (n - 1 != 2 || yaw_only || !options.partial_turn_from_missing) return std::nullopt;
-    const int a = m == 0 ? 1 : 0, b = m == 2 ? 1 : 2;
-    const Vec3 pivot = 0.5 * (out.centers_H[a] + out.centers_H[b]);
-    const Vec3 axis = (out.centers_H[b] - out.centers_H[a]).normalized();
-    const auto phi = TurnFromMissingSphere(rig, marker, codes, images, T, pivot, axis, m, options);
-    if (!phi) return std::nullopt;
-    return TurnAbout(T, pivot, axis, *phi);
-  };
-  auto take_partial = [&](int m, const Isometry3& T_pair, const std::optional<Isometry3>& turned) {
-    out.H_T_M = turned ? *turned : T_pair;
-    out.turn_from_missing = turned.has_value();
-    out.missing = m;
-    out.spheres_used = all & ~(1u << m);
-    out.fit_rms_m = fit_rms(T_pair, out.spheres_used);
-    out.why_failed.clear();
-    out.ok = true;
-  };
-
-  if (good == n) {
-    out.H_T_M = FitMarkerPose(marker, out.centers_H, yaw_only);
-    out.fit_rms_m = fit_rms(out.H_T_M, all);
-    if (out.fit_rms_m <= options.max_fit_rms_m) {
-      out.spheres_used = all;
-      out.ok = true;
-      // One sphere seen poorly (an occluder over part of it: its edge fit follows the
-      // occluder's border) beside two clearly seen ones: its centre would set the turn
-      // about the other two's axis. Its outline, taken occlusion-aware, sets it instead.
-      if (options.partial_pose) {
-        int weak = -1, weak_count = 0;
-        for (int i = 0; i < n; ++i)
-          if (!strong(i)) {
-            weak = i;
-            ++weak_count;
-          }
-        if (weak_count == 1) {
-          if (const auto pair = partial_for(weak)) {
-            if (const auto turned = turned_without(weak, pair->first)) take_partial(weak, pair->first, turned);
-          }
-        }
-      }
-      return out;
-    }
-    out.why_failed = "refined centres do not fit the marker geometry";
-  } else {
-    out.why_failed = "a sphere could not be localised";
-  }
-  if (!options.partial_pose || good < n - 1) return out;
-
-  // All spheres but one: the one not localised, or, when all were, each in turn (the
-  // one whose centre does not fit the others).
-  int best_missing = -1;
-  double best_err = 0.0;
-  Isometry3 best_T = Isometry3::Identity();
-  for (int m = 0; m < n; ++m) {
-    if (good < n && out.sphere_ok[m]) continue;  // the one not localised is left out
-    const auto cand = partial_for(m);
-    if (!cand) continue;
-    if (best_missing < 0 || cand->second < best_err) {
-      best_missing = m;
-      best_err = cand->second;
-      best_T = cand->first;
-    }
-  }
-  if (best_missing < 0) {
-    out.why_failed += "; no partial pose from the others";
-    return out;
-  }
-  take_partial(best_missing, best_T, turned_without(best_missing, best_T));
+  PoseFromCentres(marker, rig, codes, images, initial_H_T_M, options, yaw_only, &out).Solve(good);
   return out;
 }
 
