@@ -7,6 +7,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/StereodockModules.cmake)
 set(STEREODOCK_MODULE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 stereodock_module(common)
+stereodock_module(params)
 stereodock_module(geometry
   PUBLIC Eigen3::Eigen)
 stereodock_module(marker
@@ -20,7 +21,7 @@ stereodock_module(estimation
   PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
   PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX)
 stereodock_module(control
-  PUBLIC stereodock_geometry)
+  PUBLIC stereodock_geometry stereodock_params)
 stereodock_module(docking
   PUBLIC stereodock_control)
 stereodock_module(pipeline
@@ -35,7 +36,8 @@ stereodock_module(sim
   PRIVATE stereodock_common)
 # io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
 stereodock_module(io
-  PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
+  PUBLIC stereodock_common stereodock_control stereodock_estimation stereodock_geometry stereodock_marker
+         stereodock_params stereodock_sim
          opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
 stereodock_module(runtime

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "stereodock/control/controller_fields.h"
+
 namespace stereodock::control {
 
 bool AxisVoltages::IsNeutral() const {
@@ -38,22 +40,8 @@ PoseError ComputeError(const Setpoint& d, const geometry::Isometry3& H_T_M) {
 }
 
 bool ControllerOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  for (double g : {kp_surge_v_per_m, kp_yaw_v_per_rad, kp_heave_v_per_m})
-    if (!std::isfinite(g) || g < 0.0) return fail("gains must be finite and >= 0");
-  if (!(sway_band_m >= 0.0 && std::isfinite(sway_band_m))) return fail("sway_band_m must be >= 0");
-  if (!(sway_on_offset_v > 0.0 && sway_on_offset_v <= 2.5))
-    return fail("sway_on_offset_v must be in (0, 2.5]");
-  if (!(dead_band_v >= 0.0 && dead_band_v < 2.5)) return fail("dead_band_v must be in [0, 2.5)");
-  if (sway_law != SwayLaw::kOnOff && sway_law != SwayLaw::kPd) return fail("unknown sway_law");
-  for (double g : {kp_sway_v_per_m, kd_sway_v_s_per_m})
-    if (!std::isfinite(g) || g < 0.0) return fail("sway gains must be finite and >= 0");
-  if (!(sway_max_offset_v > 0.0 && sway_max_offset_v <= 2.5))
-    return fail("sway_max_offset_v must be in (0, 2.5]");
-  return true;
+  // Every range is the field table's (controller_fields.cc).
+  return params::CheckFields(ControllerFields(), *this, why);
 }
 
 PController::PController(const ControllerOptions& options) : options_(options) {

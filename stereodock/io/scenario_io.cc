@@ -9,6 +9,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "stereodock/common/errors.h"
+#include "stereodock/control/controller_fields.h"
+#include "stereodock/io/field_yaml.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
 
@@ -150,29 +152,7 @@ class ScenarioParser {
   }
 
   void Controller(const YAML::Node& root, control::ControllerOptions* c) {
-    const YAML::Node n = r_.Map(root, "controller", "controller",
-                                {"kp_surge_v_per_m", "kp_yaw_v_per_rad", "kp_heave_v_per_m",
-                                 "sway_band_m", "sway_on_offset_v", "dead_band_v", "sway_law",
-                                 "kp_sway_v_per_m", "kd_sway_v_s_per_m", "sway_max_offset_v"});
-    auto nn = [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); };
-    r_.Maybe(n, "kp_surge_v_per_m", "controller.", &c->kp_surge_v_per_m, nn);
-    r_.Maybe(n, "kp_yaw_v_per_rad", "controller.", &c->kp_yaw_v_per_rad, nn);
-    r_.Maybe(n, "kp_heave_v_per_m", "controller.", &c->kp_heave_v_per_m, nn);
-    r_.Maybe(n, "sway_band_m", "controller.", &c->sway_band_m, nn);
-    r_.Maybe(n, "sway_on_offset_v", "controller.", &c->sway_on_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "dead_band_v", "controller.", &c->dead_band_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.4); });
-    r_.Maybe(n, "sway_law", "controller.", &c->sway_law, [&](const YAML::Node& x, const std::string& f) {
-      return r_.Choice(x, f, {"on_off", "pd"}) == 0 ? control::SwayLaw::kOnOff : control::SwayLaw::kPd;
-    });
-    r_.Maybe(n, "kp_sway_v_per_m", "controller.", &c->kp_sway_v_per_m, nn);
-    r_.Maybe(n, "kd_sway_v_s_per_m", "controller.", &c->kd_sway_v_s_per_m, nn);
-    r_.Maybe(n, "sway_max_offset_v", "controller.", &c->sway_max_offset_v, [&](const YAML::Node& x, const std::string& f) {
-      const double v = r_.InRange(x, f, 0.0, 2.5);
-      if (!(v > 0.0)) r_.Fail(f, "must be > 0" + YamlReader::LineOf(x));
-      return v;
-    });
+    ReadSection(r_, root, "controller", control::ControllerFields(), c);
   }
 
   void Docking(const YAML::Node& root, docking::DockingOptions* d) {
@@ -540,18 +520,7 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "threads" << YAML::Value << s.estimator.options.threads;
   e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
   e << YAML::EndMap;
-  const auto& c = s.controller;
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "kp_surge_v_per_m" << YAML::Value << c.kp_surge_v_per_m
-    << YAML::Key << "kp_yaw_v_per_rad" << YAML::Value << c.kp_yaw_v_per_rad
-    << YAML::Key << "kp_heave_v_per_m" << YAML::Value << c.kp_heave_v_per_m
-    << YAML::Key << "sway_band_m" << YAML::Value << c.sway_band_m
-    << YAML::Key << "sway_on_offset_v" << YAML::Value << c.sway_on_offset_v
-    << YAML::Key << "dead_band_v" << YAML::Value << c.dead_band_v
-    << YAML::Key << "sway_law" << YAML::Value << (c.sway_law == control::SwayLaw::kPd ? "pd" : "on_off")
-    << YAML::Key << "kp_sway_v_per_m" << YAML::Value << c.kp_sway_v_per_m
-    << YAML::Key << "kd_sway_v_s_per_m" << YAML::Value << c.kd_sway_v_s_per_m
-    << YAML::Key << "sway_max_offset_v" << YAML::Value << c.sway_max_offset_v << YAML::EndMap;
+  WriteSection(e, "controller", control::ControllerFields(), s.controller);
   const auto& d = s.docking;
   e << YAML::Key << "docking" << YAML::Value << YAML::BeginMap
     << YAML::Key << "servo_x_m" << YAML::Value << d.servo_x_m
