@@ -23,7 +23,7 @@ stereodock_module(estimation
 stereodock_module(control
   PUBLIC stereodock_geometry stereodock_params)
 stereodock_module(docking
-  PUBLIC stereodock_control)
+  PUBLIC stereodock_control stereodock_params)
 stereodock_module(pipeline
   PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry opencv_core)
 stereodock_module(world
@@ -32,12 +32,13 @@ stereodock_module(render
   PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_world opencv_core)
 stereodock_module(sim
   PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
-         stereodock_marker stereodock_pipeline stereodock_render stereodock_world Eigen3::Eigen
+         stereodock_marker stereodock_params stereodock_pipeline stereodock_render stereodock_world
+         Eigen3::Eigen
   PRIVATE stereodock_common)
 # io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
 stereodock_module(io
-  PUBLIC stereodock_common stereodock_control stereodock_estimation stereodock_geometry stereodock_marker
-         stereodock_params stereodock_sim
+  PUBLIC stereodock_common stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
+         stereodock_marker stereodock_params stereodock_sim
          opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
 stereodock_module(runtime

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stereodock/docking/docking_fields.h"
+
 namespace stereodock::docking {
 
 using control::AxisVoltages;
@@ -39,40 +41,12 @@ const char* DockingStateLetter(DockingState s) {
 }
 
 bool DockingOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
+  // Each field's range is the field table's (docking_fields.cc); here the relations.
+  if (!params::CheckFields(DockingFields(), *this, why)) return false;
+  if (!(docked_x_m < servo_x_m)) {
+    if (why) *why = "need 0 < docked_x_m < servo_x_m";
     return false;
-  };
-  for (double v : {servo_x_m, docked_x_m, y_m, z_m, yaw_rad, tolerance_m, start_x_tolerance_m, x_rate_mps,
-                   docked_x_tolerance_m, detect_fitness, approach_surge_v, lost_timeout_s,
-                   safe_hold_s, back_off_s, back_off_surge_v, max_pose_age_s, search_bearing_rad, search_lookahead_s, search_s,
-                   search_yaw_offset_v, search_turned_rad, search_sway_offset_v, search_yaw_band_rad, search_yaw_rate_rad_s, search_turning_rad_s, no_progress_s, progress_step_m, approach_hold_fitness, approach_hold_min_cover,
-                   approach_timeout_s})
-    if (!std::isfinite(v)) return fail("docking options must be finite");
-  if (!(docked_x_m > 0.0 && docked_x_m < servo_x_m)) return fail("need 0 < docked_x_m < servo_x_m");
-  if (!(tolerance_m > 0.0)) return fail("tolerance_m must be positive");
-  if (!(start_x_tolerance_m > 0.0)) return fail("start_x_tolerance_m must be positive");
-  if (stable_periods < 1 || docked_periods < 1 || detect_frames < 1) return fail("period and frame counts must be >= 1");
-  if (!(x_rate_mps > 0.0)) return fail("x_rate_mps must be positive");
-  if (!(lost_timeout_s > 0.0 && safe_hold_s >= 0.0 && back_off_s >= 0.0))
-    return fail("lost_timeout_s must be positive, hold and back-off times >= 0");
-  for (double v : {approach_surge_v, back_off_surge_v})
-    if (v < control::kMinVolts || v > control::kMaxVolts) return fail("voltages must be in 0..5 V");
-  if (!(max_pose_age_s > 0.0)) return fail("max_pose_age_s must be positive");
-  if (!(search_bearing_rad >= 0.0 && search_s >= 0.0 && search_lookahead_s >= 0.0)) return fail("search_bearing_rad and search_s must be >= 0");
-  if (!(search_yaw_offset_v >= 0.0 && search_yaw_offset_v <= 2.5)) return fail("search_yaw_offset_v must be in [0, 2.5]");
-  if (!(search_sway_offset_v >= 0.0 && search_sway_offset_v <= 2.5)) return fail("search_sway_offset_v must be in [0, 2.5]");
-  if (!(search_turned_rad >= 0.0)) return fail("search_turned_rad must be >= 0");
-  if (!(search_yaw_band_rad >= 0.0)) return fail("search_yaw_band_rad must be >= 0");
-  if (!(search_yaw_rate_rad_s > 0.0)) return fail("search_yaw_rate_rad_s must be > 0");
-  if (!(search_turning_rad_s >= 0.0)) return fail("search_turning_rad_s must be >= 0 (0: off)");
-  if (!(no_progress_s > 0.0 && progress_step_m > 0.0)) return fail("no_progress_s and progress_step_m must be positive");
-  if (max_docking_attempts < 1) return fail("max_docking_attempts must be >= 1");
-  if (!(approach_timeout_s >= 0.0)) return fail("approach_timeout_s must be >= 0 (0: no limit)");
-  if (!(approach_hold_fitness >= -1.0 && approach_hold_fitness <= 1.0))
-    return fail("approach_hold_fitness must be in [-1, 1]");
-  if (!(approach_hold_min_cover >= 0.0 && approach_hold_min_cover <= 1.0))
-    return fail("approach_hold_min_cover must be in [0, 1]");
+  }
   return true;
 }
 

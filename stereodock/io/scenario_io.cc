@@ -10,9 +10,12 @@
 
 #include "stereodock/common/errors.h"
 #include "stereodock/control/controller_fields.h"
+#include "stereodock/docking/docking_fields.h"
 #include "stereodock/io/field_yaml.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
+#include "stereodock/sim/image_fields.h"
+#include "stereodock/sim/thruster_fields.h"
 
 namespace stereodock::io {
 
@@ -156,90 +159,13 @@ class ScenarioParser {
   }
 
   void Docking(const YAML::Node& root, docking::DockingOptions* d) {
-    const YAML::Node n = r_.Map(
-        root, "docking", "docking",
-        {"servo_x_m", "docked_x_m", "y_m", "z_m", "yaw_deg", "tolerance_m", "start_x_tolerance_m", "stable_periods",
-         "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
-         "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
-         "search_bearing_deg", "search_s", "search_yaw_offset_v", "search_turned_deg", "search_sway_offset_v",
-         "search_yaw_band_deg", "search_yaw_rate_deg_s", "search_turning_deg_s", "no_progress_s", "max_docking_attempts",
-         "approach_timeout_s", "approach_hold", "approach_hold_fitness", "approach_hold_min_cover"});
-    const std::string p = "docking.";
-    auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
-    auto pos = [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); };
-    auto nn = [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); };
-    auto volts = [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 5.0); };
-    auto count = [&](const YAML::Node& x, const std::string& f) {
-      const long long v = r_.Integer(x, f);
-      if (v < 1 || v > 1000) r_.Fail(f, "must be in 1..1000");
-      return static_cast<int>(v);
-    };
-    r_.Maybe(n, "servo_x_m", p, &d->servo_x_m, pos);
-    r_.Maybe(n, "docked_x_m", p, &d->docked_x_m, pos);
-    r_.Maybe(n, "y_m", p, &d->y_m, num);
-    r_.Maybe(n, "z_m", p, &d->z_m, num);
-    double yaw_deg = d->yaw_rad / kDeg;
-    r_.Maybe(n, "yaw_deg", p, &yaw_deg, num);
-    d->yaw_rad = yaw_deg * kDeg;
-    r_.Maybe(n, "tolerance_m", p, &d->tolerance_m, pos);
-    r_.Maybe(n, "start_x_tolerance_m", p, &d->start_x_tolerance_m, pos);
-    r_.Maybe(n, "stable_periods", p, &d->stable_periods, count);
-    r_.Maybe(n, "x_rate_mps", p, &d->x_rate_mps, pos);
-    r_.Maybe(n, "docked_x_tolerance_m", p, &d->docked_x_tolerance_m, pos);
-    r_.Maybe(n, "docked_periods", p, &d->docked_periods, count);
-    r_.Maybe(n, "detect_fitness", p, &d->detect_fitness,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
-    r_.Maybe(n, "detect_frames", p, &d->detect_frames, count);
-    r_.Maybe(n, "approach_surge_v", p, &d->approach_surge_v, volts);
-    r_.Maybe(n, "lost_timeout_s", p, &d->lost_timeout_s, pos);
-    r_.Maybe(n, "safe_hold_s", p, &d->safe_hold_s, nn);
-    r_.Maybe(n, "back_off_s", p, &d->back_off_s, nn);
-    r_.Maybe(n, "back_off_surge_v", p, &d->back_off_surge_v, volts);
-    r_.Maybe(n, "max_pose_age_ms", p, &d->max_pose_age_s,
-             [&](const YAML::Node& x, const std::string& f) { return 1e-3 * r_.InRange(x, f, 1.0, 1000.0); });
-    r_.Maybe(n, "search_bearing_deg", p, &d->search_bearing_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 90.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_s", p, &d->search_s, nn);
-    r_.Maybe(n, "search_yaw_offset_v", p, &d->search_yaw_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "search_turned_deg", p, &d->search_turned_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 90.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_sway_offset_v", p, &d->search_sway_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "search_yaw_band_deg", p, &d->search_yaw_band_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 180.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_yaw_rate_deg_s", p, &d->search_yaw_rate_rad_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f) * M_PI / 180.0; });
-    r_.Maybe(n, "search_turning_deg_s", p, &d->search_turning_rad_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f) * M_PI / 180.0; });
-    r_.Maybe(n, "no_progress_s", p, &d->no_progress_s, pos);
-    r_.Maybe(n, "max_docking_attempts", p, &d->max_docking_attempts, count);
-    r_.Maybe(n, "approach_timeout_s", p, &d->approach_timeout_s, nn);  // 0: no limit
-    // Beyond the paper (docs/control.md "Sway and yaw hold during the approach"); off by default.
-    r_.Maybe(n, "approach_hold", p, &d->approach_hold, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "approach_hold_fitness", p, &d->approach_hold_fitness,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
-    r_.Maybe(n, "approach_hold_min_cover", p, &d->approach_hold_min_cover,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
+    ReadSection(r_, root, "docking", docking::DockingFields(), d);
   }
 
-  void Image(const YAML::Node& root, sim::ImageParams* im) {
-    const YAML::Node n = r_.Map(root, "image", "image", {"turbidity", "light_gain", "leds", "noise_sigma"});
-    r_.Maybe(n, "turbidity", "image.", &im->turbidity,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
-    r_.Maybe(n, "light_gain", "image.", &im->light_gain,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 10.0); });
-    r_.Maybe(n, "leds", "image.", &im->leds, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "noise_sigma", "image.", &im->noise_sigma,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 40.0); });
-  }
+  void Image(const YAML::Node& root, sim::ImageParams* im) { ReadSection(r_, root, "image", sim::ImageFields(), im); }
 
   void Thruster(const YAML::Node& root, sim::ThrusterParams* t) {
-    const YAML::Node n = r_.Map(root, "thruster", "thruster", {"dead_band_v", "time_constant_s"});
-    r_.Maybe(n, "dead_band_v", "thruster.", &t->dead_band_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.0); });
-    r_.Maybe(n, "time_constant_s", "thruster.", &t->time_constant_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); });  // 0: no lag
+    ReadSection(r_, root, "thruster", sim::ThrusterFields(), t);
   }
 
   sim::Vec6 Six(const YAML::Node& n, const std::string& f) {
@@ -521,48 +447,9 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
   e << YAML::EndMap;
   WriteSection(e, "controller", control::ControllerFields(), s.controller);
-  const auto& d = s.docking;
-  e << YAML::Key << "docking" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "servo_x_m" << YAML::Value << d.servo_x_m
-    << YAML::Key << "docked_x_m" << YAML::Value << d.docked_x_m
-    << YAML::Key << "y_m" << YAML::Value << d.y_m << YAML::Key << "z_m" << YAML::Value << d.z_m
-    << YAML::Key << "yaw_deg" << YAML::Value << d.yaw_rad / kDeg
-    << YAML::Key << "tolerance_m" << YAML::Value << d.tolerance_m
-    << YAML::Key << "start_x_tolerance_m" << YAML::Value << d.start_x_tolerance_m
-    << YAML::Key << "stable_periods" << YAML::Value << d.stable_periods
-    << YAML::Key << "x_rate_mps" << YAML::Value << d.x_rate_mps
-    << YAML::Key << "docked_x_tolerance_m" << YAML::Value << d.docked_x_tolerance_m
-    << YAML::Key << "docked_periods" << YAML::Value << d.docked_periods
-    << YAML::Key << "detect_fitness" << YAML::Value << d.detect_fitness
-    << YAML::Key << "detect_frames" << YAML::Value << d.detect_frames
-    << YAML::Key << "approach_surge_v" << YAML::Value << d.approach_surge_v
-    << YAML::Key << "lost_timeout_s" << YAML::Value << d.lost_timeout_s
-    << YAML::Key << "safe_hold_s" << YAML::Value << d.safe_hold_s
-    << YAML::Key << "back_off_s" << YAML::Value << d.back_off_s
-    << YAML::Key << "back_off_surge_v" << YAML::Value << d.back_off_surge_v
-    << YAML::Key << "max_pose_age_ms" << YAML::Value << 1e3 * d.max_pose_age_s
-    << YAML::Key << "search_bearing_deg" << YAML::Value << d.search_bearing_rad * 180.0 / M_PI
-    << YAML::Key << "search_s" << YAML::Value << d.search_s
-    << YAML::Key << "search_yaw_offset_v" << YAML::Value << d.search_yaw_offset_v
-    << YAML::Key << "search_turned_deg" << YAML::Value << d.search_turned_rad * 180.0 / M_PI
-    << YAML::Key << "search_sway_offset_v" << YAML::Value << d.search_sway_offset_v
-    << YAML::Key << "search_yaw_band_deg" << YAML::Value << d.search_yaw_band_rad * 180.0 / M_PI
-    << YAML::Key << "search_yaw_rate_deg_s" << YAML::Value << d.search_yaw_rate_rad_s * 180.0 / M_PI
-    << YAML::Key << "search_turning_deg_s" << YAML::Value << d.search_turning_rad_s * 180.0 / M_PI
-    << YAML::Key << "no_progress_s" << YAML::Value << d.no_progress_s
-    << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts
-    << YAML::Key << "approach_timeout_s" << YAML::Value << d.approach_timeout_s
-    << YAML::Key << "approach_hold" << YAML::Value << d.approach_hold
-    << YAML::Key << "approach_hold_fitness" << YAML::Value << d.approach_hold_fitness
-    << YAML::Key << "approach_hold_min_cover" << YAML::Value << d.approach_hold_min_cover << YAML::EndMap;
-  e << YAML::Key << "image" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "turbidity" << YAML::Value << s.image.turbidity
-    << YAML::Key << "light_gain" << YAML::Value << s.image.light_gain
-    << YAML::Key << "leds" << YAML::Value << s.image.leds
-    << YAML::Key << "noise_sigma" << YAML::Value << s.image.noise_sigma << YAML::EndMap;
-  e << YAML::Key << "thruster" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "dead_band_v" << YAML::Value << s.thruster.dead_band_v
-    << YAML::Key << "time_constant_s" << YAML::Value << s.thruster.time_constant_s << YAML::EndMap;
+  WriteSection(e, "docking", docking::DockingFields(), s.docking);
+  WriteSection(e, "image", sim::ImageFields(), s.image);
+  WriteSection(e, "thruster", sim::ThrusterFields(), s.thruster);
   // The preset, then only the lists the scenario changed (a preset's own values would lose
   // digits at the emitter's precision and no longer reproduce the run exactly).
   e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap << YAML::Key << "preset" << YAML::Value << s.vehicle_preset;

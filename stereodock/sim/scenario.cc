@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "stereodock/render/scene_renderer.h"
+#include "stereodock/sim/image_fields.h"
 
 namespace stereodock::sim {
 
@@ -77,8 +78,7 @@ bool Scenario::IsValid(std::string* field, std::string* why) const {
   }
   if (!(camera.drop_probability >= 0.0 && camera.drop_probability <= 1.0))
     return fail("faults.camera.drop_probability", "must be in 0..1");
-  if (!(image.turbidity >= 0.0 && image.turbidity <= 1.0)) return fail("image.turbidity", "must be in 0..1");
-  if (!(image.noise_sigma >= 0.0)) return fail("image.noise_sigma", "must not be negative");
+  if (std::string f; !params::CheckFields(ImageFields(), image, &f, &w)) return fail("image." + f, w);
   if (std::string f; !mismatch.calibration.IsValid(&f, &w)) return fail("mismatch.calibration." + f, w);
   if (std::string f; !mismatch.marker.IsValid(world.marker, &f, &w)) return fail("mismatch.marker." + f, w);
   return true;

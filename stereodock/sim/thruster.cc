@@ -6,22 +6,17 @@
 #include <stdexcept>
 
 #include "stereodock/common/check.h"
+#include "stereodock/sim/thruster_fields.h"
 
 namespace stereodock::sim {
 
 bool ThrusterParams::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
+  // Each field's range is the field table's (thruster_fields.cc); here the relation.
+  if (!params::CheckFields(ThrusterFields(), *this, why)) return false;
+  if (!(saturation_v > dead_band_v)) {
+    if (why) *why = "dead_band_v must be below saturation_v (" + params::FormatNumber(saturation_v) + " V)";
     return false;
-  };
-  const double span = control::kMaxVolts - control::kNeutralVolts;
-  if (!(std::isfinite(max_thrust_n) && max_thrust_n > 0.0)) return fail("max_thrust_n must be > 0");
-  if (!(reverse_ratio > 0.0 && reverse_ratio <= 1.0)) return fail("reverse_ratio must be in (0, 1]");
-  if (!(dead_band_v >= 0.0 && dead_band_v < span)) return fail("dead_band_v must be in [0, 2.5)");
-  if (!(saturation_v > dead_band_v && saturation_v <= span))
-    return fail("saturation_v must be in (dead_band_v, 2.5]");
-  if (!(std::isfinite(time_constant_s) && time_constant_s >= 0.0))
-    return fail("time_constant_s must be >= 0");
+  }
   return true;
 }
 

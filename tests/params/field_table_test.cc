@@ -11,7 +11,10 @@
 
 #include "stereodock/common/errors.h"
 #include "stereodock/control/controller_fields.h"
+#include "stereodock/docking/docking_fields.h"
 #include "stereodock/io/field_yaml.h"
+#include "stereodock/sim/image_fields.h"
+#include "stereodock/sim/thruster_fields.h"
 
 namespace stereodock::params {
 namespace {
@@ -190,6 +193,9 @@ TEST(FieldYamlTest, WhatIsWrittenReadsBackToTheSameValues) {
   std::mt19937_64 rng(17);
   ExpectRoundTrips(ToyFields(), rng);
   ExpectRoundTrips(control::ControllerFields(), rng);
+  ExpectRoundTrips(docking::DockingFields(), rng);
+  ExpectRoundTrips(sim::ImageFields(), rng);
+  ExpectRoundTrips(sim::ThrusterFields(), rng);
 }
 
 TEST(FieldYamlTest, TheWriterWritesEveryFileKeyInTheTablesOrder) {

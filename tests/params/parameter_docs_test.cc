@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "stereodock/control/controller_fields.h"
+#include "stereodock/docking/docking_fields.h"
 #include "stereodock/params/field_table.h"
+#include "stereodock/sim/image_fields.h"
+#include "stereodock/sim/thruster_fields.h"
 #include "stereodock_source_dir.h"
 
 namespace stereodock {
@@ -30,6 +33,9 @@ std::vector<GeneratedTable> Tables() {
   return {
       {"controller", "control::ControllerFields()",
        params::MarkdownTable(params::DocRows(control::ControllerFields()))},
+      {"docking", "docking::DockingFields()", params::MarkdownTable(params::DocRows(docking::DockingFields()))},
+      {"image", "sim::ImageFields()", params::MarkdownTable(params::DocRows(sim::ImageFields()))},
+      {"thruster", "sim::ThrusterFields()", params::MarkdownTable(params::DocRows(sim::ThrusterFields()))},
   };
 }
 
