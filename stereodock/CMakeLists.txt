@@ -25,7 +25,8 @@ stereodock_module(control
 stereodock_module(docking
   PUBLIC stereodock_control stereodock_params)
 stereodock_module(pipeline
-  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry opencv_core)
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry stereodock_params
+         opencv_core)
 stereodock_module(world
   PUBLIC stereodock_geometry stereodock_marker)
 stereodock_module(render
@@ -37,10 +38,10 @@ stereodock_module(sim
   PRIVATE stereodock_common)
 # io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
 stereodock_module(io
-  PUBLIC stereodock_common stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
-         stereodock_marker stereodock_params stereodock_sim
-         opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
+  PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_params
+         stereodock_sim opencv_core yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE stereodock_control stereodock_docking stereodock_pipeline opencv_imgcodecs opencv_videoio
+          Threads::Threads)
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report

@@ -74,12 +74,19 @@ void WriteField(YAML::Emitter& e, const params::Field<S>& f, const S& s) {
   }
 }
 
+/// Writes the file keys of `table` from `first` on, in its order, into the open map of `e`
+/// (alternative keys are the section's own code's to write).
+template <typename S>
+void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, std::size_t first = 0) {
+  for (std::size_t i = first; i < table.size(); ++i)
+    if (table[i].in_file && !table[i].alternative) WriteField(e, table[i], s);
+}
+
 /// Writes `key:` and a map of every file key of `table`, in its order.
 template <typename S>
 void WriteSection(YAML::Emitter& e, const std::string& key, const params::Table<S>& table, const S& s) {
   e << YAML::Key << key << YAML::Value << YAML::BeginMap;
-  for (const auto& f : table)
-    if (f.in_file) WriteField(e, f, s);
+  WriteFields(e, table, s);
   e << YAML::EndMap;
 }
 

@@ -14,6 +14,7 @@
 #include "stereodock/io/field_yaml.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
+#include "stereodock/pipeline/estimator_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 
@@ -113,45 +114,17 @@ class ScenarioParser {
   }
 
   void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
-    const YAML::Node n = r_.Map(root, "estimator", "estimator",
-                                {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads",
-                                 "colour_masks", "motion_prediction"});
+    const params::Table<sim::EstimatorConfig>& table = pipeline::EstimatorFields();
+    const YAML::Node n = r_.Map(root, "estimator", "estimator", FileKeys(table));
     if (!n.IsDefined()) return;
-    r_.Maybe(n, "kind", "estimator.", &e->kind, [&](const YAML::Node& x, const std::string& f) {
-      return r_.Choice(x, f, {"rmga", "blob"}) == 0 ? estimation::EstimatorKind::kRmga
-                                                    : estimation::EstimatorKind::kBlob;
-    });
-    const bool has_gen = YamlReader::Optional(n, "generations").IsDefined();
+    // generations and budget_ms are alternatives (estimator_fields.h): the one given sets the
+    // budget's mode here (Generations zeroes budget_s, Seconds generations), its value below.
+    const bool has_generations = YamlReader::Optional(n, "generations").IsDefined();
     const bool has_budget = YamlReader::Optional(n, "budget_ms").IsDefined();
-    if (has_gen && has_budget) r_.Fail("estimator.budget_ms", "give either generations or budget_ms, not both");
-    if (has_gen) {
-      const long long g = r_.Integer(n["generations"], "estimator.generations");
-      if (g < 1 || g > 100000) r_.Fail("estimator.generations", "must be in 1..100000");
-      e->budget = estimation::FrameBudget::Generations(static_cast<int>(g));
-    }
-    if (has_budget)
-      e->budget = estimation::FrameBudget::Seconds(1e-3 * r_.Positive(n["budget_ms"], "estimator.budget_ms"));
-    r_.Maybe(n, "latency_ms", "estimator.", &e->latency_s, [&](const YAML::Node& x, const std::string& f) {
-      return 1e-3 * r_.InRange(x, f, 0.0, 1000.0);
-    });
-    r_.Maybe(n, "dof", "estimator.", &e->options.space.dof, [&](const YAML::Node& x, const std::string& f) {
-      const long long d = r_.Integer(x, f);
-      if (d != 4 && d != 6) r_.Fail(f, "must be 4 or 6");
-      return d == 4 ? estimation::SearchDof::kFour : estimation::SearchDof::kSix;
-    });
-    r_.Maybe(n, "refine", "estimator.", &e->options.refine_enabled,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    // docs/fitness.md "Motion prediction": beyond the paper, on by default.
-    r_.Maybe(n, "motion_prediction", "estimator.", &e->options.prediction.enabled,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "threads", "estimator.", &e->options.threads, [&](const YAML::Node& x, const std::string& f) {
-      const long long t = r_.Integer(x, f);
-      if (t < 1 || t > 64) r_.Fail(f, "must be in 1..64");
-      return static_cast<int>(t);
-    });
-    // docs/colour.md: masks adapted to the water per frame (default) or the marker's fixed gates.
-    r_.Maybe(n, "colour_masks", "estimator.", &e->options.mask.adaptive,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Choice(x, f, {"adaptive", "fixed"}) == 0; });
+    if (has_generations && has_budget) r_.Fail("estimator.budget_ms", "give either generations or budget_ms, not both");
+    if (has_generations) e->budget = estimation::FrameBudget::Generations(1);
+    if (has_budget) e->budget = estimation::FrameBudget::Seconds(1.0);
+    ReadFields(r_, n, "estimator.", table, e);
   }
 
   void Controller(const YAML::Node& root, control::ControllerOptions* c) {
@@ -432,19 +405,16 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "seed" << YAML::Value << s.seed;
   EmitPose(e, "start", s.start_W_T_H);
   EmitPose(e, "marker_pose", s.world.station.W_T_M);
+  // The estimator's kind, then the one of its alternative budget keys in force, then the rest.
+  const params::Table<sim::EstimatorConfig>& estimator_fields = pipeline::EstimatorFields();
   e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "kind" << YAML::Value << estimation::EstimatorKindName(s.estimator.kind);
+  WriteField(e, estimator_fields.front(), s.estimator);
   if (s.estimator.budget.generations > 0) {
     e << YAML::Key << "generations" << YAML::Value << s.estimator.budget.generations;
   } else {
     e << YAML::Key << "budget_ms" << YAML::Value << 1e3 * s.estimator.budget.budget_s;
   }
-  e << YAML::Key << "latency_ms" << YAML::Value << 1e3 * s.estimator.latency_s;
-  e << YAML::Key << "dof" << YAML::Value << s.estimator.options.space.dim();
-  e << YAML::Key << "refine" << YAML::Value << s.estimator.options.refine_enabled;
-  e << YAML::Key << "motion_prediction" << YAML::Value << s.estimator.options.prediction.enabled;
-  e << YAML::Key << "threads" << YAML::Value << s.estimator.options.threads;
-  e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
+  WriteFields(e, estimator_fields, s.estimator, 1);
   e << YAML::EndMap;
   WriteSection(e, "controller", control::ControllerFields(), s.controller);
   WriteSection(e, "docking", docking::DockingFields(), s.docking);

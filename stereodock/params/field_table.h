@@ -67,6 +67,10 @@ struct Field {
   std::vector<std::string> choices;  ///< kChoice: the names, in the order of the values
   std::string doc;                   ///< one line for docs/parameters.md (Markdown)
   bool in_file = true;               ///< false: checked and documented, but not a file key
+  /// One of two keys setting the same member (the estimator's `generations` | `budget_ms`):
+  /// read from the table, but written and checked by the section's own code.
+  bool alternative = false;
+  std::string default_text;  ///< the docs' default, when the member's value does not say it
   std::function<double(const S&)> get;
   std::function<void(S&, double)> set;
 
@@ -79,6 +83,11 @@ struct Field {
   }
   Field Scaled(Scale s) && {
     scale = s;
+    return std::move(*this);
+  }
+  Field Alternative(std::string default_for_docs) && {
+    alternative = true;
+    default_text = std::move(default_for_docs);
     return std::move(*this);
   }
 };
@@ -114,7 +123,11 @@ auto Member(T S::*m) {
 /// A real number. `member` is a pointer to member or a generic lambda reaching a nested one.
 template <typename S, typename M>
 Field<S> Number(std::string key, M member, std::string unit, Range range, std::string doc) {
-  Field<S> f{std::move(key), Kind::kNumber, std::move(unit), range, {}, {}, std::move(doc), true, {}, {}};
+  Field<S> f;
+  f.key = std::move(key);
+  f.unit = std::move(unit);
+  f.range = range;
+  f.doc = std::move(doc);
   if constexpr (std::is_member_object_pointer_v<M>) internal::Bind(f, internal::Member(member));
   else internal::Bind(f, member);
   return f;
@@ -139,6 +152,21 @@ Field<S> Choice(std::string key, M member, std::vector<std::string> names, std::
   Field<S> f = Number<S>(std::move(key), member, "", Range::Any(), std::move(doc));
   f.kind = Kind::kChoice;
   f.choices = std::move(names);
+  return f;
+}
+
+/// One of `names`, through functions giving and taking the name's index (a member that is
+/// not an enum in the names' order, e.g. a bool or an enum of other values).
+template <typename S>
+Field<S> Choice(std::string key, std::vector<std::string> names, std::function<int(const S&)> index,
+                std::function<void(S&, int)> set_index, std::string doc) {
+  Field<S> f;
+  f.key = std::move(key);
+  f.kind = Kind::kChoice;
+  f.choices = std::move(names);
+  f.doc = std::move(doc);
+  f.get = [index](const S& s) { return static_cast<double>(index(s)); };
+  f.set = [set_index](S& s, double v) { set_index(s, static_cast<int>(v)); };
   return f;
 }
 
@@ -172,6 +200,7 @@ std::string FormatNumber(double v);
 template <typename S>
 bool CheckFields(const Table<S>& table, const S& s, std::string* key, std::string* reason) {
   for (const Field<S>& f : table) {
+    if (f.alternative) continue;
     const double v = f.get(s);
     std::string problem;
     if (f.kind == Kind::kChoice) {
@@ -214,6 +243,7 @@ std::vector<DocRow> DocRows(const Table<S>& table) {
         r.valid = f.range.Notation();
         if (f.kind == Kind::kInteger) r.valid += " (integer)";
     }
+    if (!f.default_text.empty()) r.default_value = f.default_text;
     rows.push_back(std::move(r));
   }
   return rows;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stereodock/pipeline/estimator_fields.h"
+
 namespace stereodock::pipeline {
 
 namespace {
@@ -39,8 +41,7 @@ bool PipelineOptions::IsValid(std::string* field, std::string* why) const {
     return fail("estimator.latency_ms", os.str());
   }
   if (!estimator.budget.IsValid(&w)) return fail("estimator", w);
-  if (!(estimator.latency_s >= 0.0)) return fail("estimator.latency_ms", "must not be negative");
-  if (!std::isfinite(estimator.latency_s)) return fail("estimator.latency_ms", "must be finite");
+  if (std::string f; !params::CheckFields(EstimatorFields(), estimator, &f, &w)) return fail("estimator." + f, w);
   if (!guard.IsValid(&w)) return fail("guard", w);
   return true;
 }

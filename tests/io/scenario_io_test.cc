@@ -152,6 +152,34 @@ TEST(ScenarioIoTest, MotionPredictionIsReadWrittenBackAndChecked) {
   }
 }
 
+// The estimator's budget keys are alternatives (pipeline/estimator_fields.h): the one given
+// sets the mode, and the resolved scenario writes only it.
+TEST(ScenarioIoTest, EitherBudgetIsReadAndOnlyItIsWrittenBack) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n";
+  const sim::Scenario timed = ParseScenario(head + "estimator: {budget_ms: 25, dof: 4}\n", "t.yaml");
+  EXPECT_EQ(timed.estimator.budget.generations, 0);
+  EXPECT_DOUBLE_EQ(timed.estimator.budget.budget_s, 0.025);
+  EXPECT_EQ(timed.estimator.options.space.dof, estimation::SearchDof::kFour);
+  const std::string resolved = FormatScenario(timed);
+  EXPECT_NE(resolved.find("budget_ms: 25\n"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("generations"), std::string::npos) << resolved;
+  EXPECT_EQ(FormatScenario(ParseScenario(resolved, "resolved.yaml")), resolved);
+  const sim::Scenario counted = ParseScenario(head + "estimator: {generations: 12}\n", "t.yaml");
+  EXPECT_EQ(counted.estimator.budget.generations, 12);
+  EXPECT_EQ(FormatScenario(counted).find("budget_ms"), std::string::npos);
+  for (const auto& [yaml, field] : {std::pair{"estimator: {generations: 0}", "estimator.generations"},
+                                    std::pair{"estimator: {budget_ms: 0}", "estimator.budget_ms"},
+                                    std::pair{"estimator: {dof: 5}", "estimator.dof"},
+                                    std::pair{"estimator: {threads: 65}", "estimator.threads"}}) {
+    try {
+      ParseScenario(head + yaml + "\n", "bad.yaml");
+      ADD_FAILURE() << yaml << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  }
+}
+
 TEST(ScenarioIoTest, ApproachTimeoutAndSwaySearchAreReadAndWrittenBack) {
   const sim::Scenario s = ParseScenario(
       "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n"

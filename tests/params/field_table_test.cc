@@ -13,6 +13,7 @@
 #include "stereodock/control/controller_fields.h"
 #include "stereodock/docking/docking_fields.h"
 #include "stereodock/io/field_yaml.h"
+#include "stereodock/pipeline/estimator_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 
@@ -157,7 +158,7 @@ void ExpectRoundTrips(const Table<S>& table, std::mt19937_64& rng) {
   for (int trial = 0; trial < 50; ++trial) {
     S s{};
     for (const auto& f : table) {
-      if (!f.in_file) continue;
+      if (!f.in_file || f.alternative) continue;
       double v = 0.0;  // in file units
       switch (f.kind) {
         case Kind::kBool: v = static_cast<double>(rng() % 2); break;
@@ -182,7 +183,7 @@ void ExpectRoundTrips(const Table<S>& table, std::mt19937_64& rng) {
     S back{};
     io::ReadSection(r, r.LoadMap(e.c_str()), "t", table, &back);
     for (const auto& f : table) {
-      if (f.in_file) {
+      if (f.in_file && !f.alternative) {
         EXPECT_EQ(f.get(back), f.get(s)) << f.key << " in\n" << e.c_str();
       }
     }
@@ -193,6 +194,7 @@ TEST(FieldYamlTest, WhatIsWrittenReadsBackToTheSameValues) {
   std::mt19937_64 rng(17);
   ExpectRoundTrips(ToyFields(), rng);
   ExpectRoundTrips(control::ControllerFields(), rng);
+  ExpectRoundTrips(pipeline::EstimatorFields(), rng);
   ExpectRoundTrips(docking::DockingFields(), rng);
   ExpectRoundTrips(sim::ImageFields(), rng);
   ExpectRoundTrips(sim::ThrusterFields(), rng);

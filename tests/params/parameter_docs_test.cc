@@ -12,6 +12,7 @@
 #include "stereodock/control/controller_fields.h"
 #include "stereodock/docking/docking_fields.h"
 #include "stereodock/params/field_table.h"
+#include "stereodock/pipeline/estimator_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 #include "stereodock_source_dir.h"
@@ -33,6 +34,8 @@ std::vector<GeneratedTable> Tables() {
   return {
       {"controller", "control::ControllerFields()",
        params::MarkdownTable(params::DocRows(control::ControllerFields()))},
+      {"estimator", "pipeline::EstimatorFields()",
+       params::MarkdownTable(params::DocRows(pipeline::EstimatorFields()))},
       {"docking", "docking::DockingFields()", params::MarkdownTable(params::DocRows(docking::DockingFields()))},
       {"image", "sim::ImageFields()", params::MarkdownTable(params::DocRows(sim::ImageFields()))},
       {"thruster", "sim::ThrusterFields()", params::MarkdownTable(params::DocRows(sim::ThrusterFields()))},
