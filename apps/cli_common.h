@@ -117,7 +117,7 @@ void RecordCommandLine(int argc, char** argv);
 const std::string& CommandLine();
 
 /// Registers `--set KEY=VALUE` on `sub` (simulate, run): repeatable, one assignment per
-/// occurrence, kept as given in `sets`; io::ParseYamlOverrides reads them and io::LoadScenario
+/// occurrence, kept as given in `sets`; io::ParseYamlOverrides reads them and sim::LoadScenario
 /// applies them (docs/scenarios.md "Overriding keys from the command line").
 void AddSetOption(CLI::App* sub, std::vector<std::string>* sets);
 /// " --set A --set B" for the assignments `sets`, each quoted for /bin/sh where needed; ""

@@ -23,7 +23,6 @@
 #include "apps/commands.h"
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/optim/full_search.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/report/experiment_stats.h"
@@ -35,6 +34,7 @@
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock/sim/scenario_io.h"
 #include "stereodock_source_dir.h"
 
 namespace stereodock::apps {
@@ -104,7 +104,7 @@ MismatchRunStats MismatchStats(const std::vector<sim::TelemetryRow>& rows) {
 }
 
 void RunJob(Job* job, const std::string& scenarios_dir) {
-  sim::Scenario s = io::LoadScenario(scenarios_dir + "/" + job->scenario + ".yaml");
+  sim::Scenario s = sim::LoadScenario(scenarios_dir + "/" + job->scenario + ".yaml");
   if (job->paper_method) s = report::WithPaperEstimatorAlone(s);
   s.seed = job->seed;
   s.disturbances.current.seed = s.seed * 7919 + 1;
@@ -229,7 +229,7 @@ void AddJob(Jobs* jobs, const ReportArgs& a, const std::string& scenario, std::u
 
 // Checks every scenario before anything runs, then runs the jobs on a.threads threads.
 void RunJobs(const Jobs& jobs, const ReportArgs& a) {
-  for (const auto& j : jobs) io::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
+  for (const auto& j : jobs) sim::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
   std::atomic<std::size_t> next{0};
   std::mutex print;
   auto worker = [&] {
@@ -277,7 +277,7 @@ int RunStressReport(const ReportArgs& a) {
         "lost-marker time median / max [s] | estimation error median / p95 (worst run) [mm] | RMS e_y / e_z docking [mm] | thrust on a stale pose |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& name : names) {
-    const sim::Scenario sc = io::LoadScenario(a.scenarios + "/" + name + ".yaml");
+    const sim::Scenario sc = sim::LoadScenario(a.scenarios + "/" + name + ".yaml");
     std::vector<double> t, att, lost, em, ep, ry, rz;
     int ok = 0, stale = 0;
     for (const Job* j : by[name]) {
@@ -528,7 +528,7 @@ int RunReport(const ReportArgs& a) {
     for (const auto& s : starts) v.insert(v.end(), by[KeyOf(s, paper)].begin(), by[KeyOf(s, paper)].end());
     return v;
   };
-  const sim::Scenario dock_front = io::LoadScenario(a.scenarios + "/dock-front.yaml");
+  const sim::Scenario dock_front = sim::LoadScenario(a.scenarios + "/dock-front.yaml");
 
   // Copy the representative plots next to the document.
   const fs::path doc(a.doc);

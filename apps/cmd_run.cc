@@ -27,11 +27,11 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/marker_io.h"
-#include "stereodock/io/scenario_io.h"
-#include "stereodock/runtime/camera_loop.h"
 #include "stereodock/io/stereo_source.h"
 #include "stereodock/pipeline/telemetry_csv.h"
 #include "stereodock/report/run_summary.h"
+#include "stereodock/runtime/camera_loop.h"
+#include "stereodock/sim/scenario_io.h"
 #include "stereodock/vision/overlay.h"
 
 namespace stereodock::apps {
@@ -70,7 +70,7 @@ int RunCameras(const RunArgs& a) {
   const std::vector<io::YamlOverride> overrides = io::ParseYamlOverrides(a.sets);
   if (a.scenario.empty() && !overrides.empty())
     throw InputError(a.sets.front(), "--set", "needs --scenario FILE (the keys are a scenario file's)");
-  sim::Scenario s = a.scenario.empty() ? sim::Scenario{} : io::LoadScenario(a.scenario, overrides);
+  sim::Scenario s = a.scenario.empty() ? sim::Scenario{} : sim::LoadScenario(a.scenario, overrides);
   if (a.seed >= 0) s.seed = static_cast<std::uint64_t>(a.seed);
   if (!a.estimator.empty()) s.estimator.kind = estimation::ParseEstimatorKind(a.estimator);
   if (a.generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(a.generations);
@@ -102,7 +102,7 @@ int RunCameras(const RunArgs& a) {
     f << "# configuration of this run (" << (a.scenario.empty() ? std::string("built-in defaults") : a.scenario)
       << SetArguments(a.sets) << "); only estimator, controller, docking and mode are used on camera images\n"
       << "# source: " << source.Describe() << "\n"
-      << io::FormatScenario(s);
+      << sim::FormatScenario(s);
   }
   std::ofstream csv = OpenForWrite(out / "telemetry.csv");
   csv << pipeline::FrameCsv().Header() << '\n' << std::flush;

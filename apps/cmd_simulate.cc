@@ -21,9 +21,9 @@
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
 #include "stereodock/io/calibration_io.h"
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/report/run_summary.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock/sim/scenario_io.h"
 #include "stereodock/vision/overlay.h"
 
 namespace stereodock::apps {
@@ -58,7 +58,7 @@ void Progress(const sim::ClosedLoop& loop, const sim::TelemetryRow& r, double du
 /// Runs a scenario and writes its outputs; returns the exit code (0 whatever the outcome:
 /// a failed docking is a result, summarised in summary.json).
 int RunSimulation(const SimulateArgs& a) {
-  sim::Scenario s = io::LoadScenario(a.scenario, io::ParseYamlOverrides(a.sets));
+  sim::Scenario s = sim::LoadScenario(a.scenario, io::ParseYamlOverrides(a.sets));
   if (a.seed >= 0) {
     s.seed = static_cast<std::uint64_t>(a.seed);
     s.disturbances.current.seed = s.seed * 7919 + 1;
@@ -76,7 +76,7 @@ int RunSimulation(const SimulateArgs& a) {
   {
     std::ofstream f = OpenForWrite(out / "scenario.yaml");
     f << "# resolved scenario of this run (from " << a.scenario << SetArguments(a.sets) << ")\n"
-      << io::FormatScenario(s);
+      << sim::FormatScenario(s);
   }
   std::ofstream csv = OpenForWrite(out / "telemetry.csv");
   csv << sim::CsvHeader() << '\n' << std::flush;

@@ -16,14 +16,14 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_scene.h"
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock/sim/scenario_io.h"
 
 namespace stereodock::bench {
 namespace {
 
 sim::Scenario DockFront(int generations, double budget_ms) {
-  sim::Scenario s = io::LoadScenario(std::string(STEREODOCK_SCENARIO_DIR) + "/dock-front.yaml");
+  sim::Scenario s = sim::LoadScenario(std::string(STEREODOCK_SCENARIO_DIR) + "/dock-front.yaml");
   if (generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(generations);
   if (budget_ms > 0) s.estimator.budget = estimation::FrameBudget::Seconds(1e-3 * budget_ms);
   return s;

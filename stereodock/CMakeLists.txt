@@ -31,17 +31,17 @@ stereodock_module(world
   PUBLIC stereodock_geometry stereodock_marker)
 stereodock_module(render
   PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_world opencv_core)
-stereodock_module(sim
-  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
-         stereodock_marker stereodock_params stereodock_pipeline stereodock_render stereodock_world
-         Eigen3::Eigen
-  PRIVATE stereodock_common)
-# io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
+# io: the file formats as plain codecs (calibration, marker, images, poses, strict YAML and
+# the field tables' codec, stereo sources); the scenario's own reader is sim's.
 stereodock_module(io
   PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_params
-         stereodock_sim opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE stereodock_control stereodock_docking stereodock_pipeline opencv_imgcodecs opencv_videoio
-          Threads::Threads)
+         opencv_core yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
+stereodock_module(sim
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry stereodock_io
+         stereodock_marker stereodock_params stereodock_pipeline stereodock_render stereodock_world
+         Eigen3::Eigen
+  PRIVATE stereodock_common yaml-cpp)
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report

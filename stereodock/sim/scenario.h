@@ -1,6 +1,6 @@
 // A scenario fully describes one closed-loop run (docs/style.md "Configuration"; its keys in
 // docs/scenarios.md): the world, the vehicle's start, the estimator, controller and docking
-// options, the disturbances and the faults, with their sizes and timings. Read from YAML by io/scenario_io; the run's output
+// options, the disturbances and the faults, with their sizes and timings. Read from YAML by sim/scenario_io; the run's output
 // folder records the resolved scenario and the seed.
 #pragma once
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "stereodock/io/scenario_io.h"
+#include "stereodock/sim/scenario_io.h"
 #include "tests/apps/cli_runner.h"
 
 namespace stereodock::testing {
@@ -27,7 +27,7 @@ std::string ShortScenario(const std::string& dir) {
 }
 
 // The resolved scenario.yaml (its first line a comment naming the source) read back.
-sim::Scenario Resolved(const std::string& path) { return io::LoadScenario(path); }
+sim::Scenario Resolved(const std::string& path) { return sim::LoadScenario(path); }
 
 TEST(CliSet, SimulateUsesAndRecordsTheOverriddenValues) {
   const std::string dir = MakeTempDir("cli_set");

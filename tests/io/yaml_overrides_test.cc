@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stereodock/io/scenario_io.h"
+#include "stereodock/sim/scenario_io.h"
 #include "tests/io/expect_input_error.h"
 
 namespace stereodock::io {
@@ -24,7 +24,7 @@ const std::string kBase = "name: t\nmode: regulate\nduration_s: 5\nseed: 2\n"
                           "start: {position_m: [0.3, 0.0, 0.42], yaw_deg: 0}\n";
 
 sim::Scenario WithSets(const std::string& text, const std::vector<std::string>& sets) {
-  return ParseScenario(text, "t.yaml", ParseYamlOverrides(sets));
+  return sim::ParseScenario(text, "t.yaml", ParseYamlOverrides(sets));
 }
 
 std::string WithoutLines(const std::string& reason) { return std::regex_replace(reason, std::regex(" \\(line \\d+\\)"), ""); }
@@ -79,8 +79,8 @@ TEST(YamlOverridesTest, OverridesChangeTheResolvedScenario) {
   EXPECT_DOUBLE_EQ(s.image.turbidity, 0.5);
   EXPECT_NEAR(s.start_W_T_H.translation().y(), 0.05, 1e-12);
   // The resolved file shows them and reads back to the same scenario.
-  const sim::Scenario back = ParseScenario(FormatScenario(s), "resolved.yaml");
-  EXPECT_EQ(FormatScenario(back), FormatScenario(s));
+  const sim::Scenario back = sim::ParseScenario(sim::FormatScenario(s), "resolved.yaml");
+  EXPECT_EQ(sim::FormatScenario(back), sim::FormatScenario(s));
   EXPECT_DOUBLE_EQ(back.controller.kp_surge_v_per_m, 0.4);
   EXPECT_EQ(back.seed, 3u);
 }
@@ -158,12 +158,12 @@ TEST(YamlOverridesTest, AnOverrideIsReadExactlyAsTheFileWouldBe) {
     std::string from_file, from_set;
     InputError file_error("", "", ""), set_error("", "", "");
     try {
-      from_file = FormatScenario(ParseScenario(file, "t.yaml"));
+      from_file = sim::FormatScenario(sim::ParseScenario(file, "t.yaml"));
     } catch (const InputError& e) {
       file_error = e;
     }
     try {
-      from_set = FormatScenario(WithSets(kBase, {key + "=" + value}));
+      from_set = sim::FormatScenario(WithSets(kBase, {key + "=" + value}));
     } catch (const InputError& e) {
       set_error = e;
     }

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "stereodock/io/file_util.h"
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock/sim/scenario_io.h"
 #include "tests/test_util.h"
 #include "stereodock_source_dir.h"
 
@@ -22,7 +22,7 @@ namespace {
 std::string RegulateText() { return io::ReadFileBytes(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/regulate.yaml"); }
 
 Scenario Parse(const std::string& text) {
-  Scenario s = io::ParseScenario(text, "inline.yaml");
+  Scenario s = sim::ParseScenario(text, "inline.yaml");
   s.duration_s = 1.5;  // 45 periods: enough detections for the depth ratio, seconds under the sanitizers
   return s;
 }

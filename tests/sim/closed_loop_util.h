@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/report/run_summary.h"
 #include "stereodock/sim/closed_loop.h"
+#include "stereodock/sim/scenario_io.h"
 #include "stereodock_source_dir.h"
 
 namespace stereodock::sim::testing_util {
@@ -32,7 +32,7 @@ struct RunResult {
 };
 
 inline Scenario Load(const std::string& name) {
-  return io::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  return sim::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
 inline RunResult RunScenario(const Scenario& s) {

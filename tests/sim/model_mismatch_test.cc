@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "stereodock/estimation/estimator_select.h"
-#include "stereodock/io/scenario_io.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/report/mismatch_prediction.h"
+#include "stereodock/sim/scenario_io.h"
 #include "stereodock/world/world.h"
 #include "tests/test_util.h"
 #include "stereodock_source_dir.h"
@@ -239,7 +239,7 @@ TEST(ModelMismatchTest, FocalTwoPercentLongMakesTheEstimatedDepthTwoPercentLarge
 // together they move the triangulated depth by little more than the 0.11-0.12 % (1σ) a
 // real calibration's depth has. Printed for docs/mismatch.md.
 TEST(ModelMismatchTest, TheTypicalCalibrationMismatchKeepsTheDepthWithinTwoSigma) {
-  const Scenario s = io::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/dock-front-mismatch.yaml");
+  const Scenario s = sim::LoadScenario(std::string(STEREODOCK_SOURCE_DIR) + "/scenarios/dock-front-mismatch.yaml");
   const StereoRig rig = StereoRig::Default();
   const StereoRig est = EstimatorRig(rig, s.mismatch.calibration);
   const marker::MarkerModel m = marker::MarkerModel::Default();

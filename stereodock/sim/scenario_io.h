@@ -10,19 +10,19 @@
 #include "stereodock/io/yaml_overrides.h"
 #include "stereodock/sim/scenario.h"
 
-namespace stereodock::io {
+namespace stereodock::sim {
 
 /// Reads and validates a scenario file. Throws InputError(path, field, reason).
-sim::Scenario LoadScenario(const std::string& path);
+Scenario LoadScenario(const std::string& path);
 /// Same, from text; `source` names it in errors.
-sim::Scenario ParseScenario(const std::string& text, const std::string& source);
+Scenario ParseScenario(const std::string& text, const std::string& source);
 /// Both with command-line overrides (`--set KEY=VALUE`) set in the file's YAML tree before it
 /// is read, so that they are checked as the file is; an error about an overridden key names
 /// the option (field `--set KEY`, io/yaml_overrides.h).
-sim::Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& overrides);
-sim::Scenario ParseScenario(const std::string& text, const std::string& source,
-                            const std::vector<YamlOverride>& overrides);
+Scenario LoadScenario(const std::string& path, const std::vector<io::YamlOverride>& overrides);
+Scenario ParseScenario(const std::string& text, const std::string& source,
+                       const std::vector<io::YamlOverride>& overrides);
 /// The resolved scenario as YAML that ParseScenario reads back to the same scenario.
-std::string FormatScenario(const sim::Scenario& s);
+std::string FormatScenario(const Scenario& s);
 
-}  // namespace stereodock::io
+}  // namespace stereodock::sim

@@ -1,5 +1,6 @@
-// Strict scenario reader and resolved-scenario writer.
-#include "stereodock/io/scenario_io.h"
+// Strict scenario reader and resolved-scenario writer: the sections from their field tables
+// through io/'s YAML codec, the lists and poses by hand.
+#include "stereodock/sim/scenario_io.h"
 
 #include <cmath>
 #include <sstream>
@@ -18,10 +19,17 @@
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 
-namespace stereodock::io {
+namespace stereodock::sim {
 
 using geometry::Vec3;
-using sim::Scenario;
+using io::FileKeys;
+using io::ReadFields;
+using io::ReadSection;
+using io::WriteField;
+using io::WriteFields;
+using io::WriteSection;
+using io::YamlOverride;
+using io::YamlReader;
 
 namespace {
 
@@ -54,11 +62,11 @@ class ScenarioParser {
 
   Scenario Parse(const std::string& text, const std::vector<YamlOverride>& overrides) {
     const YAML::Node root = r_.LoadMap(text);
-    ApplyYamlOverrides(root, overrides, r_.source());
+    io::ApplyYamlOverrides(root, overrides, r_.source());
     try {
       return ParseRoot(root);
     } catch (const InputError& e) {
-      throw AttributeToOverrides(e, overrides);
+      throw io::AttributeToOverrides(e, overrides);
     }
   }
 
@@ -388,7 +396,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
 Scenario ParseScenario(const std::string& text, const std::string& source) { return ParseScenario(text, source, {}); }
 
 Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& overrides) {
-  return ParseScenario(ReadFileBytes(path), path, overrides);
+  return ParseScenario(io::ReadFileBytes(path), path, overrides);
 }
 
 Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
@@ -554,4 +562,4 @@ std::string FormatScenario(const Scenario& s) {
   return std::string(e.c_str()) + "\n";
 }
 
-}  // namespace stereodock::io
+}  // namespace stereodock::sim

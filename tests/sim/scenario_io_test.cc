@@ -1,6 +1,6 @@
 // Scenario files: every shipped scenario loads and round-trips through the resolved-scenario
 // writer; each kind of bad file fails with the file and the field named.
-#include "stereodock/io/scenario_io.h"
+#include "stereodock/sim/scenario_io.h"
 
 #include <cmath>
 #include <filesystem>
@@ -12,7 +12,7 @@
 #include "stereodock/io/file_util.h"
 #include "stereodock_source_dir.h"
 
-namespace stereodock::io {
+namespace stereodock::sim {
 namespace {
 
 const std::string kData = STEREODOCK_TEST_DATA_DIR "/scenarios/";
@@ -107,7 +107,7 @@ TEST(ScenarioIoTest, MissingFileIsNamed) {
 // the reader (it was an "internal error" from the renderer's options before).
 TEST(ScenarioIoTest, NoiseBeyondTheRenderersRangeIsNamed) {
   const std::string path = STEREODOCK_SOURCE_DIR "/scenarios/stress/noise-32.yaml";
-  std::string text = ReadFileBytes(path);
+  std::string text = io::ReadFileBytes(path);
   const std::size_t at = text.find("noise_sigma: 32");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 15, "noise_sigma: 48");
@@ -377,4 +377,4 @@ TEST(ScenarioIoTest, BadMismatchValuesAreNamed) {
 }
 
 }  // namespace
-}  // namespace stereodock::io
+}  // namespace stereodock::sim
