@@ -16,6 +16,7 @@
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
 #include "stereodock/pipeline/estimator_fields.h"
+#include "stereodock/sim/disturbance_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 
@@ -220,16 +221,12 @@ class ScenarioParser {
       r_.Maybe(c, "period_s", f, &cp.period_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
       r_.Maybe(c, "correlation_time_s", f, &cp.correlation_time_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
     }
-    r_.ForEachMap(n, "bubbles", "disturbances.bubbles",
-                  {"start_s", "duration_s", "rate_per_s", "radius_min_m", "radius_max_m", "rise_speed_mps"},
-                  [&](const YAML::Node& b, const std::string& f) {
+    std::vector<std::string> bubble_keys = {"start_s", "duration_s"};
+    for (const std::string& k : FileKeys(BubblesFields())) bubble_keys.push_back(k);
+    r_.ForEachMap(n, "bubbles", "disturbances.bubbles", bubble_keys, [&](const YAML::Node& b, const std::string& f) {
       sim::ImageDisturbanceParams::Bubbles bp;
       bp.when = Window(b, f);
-      auto pos = [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); };
-      r_.Maybe(b, "rate_per_s", f + ".", &bp.rate_per_s, pos);
-      r_.Maybe(b, "radius_min_m", f + ".", &bp.radius_min_m, pos);
-      r_.Maybe(b, "radius_max_m", f + ".", &bp.radius_max_m, pos);
-      r_.Maybe(b, "rise_speed_mps", f + ".", &bp.rise_speed_mps, pos);
+      ReadFields(r_, b, f + ".", BubblesFields(), &bp);
       if (bp.radius_max_m < bp.radius_min_m) r_.Fail(f + ".radius_max_m", "must not be below radius_min_m");
       s->image_disturbances.bubbles.push_back(bp);
     });
@@ -469,10 +466,8 @@ std::string FormatScenario(const Scenario& s) {
   for (const auto& b : s.image_disturbances.bubbles) {
     e << YAML::BeginMap;
     EmitWindow(e, b.when);
-    e << YAML::Key << "rate_per_s" << YAML::Value << b.rate_per_s
-      << YAML::Key << "radius_min_m" << YAML::Value << b.radius_min_m
-      << YAML::Key << "radius_max_m" << YAML::Value << b.radius_max_m
-      << YAML::Key << "rise_speed_mps" << YAML::Value << b.rise_speed_mps << YAML::EndMap;
+    WriteFields(e, BubblesFields(), b);
+    e << YAML::EndMap;
   }
   e << YAML::EndSeq;
   e << YAML::Key << "occluders" << YAML::Value << YAML::BeginSeq;

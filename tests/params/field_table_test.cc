@@ -14,6 +14,7 @@
 #include "stereodock/docking/docking_fields.h"
 #include "stereodock/io/field_yaml.h"
 #include "stereodock/pipeline/estimator_fields.h"
+#include "stereodock/sim/disturbance_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 
@@ -197,6 +198,7 @@ TEST(FieldYamlTest, WhatIsWrittenReadsBackToTheSameValues) {
   ExpectRoundTrips(pipeline::EstimatorFields(), rng);
   ExpectRoundTrips(docking::DockingFields(), rng);
   ExpectRoundTrips(sim::ImageFields(), rng);
+  ExpectRoundTrips(sim::BubblesFields(), rng);
   ExpectRoundTrips(sim::ThrusterFields(), rng);
 }
 

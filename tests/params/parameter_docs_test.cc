@@ -13,6 +13,7 @@
 #include "stereodock/docking/docking_fields.h"
 #include "stereodock/params/field_table.h"
 #include "stereodock/pipeline/estimator_fields.h"
+#include "stereodock/sim/disturbance_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 #include "stereodock_source_dir.h"
@@ -38,6 +39,7 @@ std::vector<GeneratedTable> Tables() {
        params::MarkdownTable(params::DocRows(pipeline::EstimatorFields()))},
       {"docking", "docking::DockingFields()", params::MarkdownTable(params::DocRows(docking::DockingFields()))},
       {"image", "sim::ImageFields()", params::MarkdownTable(params::DocRows(sim::ImageFields()))},
+      {"bubbles", "sim::BubblesFields()", params::MarkdownTable(params::DocRows(sim::BubblesFields()))},
       {"thruster", "sim::ThrusterFields()", params::MarkdownTable(params::DocRows(sim::ThrusterFields()))},
   };
 }
