@@ -7,6 +7,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/StereodockModules.cmake)
 set(STEREODOCK_MODULE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 stereodock_module(common)
+stereodock_module(params)
 stereodock_module(geometry
   PUBLIC Eigen3::Eigen)
 stereodock_module(marker
@@ -20,24 +21,27 @@ stereodock_module(estimation
   PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
   PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX)
 stereodock_module(control
-  PUBLIC stereodock_geometry)
+  PUBLIC stereodock_geometry stereodock_params)
 stereodock_module(docking
-  PUBLIC stereodock_control)
+  PUBLIC stereodock_control stereodock_params)
 stereodock_module(pipeline
-  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry opencv_core)
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry stereodock_params
+         opencv_core)
 stereodock_module(world
   PUBLIC stereodock_geometry stereodock_marker)
 stereodock_module(render
   PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_world opencv_core)
-stereodock_module(sim
-  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry
-         stereodock_marker stereodock_pipeline stereodock_render stereodock_world Eigen3::Eigen
-  PRIVATE stereodock_common)
-# io reads and writes sim::Scenario, so it sits above sim for now (issue 17 moves it below).
+# io: the file formats as plain codecs (calibration, marker, images, poses, strict YAML and
+# the field tables' codec, stereo sources); the scenario's own reader is sim's.
 stereodock_module(io
-  PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_sim
+  PUBLIC stereodock_common stereodock_estimation stereodock_geometry stereodock_marker stereodock_params
          opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE opencv_imgcodecs opencv_videoio Threads::Threads)
+stereodock_module(sim
+  PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry stereodock_io
+         stereodock_marker stereodock_params stereodock_pipeline stereodock_render stereodock_world
+         Eigen3::Eigen
+  PRIVATE stereodock_common yaml-cpp)
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report

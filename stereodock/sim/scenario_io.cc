@@ -1,5 +1,6 @@
-// Strict scenario reader and resolved-scenario writer.
-#include "stereodock/io/scenario_io.h"
+// Strict scenario reader and resolved-scenario writer: the sections from their field tables
+// through io/'s YAML codec, the lists and poses by hand.
+#include "stereodock/sim/scenario_io.h"
 
 #include <cmath>
 #include <sstream>
@@ -9,13 +10,27 @@
 #include <yaml-cpp/yaml.h>
 
 #include "stereodock/common/errors.h"
+#include "stereodock/control/controller_fields.h"
+#include "stereodock/docking/docking_fields.h"
+#include "stereodock/io/field_yaml.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
+#include "stereodock/pipeline/estimator_fields.h"
+#include "stereodock/sim/disturbance_fields.h"
+#include "stereodock/sim/image_fields.h"
+#include "stereodock/sim/thruster_fields.h"
 
-namespace stereodock::io {
+namespace stereodock::sim {
 
 using geometry::Vec3;
-using sim::Scenario;
+using io::FileKeys;
+using io::ReadFields;
+using io::ReadSection;
+using io::WriteField;
+using io::WriteFields;
+using io::WriteSection;
+using io::YamlOverride;
+using io::YamlReader;
 
 namespace {
 
@@ -48,11 +63,11 @@ class ScenarioParser {
 
   Scenario Parse(const std::string& text, const std::vector<YamlOverride>& overrides) {
     const YAML::Node root = r_.LoadMap(text);
-    ApplyYamlOverrides(root, overrides, r_.source());
+    io::ApplyYamlOverrides(root, overrides, r_.source());
     try {
       return ParseRoot(root);
     } catch (const InputError& e) {
-      throw AttributeToOverrides(e, overrides);
+      throw io::AttributeToOverrides(e, overrides);
     }
   }
 
@@ -108,158 +123,31 @@ class ScenarioParser {
   }
 
   void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
-    const YAML::Node n = r_.Map(root, "estimator", "estimator",
-                                {"kind", "generations", "budget_ms", "latency_ms", "dof", "refine", "threads",
-                                 "colour_masks", "motion_prediction"});
+    const params::Table<sim::EstimatorConfig>& table = pipeline::EstimatorFields();
+    const YAML::Node n = r_.Map(root, "estimator", "estimator", FileKeys(table));
     if (!n.IsDefined()) return;
-    r_.Maybe(n, "kind", "estimator.", &e->kind, [&](const YAML::Node& x, const std::string& f) {
-      return r_.Choice(x, f, {"rmga", "blob"}) == 0 ? estimation::EstimatorKind::kRmga
-                                                    : estimation::EstimatorKind::kBlob;
-    });
-    const bool has_gen = YamlReader::Optional(n, "generations").IsDefined();
+    // generations and budget_ms are alternatives (estimator_fields.h): the one given sets the
+    // budget's mode here (Generations zeroes budget_s, Seconds generations), its value below.
+    const bool has_generations = YamlReader::Optional(n, "generations").IsDefined();
     const bool has_budget = YamlReader::Optional(n, "budget_ms").IsDefined();
-    if (has_gen && has_budget) r_.Fail("estimator.budget_ms", "give either generations or budget_ms, not both");
-    if (has_gen) {
-      const long long g = r_.Integer(n["generations"], "estimator.generations");
-      if (g < 1 || g > 100000) r_.Fail("estimator.generations", "must be in 1..100000");
-      e->budget = estimation::FrameBudget::Generations(static_cast<int>(g));
-    }
-    if (has_budget)
-      e->budget = estimation::FrameBudget::Seconds(1e-3 * r_.Positive(n["budget_ms"], "estimator.budget_ms"));
-    r_.Maybe(n, "latency_ms", "estimator.", &e->latency_s, [&](const YAML::Node& x, const std::string& f) {
-      return 1e-3 * r_.InRange(x, f, 0.0, 1000.0);
-    });
-    r_.Maybe(n, "dof", "estimator.", &e->options.space.dof, [&](const YAML::Node& x, const std::string& f) {
-      const long long d = r_.Integer(x, f);
-      if (d != 4 && d != 6) r_.Fail(f, "must be 4 or 6");
-      return d == 4 ? estimation::SearchDof::kFour : estimation::SearchDof::kSix;
-    });
-    r_.Maybe(n, "refine", "estimator.", &e->options.refine_enabled,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    // docs/fitness.md "Motion prediction": beyond the paper, on by default.
-    r_.Maybe(n, "motion_prediction", "estimator.", &e->options.prediction.enabled,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "threads", "estimator.", &e->options.threads, [&](const YAML::Node& x, const std::string& f) {
-      const long long t = r_.Integer(x, f);
-      if (t < 1 || t > 64) r_.Fail(f, "must be in 1..64");
-      return static_cast<int>(t);
-    });
-    // docs/colour.md: masks adapted to the water per frame (default) or the marker's fixed gates.
-    r_.Maybe(n, "colour_masks", "estimator.", &e->options.mask.adaptive,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Choice(x, f, {"adaptive", "fixed"}) == 0; });
+    if (has_generations && has_budget) r_.Fail("estimator.budget_ms", "give either generations or budget_ms, not both");
+    if (has_generations) e->budget = estimation::FrameBudget::Generations(1);
+    if (has_budget) e->budget = estimation::FrameBudget::Seconds(1.0);
+    ReadFields(r_, n, "estimator.", table, e);
   }
 
   void Controller(const YAML::Node& root, control::ControllerOptions* c) {
-    const YAML::Node n = r_.Map(root, "controller", "controller",
-                                {"kp_surge_v_per_m", "kp_yaw_v_per_rad", "kp_heave_v_per_m",
-                                 "sway_band_m", "sway_on_offset_v", "dead_band_v", "sway_law",
-                                 "kp_sway_v_per_m", "kd_sway_v_s_per_m", "sway_max_offset_v"});
-    auto nn = [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); };
-    r_.Maybe(n, "kp_surge_v_per_m", "controller.", &c->kp_surge_v_per_m, nn);
-    r_.Maybe(n, "kp_yaw_v_per_rad", "controller.", &c->kp_yaw_v_per_rad, nn);
-    r_.Maybe(n, "kp_heave_v_per_m", "controller.", &c->kp_heave_v_per_m, nn);
-    r_.Maybe(n, "sway_band_m", "controller.", &c->sway_band_m, nn);
-    r_.Maybe(n, "sway_on_offset_v", "controller.", &c->sway_on_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "dead_band_v", "controller.", &c->dead_band_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.4); });
-    r_.Maybe(n, "sway_law", "controller.", &c->sway_law, [&](const YAML::Node& x, const std::string& f) {
-      return r_.Choice(x, f, {"on_off", "pd"}) == 0 ? control::SwayLaw::kOnOff : control::SwayLaw::kPd;
-    });
-    r_.Maybe(n, "kp_sway_v_per_m", "controller.", &c->kp_sway_v_per_m, nn);
-    r_.Maybe(n, "kd_sway_v_s_per_m", "controller.", &c->kd_sway_v_s_per_m, nn);
-    r_.Maybe(n, "sway_max_offset_v", "controller.", &c->sway_max_offset_v, [&](const YAML::Node& x, const std::string& f) {
-      const double v = r_.InRange(x, f, 0.0, 2.5);
-      if (!(v > 0.0)) r_.Fail(f, "must be > 0" + YamlReader::LineOf(x));
-      return v;
-    });
+    ReadSection(r_, root, "controller", control::ControllerFields(), c);
   }
 
   void Docking(const YAML::Node& root, docking::DockingOptions* d) {
-    const YAML::Node n = r_.Map(
-        root, "docking", "docking",
-        {"servo_x_m", "docked_x_m", "y_m", "z_m", "yaw_deg", "tolerance_m", "start_x_tolerance_m", "stable_periods",
-         "x_rate_mps", "docked_x_tolerance_m", "docked_periods", "detect_fitness", "detect_frames",
-         "approach_surge_v", "lost_timeout_s", "safe_hold_s", "back_off_s", "back_off_surge_v", "max_pose_age_ms",
-         "search_bearing_deg", "search_s", "search_yaw_offset_v", "search_turned_deg", "search_sway_offset_v",
-         "search_yaw_band_deg", "search_yaw_rate_deg_s", "search_turning_deg_s", "no_progress_s", "max_docking_attempts",
-         "approach_timeout_s", "approach_hold", "approach_hold_fitness", "approach_hold_min_cover"});
-    const std::string p = "docking.";
-    auto num = [&](const YAML::Node& x, const std::string& f) { return r_.Number(x, f); };
-    auto pos = [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f); };
-    auto nn = [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); };
-    auto volts = [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 5.0); };
-    auto count = [&](const YAML::Node& x, const std::string& f) {
-      const long long v = r_.Integer(x, f);
-      if (v < 1 || v > 1000) r_.Fail(f, "must be in 1..1000");
-      return static_cast<int>(v);
-    };
-    r_.Maybe(n, "servo_x_m", p, &d->servo_x_m, pos);
-    r_.Maybe(n, "docked_x_m", p, &d->docked_x_m, pos);
-    r_.Maybe(n, "y_m", p, &d->y_m, num);
-    r_.Maybe(n, "z_m", p, &d->z_m, num);
-    double yaw_deg = d->yaw_rad / kDeg;
-    r_.Maybe(n, "yaw_deg", p, &yaw_deg, num);
-    d->yaw_rad = yaw_deg * kDeg;
-    r_.Maybe(n, "tolerance_m", p, &d->tolerance_m, pos);
-    r_.Maybe(n, "start_x_tolerance_m", p, &d->start_x_tolerance_m, pos);
-    r_.Maybe(n, "stable_periods", p, &d->stable_periods, count);
-    r_.Maybe(n, "x_rate_mps", p, &d->x_rate_mps, pos);
-    r_.Maybe(n, "docked_x_tolerance_m", p, &d->docked_x_tolerance_m, pos);
-    r_.Maybe(n, "docked_periods", p, &d->docked_periods, count);
-    r_.Maybe(n, "detect_fitness", p, &d->detect_fitness,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
-    r_.Maybe(n, "detect_frames", p, &d->detect_frames, count);
-    r_.Maybe(n, "approach_surge_v", p, &d->approach_surge_v, volts);
-    r_.Maybe(n, "lost_timeout_s", p, &d->lost_timeout_s, pos);
-    r_.Maybe(n, "safe_hold_s", p, &d->safe_hold_s, nn);
-    r_.Maybe(n, "back_off_s", p, &d->back_off_s, nn);
-    r_.Maybe(n, "back_off_surge_v", p, &d->back_off_surge_v, volts);
-    r_.Maybe(n, "max_pose_age_ms", p, &d->max_pose_age_s,
-             [&](const YAML::Node& x, const std::string& f) { return 1e-3 * r_.InRange(x, f, 1.0, 1000.0); });
-    r_.Maybe(n, "search_bearing_deg", p, &d->search_bearing_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 90.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_s", p, &d->search_s, nn);
-    r_.Maybe(n, "search_yaw_offset_v", p, &d->search_yaw_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "search_turned_deg", p, &d->search_turned_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 90.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_sway_offset_v", p, &d->search_sway_offset_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.5); });
-    r_.Maybe(n, "search_yaw_band_deg", p, &d->search_yaw_band_rad,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 180.0) * M_PI / 180.0; });
-    r_.Maybe(n, "search_yaw_rate_deg_s", p, &d->search_yaw_rate_rad_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.Positive(x, f) * M_PI / 180.0; });
-    r_.Maybe(n, "search_turning_deg_s", p, &d->search_turning_rad_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f) * M_PI / 180.0; });
-    r_.Maybe(n, "no_progress_s", p, &d->no_progress_s, pos);
-    r_.Maybe(n, "max_docking_attempts", p, &d->max_docking_attempts, count);
-    r_.Maybe(n, "approach_timeout_s", p, &d->approach_timeout_s, nn);  // 0: no limit
-    // Beyond the paper (docs/control.md "Sway and yaw hold during the approach"); off by default.
-    r_.Maybe(n, "approach_hold", p, &d->approach_hold, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "approach_hold_fitness", p, &d->approach_hold_fitness,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, -1.0, 1.0); });
-    r_.Maybe(n, "approach_hold_min_cover", p, &d->approach_hold_min_cover,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
+    ReadSection(r_, root, "docking", docking::DockingFields(), d);
   }
 
-  void Image(const YAML::Node& root, sim::ImageParams* im) {
-    const YAML::Node n = r_.Map(root, "image", "image", {"turbidity", "light_gain", "leds", "noise_sigma"});
-    r_.Maybe(n, "turbidity", "image.", &im->turbidity,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 1.0); });
-    r_.Maybe(n, "light_gain", "image.", &im->light_gain,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 10.0); });
-    r_.Maybe(n, "leds", "image.", &im->leds, [&](const YAML::Node& x, const std::string& f) { return r_.Bool(x, f); });
-    r_.Maybe(n, "noise_sigma", "image.", &im->noise_sigma,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 40.0); });
-  }
+  void Image(const YAML::Node& root, sim::ImageParams* im) { ReadSection(r_, root, "image", sim::ImageFields(), im); }
 
   void Thruster(const YAML::Node& root, sim::ThrusterParams* t) {
-    const YAML::Node n = r_.Map(root, "thruster", "thruster", {"dead_band_v", "time_constant_s"});
-    r_.Maybe(n, "dead_band_v", "thruster.", &t->dead_band_v,
-             [&](const YAML::Node& x, const std::string& f) { return r_.InRange(x, f, 0.0, 2.0); });
-    r_.Maybe(n, "time_constant_s", "thruster.", &t->time_constant_s,
-             [&](const YAML::Node& x, const std::string& f) { return r_.NonNegative(x, f); });  // 0: no lag
+    ReadSection(r_, root, "thruster", sim::ThrusterFields(), t);
   }
 
   sim::Vec6 Six(const YAML::Node& n, const std::string& f) {
@@ -333,16 +221,12 @@ class ScenarioParser {
       r_.Maybe(c, "period_s", f, &cp.period_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
       r_.Maybe(c, "correlation_time_s", f, &cp.correlation_time_s, [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); });
     }
-    r_.ForEachMap(n, "bubbles", "disturbances.bubbles",
-                  {"start_s", "duration_s", "rate_per_s", "radius_min_m", "radius_max_m", "rise_speed_mps"},
-                  [&](const YAML::Node& b, const std::string& f) {
+    std::vector<std::string> bubble_keys = {"start_s", "duration_s"};
+    for (const std::string& k : FileKeys(BubblesFields())) bubble_keys.push_back(k);
+    r_.ForEachMap(n, "bubbles", "disturbances.bubbles", bubble_keys, [&](const YAML::Node& b, const std::string& f) {
       sim::ImageDisturbanceParams::Bubbles bp;
       bp.when = Window(b, f);
-      auto pos = [&](const YAML::Node& x, const std::string& g) { return r_.Positive(x, g); };
-      r_.Maybe(b, "rate_per_s", f + ".", &bp.rate_per_s, pos);
-      r_.Maybe(b, "radius_min_m", f + ".", &bp.radius_min_m, pos);
-      r_.Maybe(b, "radius_max_m", f + ".", &bp.radius_max_m, pos);
-      r_.Maybe(b, "rise_speed_mps", f + ".", &bp.rise_speed_mps, pos);
+      ReadFields(r_, b, f + ".", BubblesFields(), &bp);
       if (bp.radius_max_m < bp.radius_min_m) r_.Fail(f + ".radius_max_m", "must not be below radius_min_m");
       s->image_disturbances.bubbles.push_back(bp);
     });
@@ -509,7 +393,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
 Scenario ParseScenario(const std::string& text, const std::string& source) { return ParseScenario(text, source, {}); }
 
 Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& overrides) {
-  return ParseScenario(ReadFileBytes(path), path, overrides);
+  return ParseScenario(io::ReadFileBytes(path), path, overrides);
 }
 
 Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
@@ -526,74 +410,21 @@ std::string FormatScenario(const Scenario& s) {
   e << YAML::Key << "seed" << YAML::Value << s.seed;
   EmitPose(e, "start", s.start_W_T_H);
   EmitPose(e, "marker_pose", s.world.station.W_T_M);
+  // The estimator's kind, then the one of its alternative budget keys in force, then the rest.
+  const params::Table<sim::EstimatorConfig>& estimator_fields = pipeline::EstimatorFields();
   e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "kind" << YAML::Value << estimation::EstimatorKindName(s.estimator.kind);
+  WriteField(e, estimator_fields.front(), s.estimator);
   if (s.estimator.budget.generations > 0) {
     e << YAML::Key << "generations" << YAML::Value << s.estimator.budget.generations;
   } else {
     e << YAML::Key << "budget_ms" << YAML::Value << 1e3 * s.estimator.budget.budget_s;
   }
-  e << YAML::Key << "latency_ms" << YAML::Value << 1e3 * s.estimator.latency_s;
-  e << YAML::Key << "dof" << YAML::Value << s.estimator.options.space.dim();
-  e << YAML::Key << "refine" << YAML::Value << s.estimator.options.refine_enabled;
-  e << YAML::Key << "motion_prediction" << YAML::Value << s.estimator.options.prediction.enabled;
-  e << YAML::Key << "threads" << YAML::Value << s.estimator.options.threads;
-  e << YAML::Key << "colour_masks" << YAML::Value << (s.estimator.options.mask.adaptive ? "adaptive" : "fixed");
+  WriteFields(e, estimator_fields, s.estimator, 1);
   e << YAML::EndMap;
-  const auto& c = s.controller;
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "kp_surge_v_per_m" << YAML::Value << c.kp_surge_v_per_m
-    << YAML::Key << "kp_yaw_v_per_rad" << YAML::Value << c.kp_yaw_v_per_rad
-    << YAML::Key << "kp_heave_v_per_m" << YAML::Value << c.kp_heave_v_per_m
-    << YAML::Key << "sway_band_m" << YAML::Value << c.sway_band_m
-    << YAML::Key << "sway_on_offset_v" << YAML::Value << c.sway_on_offset_v
-    << YAML::Key << "dead_band_v" << YAML::Value << c.dead_band_v
-    << YAML::Key << "sway_law" << YAML::Value << (c.sway_law == control::SwayLaw::kPd ? "pd" : "on_off")
-    << YAML::Key << "kp_sway_v_per_m" << YAML::Value << c.kp_sway_v_per_m
-    << YAML::Key << "kd_sway_v_s_per_m" << YAML::Value << c.kd_sway_v_s_per_m
-    << YAML::Key << "sway_max_offset_v" << YAML::Value << c.sway_max_offset_v << YAML::EndMap;
-  const auto& d = s.docking;
-  e << YAML::Key << "docking" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "servo_x_m" << YAML::Value << d.servo_x_m
-    << YAML::Key << "docked_x_m" << YAML::Value << d.docked_x_m
-    << YAML::Key << "y_m" << YAML::Value << d.y_m << YAML::Key << "z_m" << YAML::Value << d.z_m
-    << YAML::Key << "yaw_deg" << YAML::Value << d.yaw_rad / kDeg
-    << YAML::Key << "tolerance_m" << YAML::Value << d.tolerance_m
-    << YAML::Key << "start_x_tolerance_m" << YAML::Value << d.start_x_tolerance_m
-    << YAML::Key << "stable_periods" << YAML::Value << d.stable_periods
-    << YAML::Key << "x_rate_mps" << YAML::Value << d.x_rate_mps
-    << YAML::Key << "docked_x_tolerance_m" << YAML::Value << d.docked_x_tolerance_m
-    << YAML::Key << "docked_periods" << YAML::Value << d.docked_periods
-    << YAML::Key << "detect_fitness" << YAML::Value << d.detect_fitness
-    << YAML::Key << "detect_frames" << YAML::Value << d.detect_frames
-    << YAML::Key << "approach_surge_v" << YAML::Value << d.approach_surge_v
-    << YAML::Key << "lost_timeout_s" << YAML::Value << d.lost_timeout_s
-    << YAML::Key << "safe_hold_s" << YAML::Value << d.safe_hold_s
-    << YAML::Key << "back_off_s" << YAML::Value << d.back_off_s
-    << YAML::Key << "back_off_surge_v" << YAML::Value << d.back_off_surge_v
-    << YAML::Key << "max_pose_age_ms" << YAML::Value << 1e3 * d.max_pose_age_s
-    << YAML::Key << "search_bearing_deg" << YAML::Value << d.search_bearing_rad * 180.0 / M_PI
-    << YAML::Key << "search_s" << YAML::Value << d.search_s
-    << YAML::Key << "search_yaw_offset_v" << YAML::Value << d.search_yaw_offset_v
-    << YAML::Key << "search_turned_deg" << YAML::Value << d.search_turned_rad * 180.0 / M_PI
-    << YAML::Key << "search_sway_offset_v" << YAML::Value << d.search_sway_offset_v
-    << YAML::Key << "search_yaw_band_deg" << YAML::Value << d.search_yaw_band_rad * 180.0 / M_PI
-    << YAML::Key << "search_yaw_rate_deg_s" << YAML::Value << d.search_yaw_rate_rad_s * 180.0 / M_PI
-    << YAML::Key << "search_turning_deg_s" << YAML::Value << d.search_turning_rad_s * 180.0 / M_PI
-    << YAML::Key << "no_progress_s" << YAML::Value << d.no_progress_s
-    << YAML::Key << "max_docking_attempts" << YAML::Value << d.max_docking_attempts
-    << YAML::Key << "approach_timeout_s" << YAML::Value << d.approach_timeout_s
-    << YAML::Key << "approach_hold" << YAML::Value << d.approach_hold
-    << YAML::Key << "approach_hold_fitness" << YAML::Value << d.approach_hold_fitness
-    << YAML::Key << "approach_hold_min_cover" << YAML::Value << d.approach_hold_min_cover << YAML::EndMap;
-  e << YAML::Key << "image" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "turbidity" << YAML::Value << s.image.turbidity
-    << YAML::Key << "light_gain" << YAML::Value << s.image.light_gain
-    << YAML::Key << "leds" << YAML::Value << s.image.leds
-    << YAML::Key << "noise_sigma" << YAML::Value << s.image.noise_sigma << YAML::EndMap;
-  e << YAML::Key << "thruster" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "dead_band_v" << YAML::Value << s.thruster.dead_band_v
-    << YAML::Key << "time_constant_s" << YAML::Value << s.thruster.time_constant_s << YAML::EndMap;
+  WriteSection(e, "controller", control::ControllerFields(), s.controller);
+  WriteSection(e, "docking", docking::DockingFields(), s.docking);
+  WriteSection(e, "image", sim::ImageFields(), s.image);
+  WriteSection(e, "thruster", sim::ThrusterFields(), s.thruster);
   // The preset, then only the lists the scenario changed (a preset's own values would lose
   // digits at the emitter's precision and no longer reproduce the run exactly).
   e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap << YAML::Key << "preset" << YAML::Value << s.vehicle_preset;
@@ -635,10 +466,8 @@ std::string FormatScenario(const Scenario& s) {
   for (const auto& b : s.image_disturbances.bubbles) {
     e << YAML::BeginMap;
     EmitWindow(e, b.when);
-    e << YAML::Key << "rate_per_s" << YAML::Value << b.rate_per_s
-      << YAML::Key << "radius_min_m" << YAML::Value << b.radius_min_m
-      << YAML::Key << "radius_max_m" << YAML::Value << b.radius_max_m
-      << YAML::Key << "rise_speed_mps" << YAML::Value << b.rise_speed_mps << YAML::EndMap;
+    WriteFields(e, BubblesFields(), b);
+    e << YAML::EndMap;
   }
   e << YAML::EndSeq;
   e << YAML::Key << "occluders" << YAML::Value << YAML::BeginSeq;
@@ -728,4 +557,4 @@ std::string FormatScenario(const Scenario& s) {
   return std::string(e.c_str()) + "\n";
 }
 
-}  // namespace stereodock::io
+}  // namespace stereodock::sim

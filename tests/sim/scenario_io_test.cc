@@ -1,6 +1,6 @@
 // Scenario files: every shipped scenario loads and round-trips through the resolved-scenario
 // writer; each kind of bad file fails with the file and the field named.
-#include "stereodock/io/scenario_io.h"
+#include "stereodock/sim/scenario_io.h"
 
 #include <cmath>
 #include <filesystem>
@@ -12,7 +12,7 @@
 #include "stereodock/io/file_util.h"
 #include "stereodock_source_dir.h"
 
-namespace stereodock::io {
+namespace stereodock::sim {
 namespace {
 
 const std::string kData = STEREODOCK_TEST_DATA_DIR "/scenarios/";
@@ -107,7 +107,7 @@ TEST(ScenarioIoTest, MissingFileIsNamed) {
 // the reader (it was an "internal error" from the renderer's options before).
 TEST(ScenarioIoTest, NoiseBeyondTheRenderersRangeIsNamed) {
   const std::string path = STEREODOCK_SOURCE_DIR "/scenarios/stress/noise-32.yaml";
-  std::string text = ReadFileBytes(path);
+  std::string text = io::ReadFileBytes(path);
   const std::size_t at = text.find("noise_sigma: 32");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 15, "noise_sigma: 48");
@@ -149,6 +149,34 @@ TEST(ScenarioIoTest, MotionPredictionIsReadWrittenBackAndChecked) {
     ADD_FAILURE() << "motion_prediction: 3 loaded";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "estimator.motion_prediction") << e.what();
+  }
+}
+
+// The estimator's budget keys are alternatives (pipeline/estimator_fields.h): the one given
+// sets the mode, and the resolved scenario writes only it.
+TEST(ScenarioIoTest, EitherBudgetIsReadAndOnlyItIsWrittenBack) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n";
+  const sim::Scenario timed = ParseScenario(head + "estimator: {budget_ms: 25, dof: 4}\n", "t.yaml");
+  EXPECT_EQ(timed.estimator.budget.generations, 0);
+  EXPECT_DOUBLE_EQ(timed.estimator.budget.budget_s, 0.025);
+  EXPECT_EQ(timed.estimator.options.space.dof, estimation::SearchDof::kFour);
+  const std::string resolved = FormatScenario(timed);
+  EXPECT_NE(resolved.find("budget_ms: 25\n"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("generations"), std::string::npos) << resolved;
+  EXPECT_EQ(FormatScenario(ParseScenario(resolved, "resolved.yaml")), resolved);
+  const sim::Scenario counted = ParseScenario(head + "estimator: {generations: 12}\n", "t.yaml");
+  EXPECT_EQ(counted.estimator.budget.generations, 12);
+  EXPECT_EQ(FormatScenario(counted).find("budget_ms"), std::string::npos);
+  for (const auto& [yaml, field] : {std::pair{"estimator: {generations: 0}", "estimator.generations"},
+                                    std::pair{"estimator: {budget_ms: 0}", "estimator.budget_ms"},
+                                    std::pair{"estimator: {dof: 5}", "estimator.dof"},
+                                    std::pair{"estimator: {threads: 65}", "estimator.threads"}}) {
+    try {
+      ParseScenario(head + yaml + "\n", "bad.yaml");
+      ADD_FAILURE() << yaml << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
   }
 }
 
@@ -349,4 +377,4 @@ TEST(ScenarioIoTest, BadMismatchValuesAreNamed) {
 }
 
 }  // namespace
-}  // namespace stereodock::io
+}  // namespace stereodock::sim
