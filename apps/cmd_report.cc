@@ -23,7 +23,9 @@
 #include "apps/commands.h"
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
+#include "stereodock/io/file_util.h"
 #include "stereodock/io/scenario_io.h"
+#include "stereodock/io/yaml_overrides.h"
 #include "stereodock/optim/full_search.h"
 #include "stereodock/render/scene_renderer.h"
 #include "stereodock/report/experiment_stats.h"
@@ -31,7 +33,10 @@
 #include "stereodock/report/paper_differences.h"
 #include "stereodock/report/paper_method.h"
 #include "stereodock/report/pooled_error.h"
+#include "stereodock/report/parallel_runs.h"
 #include "stereodock/report/run_summary.h"
+#include "stereodock/report/scenario_run.h"
+#include "stereodock/report/suite_run.h"
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
 #include "stereodock/sim/closed_loop.h"
@@ -50,9 +55,16 @@ struct ReportArgs {
   int seeds = 20;
   int disturbed_seeds = 5;
   int threads = 2;
-  std::string suite = "paper";  ///< paper (docs/results.md) or stress (docs/stress.md)
+  std::string suite = "paper";  ///< paper (docs/results.md), stress (docs/stress.md), mismatch, or a suite file
   int stress_seeds = 20;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE on every run of a suite file
+  bool no_plots = false;
 };
+
+// A --suite value naming a suite file rather than one of the built-in reports.
+bool IsSuiteFile(const std::string& suite) {
+  return suite.find('/') != std::string::npos || fs::path(suite).extension() == ".yaml";
+}
 
 // Regulation statistics are over t >= this (after settling).
 constexpr double kRegulationSettleS = 15.0;
@@ -106,28 +118,12 @@ MismatchRunStats MismatchStats(const std::vector<sim::TelemetryRow>& rows) {
 void RunJob(Job* job, const std::string& scenarios_dir) {
   sim::Scenario s = io::LoadScenario(scenarios_dir + "/" + job->scenario + ".yaml");
   if (job->paper_method) s = report::WithPaperEstimatorAlone(s);
-  s.seed = job->seed;
-  s.disturbances.current.seed = s.seed * 7919 + 1;
-  fs::create_directories(job->dir);
-  sim::ClosedLoop loop(s, geometry::StereoRig::Default());
-  std::ofstream csv(job->dir / "telemetry.csv");
-  csv << sim::CsvHeader() << '\n';
-  std::vector<sim::TelemetryRow> rows;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!loop.Finished()) {
-    rows.push_back(loop.Step());
-    csv << sim::FormatCsvRow(rows.back()) << '\n';
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  csv.close();
-  std::ofstream ev(job->dir / "events.log");
-  for (const auto& e : loop.events()) ev << std::fixed << std::setprecision(3) << e.t_s << "  " << e.kind << ": " << e.text << '\n';
-  job->summary = report::Summarize(s, rows, loop.events(), loop.outcome(),
-                                   loop.state_machine().first_detection_time_s(), wall);
-  job->samples = report::CollectEstimationSamples(rows);
-  job->regulation = report::SummarizeRegulation(rows, kRegulationSettleS);
-  job->mismatch = MismatchStats(rows);
-  std::ofstream(job->dir / "summary.json") << report::ToJson(job->summary).dump(2) << '\n';
+  const report::ScenarioRun run = report::RunScenario(report::WithSeed(s, job->seed), geometry::StereoRig::Default(),
+                                                      job->dir.string());
+  job->summary = run.summary;
+  job->samples = report::CollectEstimationSamples(run.rows);
+  job->regulation = report::SummarizeRegulation(run.rows, kRegulationSettleS);
+  job->mismatch = MismatchStats(run.rows);
   if (job->plots) RunPlotScript("plot_run.py", {job->dir.string(), "--title", s.name + (job->paper_method ? " (paper's method alone)" : "")});
 }
 
@@ -230,20 +226,12 @@ void AddJob(Jobs* jobs, const ReportArgs& a, const std::string& scenario, std::u
 // Checks every scenario before anything runs, then runs the jobs on a.threads threads.
 void RunJobs(const Jobs& jobs, const ReportArgs& a) {
   for (const auto& j : jobs) io::LoadScenario(a.scenarios + "/" + j->scenario + ".yaml");
-  std::atomic<std::size_t> next{0};
-  std::mutex print;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      RunJob(jobs[i].get(), a.scenarios);
-      std::lock_guard<std::mutex> lock(print);
-      std::cerr << "[" << i + 1 << "/" << jobs.size() << "] " << KeyOf(jobs[i]->scenario, jobs[i]->paper_method)
-                << " seed " << jobs[i]->seed << ": "
-                << jobs[i]->summary.outcome << "\n";
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, a.threads); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  report::RunOnThreads(
+      jobs.size(), a.threads, [&](std::size_t i) { RunJob(jobs[i].get(), a.scenarios); },
+      [&](std::size_t i) {
+        std::cerr << "[" << i + 1 << "/" << jobs.size() << "] " << KeyOf(jobs[i]->scenario, jobs[i]->paper_method)
+                  << " seed " << jobs[i]->seed << ": " << jobs[i]->summary.outcome << "\n";
+      });
 }
 
 // The stress suite (issue 4): closed-loop docking at the worst severity of each disturbance
@@ -773,6 +761,45 @@ int RunReport(const ReportArgs& a) {
   return 0;
 }
 
+// A suite file (report/suite_run.h, docs/suites.md): its runs under OUT/runs/, OUT/NAME.csv
+// (one row per run) and OUT/NAME.md (one row per cell, also printed; and written to --doc
+// when given). `seeds_given`: --seeds was on the command line; `out_given`: --out was.
+int RunSuiteFile(const ReportArgs& a, bool seeds_given, bool out_given, bool doc_given) {
+  const report::SuiteConfig config = report::LoadSuite(a.suite, a.scenarios);
+  report::SuiteOptions o;
+  o.seeds = seeds_given ? a.seeds : 0;
+  o.overrides = io::ParseYamlOverrides(a.sets);
+  o.threads = a.threads;
+  const fs::path out = out_given ? fs::path(a.out) : fs::path("out/suites") / config.name;
+  o.runs_dir = (out / "runs").string();
+  if (!a.no_plots)
+    o.plot = [](const std::string& dir, const std::string& title) {
+      const std::string problem = RunPlotScript("plot_run.py", {dir, "--title", title});
+      if (!problem.empty()) std::cerr << "warning: plots not written: " << problem << "\n";
+    };
+  o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  const report::SuitePlan plan = report::PlanSuite(config, a.suite, o);  // every scenario checked first
+  MakeOutputDir(out.string());
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<report::SuiteRunResult> runs = report::RunSuite(config, plan, o);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report::SuiteDocInfo info;
+  info.suite_path = a.suite;
+  info.sets = a.sets;
+  info.revision = SourceRevision();
+  // The command without the options that change nothing in the files (--out, --threads, --no-plots).
+  info.command = "stereodock report --suite " + a.suite + (seeds_given ? " --seeds " + std::to_string(a.seeds) : "") +
+                 SetArguments(a.sets);
+  const std::string md = report::FormatSuiteMarkdown(config, plan, runs, info);
+  io::WriteFileBytes((out / (config.name + ".csv")).string(), report::FormatSuiteCsv(config, plan, runs), "--out");
+  io::WriteFileBytes((out / (config.name + ".md")).string(), md, "--out");
+  if (doc_given) io::WriteFileBytes(a.doc, md, "--doc");
+  std::cout << md;
+  std::cerr << "wrote " << (out / (config.name + ".md")).string() << " and " << config.name << ".csv (" << plan.runs
+            << " runs, " << F(wall_s / 60.0) << " min)\n";
+  return 0;
+}
+
 // The merge of sweep shards into `out`: the files of the whole sweep, then its plots.
 int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
   const report::MergedSweep merged = report::MergeSweepShards(dirs);
@@ -802,9 +829,10 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--suite", args->suite,
                   "paper: the paper's experiments (docs/results.md); stress: docking at the worst severities that still "
                   "dock, scenarios/stress/ (docs/stress.md); mismatch: dock-front with and without the typical "
-                  "calibration and marker mismatch, --seeds seeds each (docs/mismatch.md)")
-      ->check(CLI::IsMember({"paper", "stress", "mismatch"}))
+                  "calibration and marker mismatch, --seeds seeds each (docs/mismatch.md); or a suite file (a path, "
+                  "or a name ending in .yaml: suites/*.yaml, docs/suites.md), --seeds replacing its seeds")
       ->capture_default_str();
+  AddSetOption(sub, &args->sets);
   sub->add_option("--stress-seeds", args->stress_seeds, "seeds per stress scenario")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -814,13 +842,18 @@ Command AddReportCommand(CLI::App& app) {
                   "merge the shard directories of a sweep (`stereodock sweep FILE --shard K/N --out DIR`) into "
                   "--out: the files of the whole sweep (docs/campaigns.md)")
       ->expected(1, -1);
-  sub->add_flag("--no-plots", *no_plots, "with --merge: skip the matplotlib plots");
+  sub->add_flag("--no-plots", *no_plots, "with --merge or a suite file: skip the matplotlib plots");
   return {sub, [args, sub, merge, no_plots] {
             if (sub->count("--merge")) {
               if (!sub->count("--out")) throw InputError("--merge", "--out", "must be given: the directory for the merged files");
               return RunMerge(*merge, args->out, !*no_plots);
             }
             ReportArgs a = *args;
+            a.no_plots = *no_plots;
+            if (IsSuiteFile(a.suite)) return RunSuiteFile(a, sub->count("--seeds") > 0, sub->count("--out") > 0, sub->count("--doc") > 0);
+            if (a.suite != "paper" && a.suite != "stress" && a.suite != "mismatch")
+              throw InputError(a.suite, "--suite", "must be paper, stress, mismatch or a suite file (a path or NAME.yaml)");
+            if (!a.sets.empty()) throw InputError(a.suite, "--set", "only with a suite file (--suite FILE)");
             if (a.suite == "stress" && sub->count("--doc") == 0) a.doc = "docs/stress.md";
             if (a.suite == "mismatch" && sub->count("--doc") == 0) a.doc = (fs::path(a.out) / "mismatch.md").string();
             return RunReport(a);

@@ -41,7 +41,7 @@ stereodock_module(io
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report
-  PUBLIC stereodock_estimation stereodock_geometry stereodock_io stereodock_marker
+  PUBLIC stereodock_docking stereodock_estimation stereodock_geometry stereodock_io stereodock_marker
          stereodock_pipeline stereodock_render stereodock_sim stereodock_world opencv_core
          nlohmann_json::nlohmann_json
   PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc)

@@ -1,13 +1,11 @@
 // A sweep's cells, their run on threads, and the text of the files `stereodock sweep` writes.
 #include "stereodock/report/sweep_output.h"
 
-#include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include "stereodock/io/file_util.h"
+#include "stereodock/report/parallel_runs.h"
 
 namespace stereodock::report {
 
@@ -22,22 +20,15 @@ std::vector<std::vector<CellResult>> RunSweepCells(
     const SweepEvaluator& evaluator, const SweepConfig& config, const std::vector<SweepCell>& cells,
     int threads, const std::function<void(std::size_t, const std::vector<CellResult>&)>& progress) {
   std::vector<std::vector<CellResult>> results(cells.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex progress_mutex;
-  auto work = [&] {
-    for (std::size_t i = next++; i < cells.size(); i = next++) {
-      const DisturbanceSpec& spec = config.disturbances[cells[i].disturbance];
-      results[i] = evaluator.Evaluate(spec, spec.severities[cells[i].severity]);
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(i, results[i]);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  RunOnThreads(
+      cells.size(), threads,
+      [&](std::size_t i) {
+        const DisturbanceSpec& spec = config.disturbances[cells[i].disturbance];
+        results[i] = evaluator.Evaluate(spec, spec.severities[cells[i].severity]);
+      },
+      [&](std::size_t i) {
+        if (progress) progress(i, results[i]);
+      });
   return results;
 }
 
