@@ -171,5 +171,16 @@ TEST(SuiteTest, TheShippedSuitesParseAndPlan) {
   }
 }
 
+TEST(SuiteTest, DocsSuitesListsEveryMetric) {
+  const std::string doc = testing::ReadText(STEREODOCK_SOURCE_DIR "/docs/suites.md");
+  ASSERT_FALSE(doc.empty());
+  for (const MetricInfo& m : Metrics()) {
+    std::string quoted = "`";
+    quoted += m.name;
+    quoted += '`';
+    EXPECT_NE(doc.find(quoted), std::string::npos) << m.name << " is not in docs/suites.md";
+  }
+}
+
 }  // namespace
 }  // namespace stereodock::report

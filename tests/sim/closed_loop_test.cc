@@ -372,7 +372,7 @@ TEST(ClosedLoopTest, DocksWithABallOfEachSpheresColourBesideTheMarker) {
   EXPECT_EQ(r.summary.thrust_on_stale_pose, 0);
 }
 
-// The approach hold against coloured balls without the marker (scripts/check-hold-threshold.sh's
+// The approach hold against coloured balls without the marker (suites/check-hold-threshold.yaml's
 // distractor rows): the vehicle turned away from the station (yaw 180°) with a ball of each
 // sphere's colour 1.05 m ahead, not in the marker's layout. The best pose reaches F ≈ 0.32, above
 // the hold's 0.2, but one of its spheres always lies on nothing in a camera, so the second test
