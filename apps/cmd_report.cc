@@ -1,6 +1,8 @@
 // `stereodock report`: runs the paper's experiments (paper §6, Figs. 16–31) in simulation and writes
 // docs/results.md with a side-by-side table against the paper, plus the plots of one
 // representative run of each experiment. Runs are independent and spread over threads.
+// `stereodock report --suite FILE` runs a suite file (report/suite_run.h, docs/suites.md), and
+// `--all` every report and suite behind a figure of docs/.
 // `stereodock report --merge DIR... --out DIR` merges the shards of a sweep
 // (report/sweep_shard.h, docs/campaigns.md).
 #include <algorithm>
@@ -59,6 +61,7 @@ struct ReportArgs {
   int stress_seeds = 20;
   std::vector<std::string> sets;  ///< --set KEY=VALUE on every run of a suite file
   bool no_plots = false;
+  std::string doc_dir = "docs";   ///< --all: where results.md and stress.md go
 };
 
 // A --suite value naming a suite file rather than one of the built-in reports.
@@ -800,6 +803,84 @@ int RunSuiteFile(const ReportArgs& a, bool seeds_given, bool out_given, bool doc
   return 0;
 }
 
+// One step of `report --all`: a report or a suite that makes figures of docs/.
+struct AllStep {
+  std::string name;    ///< "paper", "stress", "mismatch", "suite NAME"
+  std::string writes;  ///< the document it writes
+  std::string feeds;   ///< the pages of docs/ whose figures come from it
+  std::function<int()> run;
+};
+
+// Every report and suite behind a figure of docs/, in the order --all runs them; `seeds_given`:
+// --seeds N replaces every step's seed counts (capping a suite's).
+std::vector<AllStep> AllSteps(const ReportArgs& a, bool seeds_given) {
+  std::vector<AllStep> steps;
+  ReportArgs paper = a, stress = a, mismatch = a;
+  paper.suite = "paper";
+  paper.out = a.out + "/paper";
+  paper.doc = a.doc_dir + "/results.md";
+  stress.suite = "stress";
+  stress.out = a.out + "/stress";
+  stress.doc = a.doc_dir + "/stress.md";
+  mismatch.suite = "mismatch";
+  mismatch.out = a.out + "/mismatch";
+  mismatch.doc = mismatch.out + "/mismatch.md";
+  mismatch.seeds = 20;  // docs/mismatch.md's
+  if (seeds_given) {
+    paper.disturbed_seeds = std::min(a.seeds, a.disturbed_seeds);
+    stress.stress_seeds = a.seeds;
+    mismatch.seeds = a.seeds;
+  }
+  steps.push_back({"paper", paper.doc, "docs/results.md (and README)", [paper] { return RunReport(paper); }});
+  steps.push_back({"stress", stress.doc, "docs/stress.md", [stress] { return RunReport(stress); }});
+  steps.push_back({"mismatch", mismatch.doc, "docs/mismatch.md", [mismatch] { return RunReport(mismatch); }});
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(STEREODOCK_SOURCE_DIR) / "suites"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    ReportArgs s = a;
+    s.suite = f.string();
+    const report::SuiteConfig config = report::LoadSuite(s.suite, a.scenarios);
+    s.out = a.out + "/suites/" + config.name;
+    std::string feeds;
+    for (const auto& d : config.docs) feeds += (feeds.empty() ? "" : ", ") + d;
+    steps.push_back({"suite " + config.name, s.out + "/" + config.name + ".md", feeds,
+                     [s, seeds_given] { return RunSuiteFile(s, seeds_given, true, false); }});
+  }
+  return steps;
+}
+
+// `report --all`: every step of AllSteps, each one's time printed, then the total; with
+// `list`, only what it would run.
+int RunAll(const ReportArgs& a, bool list, bool seeds_given) {
+  const std::vector<AllStep> steps = AllSteps(a, seeds_given);
+  if (list) {
+    std::cout << "stereodock report --all runs, in this order (code at " << SourceRevision() << "):\n";
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      std::cout << "  " << i + 1 << ". " << steps[i].name << ": writes " << steps[i].writes << " (figures of "
+                << steps[i].feeds << ")\n";
+    std::cout << "Not run by --all yet: the sweeps of docs/robustness.md (stereodock sweep sweeps/*.yaml), the "
+                 "validation tables (stereodock validate, docs/validation.md), the benchmarks (docs/benchmarks.md), "
+                 "the landscapes (stereodock landscape).\n";
+    return 0;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string times;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const auto t = std::chrono::steady_clock::now();
+    std::cerr << "=== [" << i + 1 << "/" << steps.size() << "] " << steps[i].name << "\n";
+    const int rc = steps[i].run();
+    const double min = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / 60.0;
+    times += "  " + steps[i].name + ": " + F(min) + " min, " + steps[i].writes + "\n";
+    if (rc != 0) return rc;
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+  std::cout << "stereodock report --all (code at " << SourceRevision() << ", " << a.threads << " runs in parallel):\n"
+            << times << "  in all: " << F(total) << " min\n";
+  return 0;
+}
+
 // The merge of sweep shards into `out`: the files of the whole sweep, then its plots.
 int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
   const report::MergedSweep merged = report::MergeSweepShards(dirs);
@@ -818,7 +899,9 @@ int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool 
 
 Command AddReportCommand(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* sub = app.add_subcommand("report", "run the paper's experiments in simulation and write docs/results.md");
+  CLI::App* sub = app.add_subcommand("report",
+                                     "run the paper's experiments in simulation and write docs/results.md, a suite "
+                                     "file (--suite FILE, docs/suites.md), or every report and suite behind docs/ (--all)");
   sub->add_option("--out", args->out, "directory for the runs")->capture_default_str();
   sub->add_option("--doc", args->doc, "the markdown report to write")->capture_default_str();
   sub->add_option("--scenarios", args->scenarios, "directory of the scenario files")->capture_default_str();
@@ -836,6 +919,15 @@ Command AddReportCommand(CLI::App& app) {
   sub->add_option("--stress-seeds", args->stress_seeds, "seeds per stress scenario")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  auto all = std::make_shared<bool>(false);
+  auto list = std::make_shared<bool>(false);
+  sub->add_flag("--all", *all,
+                "run every report and suite behind a figure of docs/ (paper, stress, mismatch, suites/*.yaml), "
+                "printing the time each takes; --seeds N replaces their seed counts; runs under --out (default "
+                "out/all), results.md and stress.md into --doc-dir");
+  sub->add_flag("--list", *list, "with --all: only list what it runs and what it writes");
+  sub->add_option("--doc-dir", args->doc_dir, "with --all: the directory for results.md and stress.md")
+      ->capture_default_str();
   auto merge = std::make_shared<std::vector<std::string>>();
   auto no_plots = std::make_shared<bool>(false);
   sub->add_option("--merge", *merge,
@@ -843,13 +935,20 @@ Command AddReportCommand(CLI::App& app) {
                   "--out: the files of the whole sweep (docs/campaigns.md)")
       ->expected(1, -1);
   sub->add_flag("--no-plots", *no_plots, "with --merge or a suite file: skip the matplotlib plots");
-  return {sub, [args, sub, merge, no_plots] {
+  return {sub, [args, sub, merge, no_plots, all, list] {
             if (sub->count("--merge")) {
               if (!sub->count("--out")) throw InputError("--merge", "--out", "must be given: the directory for the merged files");
               return RunMerge(*merge, args->out, !*no_plots);
             }
             ReportArgs a = *args;
             a.no_plots = *no_plots;
+            if (*all) {
+              if (!sub->count("--out")) a.out = "out/all";
+              if (sub->count("--suite") || sub->count("--doc") || !a.sets.empty())
+                throw InputError("--all", "--all", "runs every report and suite: not with --suite, --doc or --set");
+              return RunAll(a, *list, sub->count("--seeds") > 0);
+            }
+            if (*list) throw InputError("--list", "--list", "only with --all");
             if (IsSuiteFile(a.suite)) return RunSuiteFile(a, sub->count("--seeds") > 0, sub->count("--out") > 0, sub->count("--doc") > 0);
             if (a.suite != "paper" && a.suite != "stress" && a.suite != "mismatch")
               throw InputError(a.suite, "--suite", "must be paper, stress, mismatch or a suite file (a path or NAME.yaml)");

@@ -9,6 +9,7 @@
 # keeps it from steering on them. Was scripts/check-hold-threshold.sh (docs/suites.md).
 name: check-hold-threshold
 title: "The approach hold's threshold against views without the marker"
+docs: [docs/control.md, docs/robustness.md]
 seeds: 2
 scenarios:
   - dock-front

@@ -9,6 +9,7 @@
 # over frames, is not a suite column).
 name: compare-approach-hold
 title: "The approach hold under a lateral current and on the paper's starts"
+docs: [docs/control.md]
 seeds: 20
 scenarios:
   - {name: current-0.04, file: stress/current-0.03, set: ["disturbances.current.velocity_mps=[0.0, 0.04, 0.0]"]}

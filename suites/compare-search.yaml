@@ -9,6 +9,7 @@
 # scripts/compare-search.sh (docs/suites.md).
 name: compare-search
 title: "The search under a lateral current: default against yaw only"
+docs: [docs/docking.md]
 seeds: 20
 scenarios:
   - {name: current-0.04-off, file: stress/current-0.03, set: ["disturbances.current.velocity_mps=[0.0, 0.04, 0.0]"]}

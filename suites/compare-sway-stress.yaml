@@ -3,6 +3,7 @@
 # scripts/compare-sway-stress.sh (docs/suites.md). Other stress scenarios: add them below.
 name: compare-sway-stress
 title: "On/off against damped sway under stress"
+docs: [docs/control.md, docs/robustness.md]
 seeds: 20
 scenarios:
   - stress/bubbles-640

@@ -3,6 +3,7 @@
 # scripts/compare-sway.sh (docs/suites.md). Run: stereodock report --suite suites/compare-sway.yaml
 name: compare-sway
 title: "On/off against damped sway: the paper's starts and a 40 s regulation"
+docs: [docs/control.md]
 seeds: 10
 scenarios:
   - dock-front

@@ -4,6 +4,7 @@
 # searched too"). Was scripts/compare-yaw-push.sh (docs/suites.md).
 name: compare-yaw-push
 title: "Yaw pushes of growing size while regulating"
+docs: [docs/docking.md, docs/fitness.md]
 seeds: 1
 scenarios:
   - {name: push-yaw, file: regulate-push-yaw-30, set: [duration_s=30]}

@@ -209,7 +209,7 @@ void CheckUnique(const YamlReader& r, const std::vector<T>& items, const std::st
 SuiteConfig ParseSuite(const std::string& text, const std::string& path, const std::string& scenarios_dir) {
   const YamlReader r(path);
   const YAML::Node root = r.LoadMap(text);
-  r.CheckKeys(root, "", {"name", "title", "description", "seeds", "scenarios", "variants", "columns", "plots"});
+  r.CheckKeys(root, "", {"name", "title", "description", "docs", "seeds", "scenarios", "variants", "columns", "plots"});
   SuiteConfig c;
   c.name = fs::path(path).stem().string();
   r.Maybe(root, "name", "", &c.name, [&](const YAML::Node& x, const std::string& f) { return Name(r, x, f); });
@@ -218,6 +218,7 @@ SuiteConfig ParseSuite(const std::string& text, const std::string& path, const s
   r.Maybe(root, "description", "", &c.description, [&](const YAML::Node& x, const std::string& f) { return r.String(x, f); });
   r.Maybe(root, "seeds", "", &c.seeds, [&](const YAML::Node& x, const std::string& f) { return Seeds(r, x, f); });
   r.Maybe(root, "plots", "", &c.plots, [&](const YAML::Node& x, const std::string& f) { return r.Bool(x, f); });
+  ForEachString(r, root, "docs", "docs", [&](const YAML::Node& x, const std::string& f) { c.docs.push_back(r.String(x, f)); });
 
   const YAML::Node scenarios = r.List(root, "scenarios", "scenarios");
   if (scenarios.size() == 0) r.Fail("scenarios", "must list at least one scenario" + YamlReader::LineOf(root));

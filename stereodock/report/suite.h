@@ -43,6 +43,8 @@ struct SuiteConfig {
   std::vector<SuiteVariant> variants;  ///< never empty: one variant "default" when none is given
   std::vector<MetricSpec> columns;
   bool plots = false;       ///< the plots of each cell's first seed (scripts/plot_run.py)
+  /// The pages of docs/ whose figures this suite makes (`stereodock report --all --list`).
+  std::vector<std::string> docs;
 };
 
 /// Reads a suite from `text`; `path` names it in errors and is the base of relative scenario

@@ -62,5 +62,22 @@ TEST(CliSuite, ABadSuiteIsAOneLineErrorNamingTheFileAndTheFieldAndRunsNothing) {
   EXPECT_NE(set.err.find("--set"), std::string::npos) << set.err;
 }
 
+TEST(CliSuite, AllListsEveryReportAndEverySuiteFileWithTheDocsTheyFeed) {
+  const CliResult r = RunCli({"report", "--all", "--list"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* step : {"paper: writes docs/results.md", "stress: writes docs/stress.md", "mismatch: writes out/all/mismatch/"})
+    EXPECT_NE(r.out.find(step), std::string::npos) << step << " in\n" << r.out;
+  int suites = 0;
+  for (const auto& e : fs::directory_iterator(STEREODOCK_SOURCE_DIR "/suites")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++suites;
+    const std::string line = "suite " + e.path().stem().string() + ": writes out/all/suites/";
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << " in\n" << r.out;
+  }
+  EXPECT_GE(suites, 6);
+  EXPECT_EQ(r.out.find("(figures of )"), std::string::npos) << "every suite names the docs it feeds:\n" << r.out;
+  EXPECT_EQ(RunCli({"report", "--all", "--suite", "stress"}).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace stereodock::testing
