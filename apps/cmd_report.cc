@@ -6,18 +6,17 @@
 // `stereodock report --merge DIR... --out DIR` merges the shards of a sweep
 // (report/sweep_shard.h, docs/campaigns.md).
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <thread>
 
