@@ -34,6 +34,8 @@ find_package(CLI11 QUIET)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# Highway: the SIMD kernels' one library (docs/simd.md).
+find_package(hwy 1.0 REQUIRED)
 
 add_library(stereodock_warnings INTERFACE)
 target_compile_options(stereodock_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)

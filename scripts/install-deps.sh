@@ -15,7 +15,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  libeigen3-dev
+  libeigen3-dev libhwy-dev
   libopencv-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-calib3d-dev libopencv-videoio-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
