@@ -12,9 +12,3 @@ add_executable(stereodock_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_check/
 set_target_properties(stereodock_render_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(stereodock_render_check PRIVATE stereodock stereodock_warnings)
 
-# The SIMD library decision's prototype (bench/simd_choice_bench.cc, docs/simd.md): Highway
-# dispatches within one file; xsimd needs one file per architecture, compiled for it.
-target_link_libraries(stereodock_bench PRIVATE hwy::hwy)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simd_choice_xsimd_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simd_choice_xsimd_avx512.cc PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")

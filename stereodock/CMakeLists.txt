@@ -6,7 +6,8 @@
 include(${PROJECT_SOURCE_DIR}/cmake/StereodockModules.cmake)
 set(STEREODOCK_MODULE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
-stereodock_module(common)
+stereodock_module(common
+  PRIVATE hwy::hwy)
 stereodock_module(geometry
   PUBLIC Eigen3::Eigen)
 stereodock_module(marker
@@ -18,7 +19,7 @@ stereodock_module(optim
   PRIVATE stereodock_common)
 stereodock_module(estimation
   PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
-  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX)
+  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX hwy::hwy)
 stereodock_module(control
   PUBLIC stereodock_geometry)
 stereodock_module(docking

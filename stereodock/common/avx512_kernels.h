@@ -3,8 +3,9 @@
 // -Wmaybe-uninitialized report wherever they are inlined (GCC bug 105593, fixed in GCC 13).
 // A file's AVX-512 kernels sit between STEREODOCK_AVX512_KERNELS_BEGIN and
 // STEREODOCK_AVX512_KERNELS_END, which turn the two warnings off there and only there: the
-// one place the workaround is written (vision/hue_masks.cc, estimation/frame_guard.cc,
-// render/upsample.cc use it).
+// one place the workaround is written (vision/hue_masks.cc, render/upsample.cc and the
+// benchmark of the frame guard's former intrinsics use it; Highway's AVX-512 code, common/simd.h,
+// needs none).
 #pragma once
 
 #define STEREODOCK_PRAGMA_PUSH_UNINITIALIZED_ \

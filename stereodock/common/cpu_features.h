@@ -1,6 +1,7 @@
-// What the CPU can run, asked once per process (internal): the SIMD kernels of the renderer,
-// the colour masks, the fitness and the frame guard are chosen at run time with these, so one
-// build runs everywhere and every path gives the same bytes (docs/benchmarks.md).
+// What the CPU can run, asked once per process (internal): the hand-written SIMD kernels of the
+// renderer, the colour masks and the fitness are chosen at run time with these, so one build
+// runs everywhere and every path gives the same bytes (docs/benchmarks.md). Kernels ported to
+// the SIMD layer ask common/simd.h instead (docs/simd.md).
 #pragma once
 
 namespace stereodock::internal {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "stereodock/common/simd.h"
+
 namespace stereodock::estimation {
 namespace {
 
@@ -54,10 +56,9 @@ TEST(FrameGuardTest, HashSeesASinglePixelChange) {
   EXPECT_NE(FrameGuard::Hash(a), FrameGuard::Hash(b));
 }
 
-// The digest is one function of the bytes whatever path computes it (AVX-512 where the CPU
-// has it, SSE2/scalar otherwise): FNV-1a in eight interleaved 64-bit lanes over each row's
-// 64-byte blocks, the row's tail into lane 0, the lanes folded at the end; the mean the byte
-// mean. Written out plainly here and compared on widths with and without a tail and on a view.
+// The digest is one function of the bytes whatever SIMD target computes it (common/simd.h):
+// FNV-1a in eight interleaved 64-bit lanes over each row's 64-byte blocks, the row's tail into
+// lane 0, the lanes folded at the end; the mean the byte mean. Written out plainly here and compared on widths with and without a tail and on a view.
 std::uint64_t PlainDigest(const cv::Mat& m, double* mean) {
   constexpr std::uint64_t kPrime = 1099511628211ull;
   std::uint64_t h[8], total = 0;
@@ -82,20 +83,24 @@ std::uint64_t PlainDigest(const cv::Mat& m, double* mean) {
 }
 
 TEST(FrameGuardTest, DigestIsThePlainEightLaneFnvOnEveryPath) {
-  for (const int width : {640, 641, 21, 7}) {
-    cv::Mat a(13, width, CV_8UC3);
-    cv::RNG(width + 1).fill(a, cv::RNG::UNIFORM, 0, 256);
+  for (const simd::Target target : simd::AvailableTargets()) {
+    SCOPED_TRACE(simd::TargetName(target));
+    const simd::ScopedTarget scoped(target);
+    for (const int width : {640, 641, 21, 7}) {
+      cv::Mat a(13, width, CV_8UC3);
+      cv::RNG(width + 1).fill(a, cv::RNG::UNIFORM, 0, 256);
+      double mean = 0.0;
+      const std::uint64_t want = PlainDigest(a, &mean);
+      const FrameGuard::Digest got = FrameGuard::Digest8U(a);
+      EXPECT_EQ(got.hash, want) << width;
+      EXPECT_NEAR(got.mean, mean, 1e-9) << width;
+    }
+    cv::Mat big(20, 300, CV_8UC3);
+    cv::RNG(9).fill(big, cv::RNG::UNIFORM, 0, 256);
+    const cv::Mat view = big(cv::Rect(5, 3, 251, 11));
     double mean = 0.0;
-    const std::uint64_t want = PlainDigest(a, &mean);
-    const FrameGuard::Digest got = FrameGuard::Digest8U(a);
-    EXPECT_EQ(got.hash, want) << width;
-    EXPECT_NEAR(got.mean, mean, 1e-9) << width;
+    EXPECT_EQ(FrameGuard::Digest8U(view).hash, PlainDigest(view, &mean));
   }
-  cv::Mat big(20, 300, CV_8UC3);
-  cv::RNG(9).fill(big, cv::RNG::UNIFORM, 0, 256);
-  const cv::Mat view = big(cv::Rect(5, 3, 251, 11));
-  double mean = 0.0;
-  EXPECT_EQ(FrameGuard::Digest8U(view).hash, PlainDigest(view, &mean));
 }
 
 TEST(FrameGuardTest, HashSeesAnySinglePixelChange) {

@@ -1,0 +1,111 @@
+// The SIMD layer's equivalence harness (docs/simd.md): every kernel written with the layer
+// runs on every target this build and CPU have (common/simd.h) and must give its scalar
+// reference's bytes, on seeded random inputs of random shapes (row tails, strides, sizes of
+// zero). Builds without OpenCV: scripts/cross-aarch64.sh runs it under qemu-aarch64 too.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "stereodock/common/check.h"
+#include "stereodock/common/simd.h"
+#include "stereodock/estimation/frame_digest.h"
+
+namespace stereodock {
+namespace {
+
+using simd::Target;
+
+std::string Names(const std::vector<Target>& targets) {
+  std::string s;
+  for (const Target t : targets) s += std::string(s.empty() ? "" : " ") + simd::TargetName(t);
+  return s;
+}
+
+TEST(SimdLayerTest, ListsScalarLastAndTheActiveTarget) {
+  const std::vector<Target>& targets = simd::AvailableTargets();
+  std::printf("SIMD targets of this build and CPU: %s; active: %s\n", Names(targets).c_str(),
+              simd::TargetName(simd::ActiveTarget()));
+  ASSERT_FALSE(targets.empty());
+  EXPECT_EQ(targets.back(), Target::kScalar);
+  EXPECT_TRUE(simd::IsAvailable(simd::ActiveTarget()));
+#if defined(__x86_64__)
+  EXPECT_FALSE(simd::IsAvailable(Target::kNeon));
+#elif defined(__aarch64__)
+  EXPECT_TRUE(simd::IsAvailable(Target::kNeon));
+#endif
+}
+
+TEST(SimdLayerTest, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (const Target t : {Target::kScalar, Target::kSsse3, Target::kSse4, Target::kAvx2,
+                         Target::kAvx512, Target::kNeon}) {
+    Target back = Target::kScalar;
+    ASSERT_TRUE(simd::ParseTarget(simd::TargetName(t), &back)) << simd::TargetName(t);
+    EXPECT_EQ(back, t);
+  }
+  Target t;
+  EXPECT_FALSE(simd::ParseTarget("sse2", &t));
+  EXPECT_FALSE(simd::ParseTarget("AVX2", &t));
+  EXPECT_FALSE(simd::ParseTarget("", &t));
+}
+
+TEST(SimdLayerTest, TheSwitchForcesAndRestores) {
+  const Target before = simd::ActiveTarget();
+  const bool was_forced = simd::TargetIsForced();
+  for (const Target t : simd::AvailableTargets()) {
+    simd::ScopedTarget scoped(t);
+    EXPECT_EQ(simd::ActiveTarget(), t);
+    EXPECT_TRUE(simd::TargetIsForced());
+  }
+  EXPECT_EQ(simd::ActiveTarget(), before);
+  EXPECT_EQ(simd::TargetIsForced(), was_forced);
+#if defined(__x86_64__)
+  EXPECT_THROW(simd::SetTarget(Target::kNeon), InvariantError);
+#else
+  EXPECT_THROW(simd::SetTarget(Target::kAvx2), InvariantError);
+#endif
+  EXPECT_EQ(simd::ActiveTarget(), before);
+}
+
+// Runs `check` (which compares one random case on the active target with the reference) on
+// `cases` seeded cases for every available target.
+template <class Check>
+void OnEveryTarget(std::uint64_t seed, int cases, Check check) {
+  for (const Target t : simd::AvailableTargets()) {
+    simd::ScopedTarget scoped(t);
+    std::mt19937_64 rng(seed);
+    for (int c = 0; c < cases; ++c) {
+      SCOPED_TRACE(std::string("target ") + simd::TargetName(t) + ", case " + std::to_string(c));
+      check(rng);
+      if (testing::Test::HasFailure()) return;
+    }
+  }
+}
+
+std::vector<unsigned char> RandomBytes(std::mt19937_64& rng, std::size_t n) {
+  std::vector<unsigned char> v(n);
+  // Uniform bytes, or a few levels (long runs of equal words, as in a flat image).
+  const bool flat = rng() % 4 == 0;
+  for (auto& b : v) b = static_cast<unsigned char>(flat ? 0x40 * (rng() % 4) : rng());
+  return v;
+}
+
+TEST(SimdEquivalenceTest, FrameDigestOnEveryTargetIsTheReferences) {
+  OnEveryTarget(17, 200, [](std::mt19937_64& rng) {
+    const std::size_t row_bytes = rng() % 3 == 0 ? rng() % 64 : rng() % 2500;
+    const int rows = static_cast<int>(rng() % 9);
+    const std::size_t stride = row_bytes + rng() % 70;
+    const std::size_t offset = rng() % 64;  // unaligned rows
+    const std::vector<unsigned char> bytes = RandomBytes(rng, offset + stride * rows + 1);
+    const unsigned char* data = bytes.data() + offset;
+    const auto want = estimation::internal::DigestRowsScalar(data, stride, rows, row_bytes);
+    const auto got = estimation::internal::DigestRows(data, stride, rows, row_bytes);
+    EXPECT_EQ(got.hash, want.hash) << row_bytes << " x " << rows << ", stride " << stride;
+    EXPECT_EQ(got.total, want.total) << row_bytes << " x " << rows << ", stride " << stride;
+  });
+}
+
+}  // namespace
+}  // namespace stereodock
