@@ -48,6 +48,7 @@ fi
 # The layer, every kernel written with it, and the harness.
 sources=(
   stereodock/common/simd.cc
+  stereodock/estimation/fitness_section.cc
   stereodock/estimation/frame_digest.cc
   tests/common/simd_equivalence_test.cc
 )

@@ -35,14 +35,13 @@ std::int64_t HighwayBit(Target t) {
   return 0;
 }
 
-// The state of the switch: the active target, and whether SetTarget chose it.
-std::atomic<int> active_target{-1};
+// Whether SetTarget chose the active target (internal::active_target).
 std::atomic<bool> forced{false};
 
 void Apply(Target t) {
   // The mock mask holds the one target; 0 lifts it. Highway re-chooses at the next dispatch.
   hwy::SetSupportedTargetsForTest(t == Target::kScalar ? 0 : HighwayBit(t));
-  active_target.store(static_cast<int>(t));
+  internal::active_target.store(static_cast<int>(t));
 }
 
 // The target without SetTarget: STEREODOCK_SIMD's if it names an available one, else the best.
@@ -107,22 +106,26 @@ bool IsAvailable(Target t) {
   return false;
 }
 
-Target ActiveTarget() {
+namespace internal {
+std::atomic<int> active_target{-1};
+
+Target InitActiveTarget() {
   std::call_once(default_applied, [] {
     if (active_target.load() < 0) Apply(DefaultTarget());
   });
   return static_cast<Target>(active_target.load());
 }
+}  // namespace internal
 
 void SetTarget(Target t) {
   STEREODOCK_CHECK_MSG(IsAvailable(t), "SIMD target " << TargetName(t) << " is not available on this CPU");
-  ActiveTarget();  // the default is applied once, before any forcing
+  internal::InitActiveTarget();  // the default is applied once, before any forcing
   Apply(t);
   forced.store(true);
 }
 
 void ResetTarget() {
-  ActiveTarget();
+  internal::InitActiveTarget();
   Apply(DefaultTarget());
   forced.store(false);
 }

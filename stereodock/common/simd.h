@@ -8,6 +8,7 @@
 // (tests/common/simd_equivalence_test.cc).
 #pragma once
 
+#include <atomic>
 #include <string_view>
 #include <vector>
 
@@ -33,10 +34,20 @@ bool ParseTarget(std::string_view name, Target* t);
 const std::vector<Target>& AvailableTargets();
 bool IsAvailable(Target t);
 
+namespace internal {
+/// The active target as an int, -1 before the first ActiveTarget().
+extern std::atomic<int> active_target;
+Target InitActiveTarget();
+}  // namespace internal
+
 /// The target the kernels run: the one SetTarget forced, else the one STEREODOCK_SIMD names
 /// (read at the first call; a name that is not an available target is reported once on
-/// stderr and ignored), else the best available.
-Target ActiveTarget();
+/// stderr and ignored), else the best available. One relaxed atomic load after the first
+/// call (kernels ask once per call).
+inline Target ActiveTarget() {
+  const int t = internal::active_target.load(std::memory_order_relaxed);
+  return t >= 0 ? static_cast<Target>(t) : internal::InitActiveTarget();
+}
 
 /// Forces `t` for every kernel of the process (tests and benchmarks; not while kernels run
 /// on other threads). Throws InvariantError when `t` is not available.

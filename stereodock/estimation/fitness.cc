@@ -6,8 +6,9 @@
 // pixels are set up once per sphere and camera in double; the per-point work is float,
 // done relative to an integer pixel origin just outside the pattern's footprint so that the
 // float values stay small (rounding error ~1e-5 px instead of ~3e-5 px at x ~ 320) and
-// truncation equals floor. Four points at a time (SSE2, the x86-64 baseline) become byte
-// offsets into the code image; the bytes are then gathered by scalar loads. A footprint
+// truncation equals floor. The points become byte offsets into the code image a vector at a
+// time, and the bytes are then gathered by scalar loads (estimation/fitness_section.h, one
+// Highway kernel on every SIMD target). A footprint
 // wholly outside the image scores nothing without reading; one wholly inside skips the
 // per-point bounds test. internal::CountMatchesReference is the obvious double version
 // that tests compare against (tests/estimation/fitness_fast_equivalence_test.cc).
@@ -17,14 +18,8 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__AVX2__) || (defined(__x86_64__) && defined(__GNUC__))
-#include <immintrin.h>
-#elif defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "stereodock/common/check.h"
-#include "stereodock/common/cpu_features.h"
+#include "stereodock/estimation/fitness_section.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 
 namespace stereodock::estimation {
@@ -47,15 +42,14 @@ bool FitnessOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// Copy of one pattern section, zero-padded to a multiple of the SIMD width (8: AVX2).
+// Copy of one pattern section, zero-padded to a multiple of the widest SIMD vector.
 std::vector<float> Padded(const std::vector<float>& v) {
+  constexpr std::size_t kPad = internal::kSectionPadding;
   std::vector<float> out(v);
-  out.resize((v.size() + 7) / 8 * 8, 0.0f);
+  out.resize((v.size() + kPad - 1) / kPad * kPad, 0.0f);
   return out;
 }
 
-// Points per SIMD batch of byte offsets; bounds the scratch arrays on the stack.
-constexpr int kChunk = 64;
 // Footprints wider than this (a sphere almost touching the camera) take the reference
 // path: the packed 16-bit local coordinates below need local offsets < 32768.
 constexpr double kMaxExtentPx = 8000.0;
@@ -69,159 +63,9 @@ inline int FloorToInt(double x) {
   return t - (x < t);
 }
 
-// Affine map of pattern coordinates (u, v) to local pixel coordinates plus 0.5,
-//   x_local = ox + m00 * u + m01 * v,  y_local = oy + m10 * u + m11 * v,
-// whose global pixel is (x0 + floor(x_local), y0 + floor(y_local)); x_local, y_local >= 0
-// for every pattern point, so truncation is floor.
-struct LocalMap {
-  float ox, oy, m00, m01, m10, m11;
-  int x0, y0;
-};
-
-#if !(defined(__AVX2__) && defined(__FMA__)) && defined(__x86_64__) && defined(__GNUC__)
-// Pass 1 of SumSection with AVX2 where the CPU has it (chosen at run time, no FMA): the SSE2
-// loop's operations 8 points at a time, so the same offsets and masks.
-bool HasAvx2() { return stereodock::internal::CpuHasAvx2(); }
-
-template <bool kClip>
-__attribute__((target("avx2"))) void OffsetsAvx2(const LocalMap& m, const float* u, const float* v, int count,
-                                                 int step, int base, int x_lo, int x_hi, int y_lo, int y_hi,
-                                                 std::int32_t* offset, std::int32_t* keep) {
-  const __m256 ox = _mm256_set1_ps(m.ox), oy = _mm256_set1_ps(m.oy);
-  const __m256 m00 = _mm256_set1_ps(m.m00), m01 = _mm256_set1_ps(m.m01);
-  const __m256 m10 = _mm256_set1_ps(m.m10), m11 = _mm256_set1_ps(m.m11);
-  const __m256i weights = _mm256_set1_epi32(1 | (step << 16));
-  const __m256i vbase = _mm256_set1_epi32(base);
-  const __m256i xlo = _mm256_set1_epi32(x_lo - 1), xhi = _mm256_set1_epi32(x_hi);
-  const __m256i ylo = _mm256_set1_epi32(y_lo - 1), yhi = _mm256_set1_epi32(y_hi);
-  const __m256i byte = _mm256_set1_epi32(0xFF);
-  for (int j = 0; j < count; j += 8) {
-    const __m256 uj = _mm256_loadu_ps(u + j), vj = _mm256_loadu_ps(v + j);
-    const __m256 x = _mm256_add_ps(ox, _mm256_add_ps(_mm256_mul_ps(m00, uj), _mm256_mul_ps(m01, vj)));
-    const __m256 y = _mm256_add_ps(oy, _mm256_add_ps(_mm256_mul_ps(m10, uj), _mm256_mul_ps(m11, vj)));
-    const __m256i ix = _mm256_cvttps_epi32(x), iy = _mm256_cvttps_epi32(y);
-    __m256i off = _mm256_add_epi32(_mm256_madd_epi16(_mm256_or_si256(ix, _mm256_slli_epi32(iy, 16)), weights), vbase);
-    if constexpr (kClip) {
-      const __m256i on = _mm256_and_si256(_mm256_and_si256(_mm256_cmpgt_epi32(ix, xlo), _mm256_cmpgt_epi32(xhi, ix)),
-                                          _mm256_and_si256(_mm256_cmpgt_epi32(iy, ylo), _mm256_cmpgt_epi32(yhi, iy)));
-      off = _mm256_and_si256(off, on);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(keep + j), _mm256_and_si256(on, byte));
-    }
-    _mm256_store_si256(reinterpret_cast<__m256i*>(offset + j), off);
-  }
-}
-#define STEREODOCK_FITNESS_AVX2_DISPATCH 1
-#endif
-
-// Sum over points [0, n) of code[pixel] & mask, for one pattern section (pu, pv padded to a
-// multiple of 8). With kClip, points whose pixel is off the raster add nothing.
-template <bool kClip>
-std::uint32_t SumSection(const LocalMap& m, const float* pu, const float* pv, int n,
-                         const std::uint8_t* data, int step, int width, int height,
-                         std::uint32_t mask) {
-  // Local pixel index ranges that are on the raster: [lo, hi).
-  const int x_lo = -m.x0, x_hi = width - m.x0, y_lo = -m.y0, y_hi = height - m.y0;
-  const int base = m.y0 * step + m.x0;
-  alignas(32) std::int32_t offset[kChunk];
-  alignas(32) std::int32_t keep[kChunk];  // kClip: 0xFF on the raster, 0 off it
-  std::uint32_t sum = 0;
-  for (int first = 0; first < n; first += kChunk) {
-    const int count = std::min(kChunk, n - first);
-    const float* u = pu + first;
-    const float* v = pv + first;
-    // Pass 1, branch-free: byte offsets (and on-raster masks) of `count` points.
-#if defined(__AVX2__) && defined(__FMA__)
-    // STEREODOCK_NATIVE builds on AVX2 machines: the same, 8 points at a time (FMA rounds
-    // once where SSE2 rounds twice; either stays ~1e-5 px from the exact value).
-    const __m256 ox = _mm256_set1_ps(m.ox), oy = _mm256_set1_ps(m.oy);
-    const __m256 m00 = _mm256_set1_ps(m.m00), m01 = _mm256_set1_ps(m.m01);
-    const __m256 m10 = _mm256_set1_ps(m.m10), m11 = _mm256_set1_ps(m.m11);
-    const __m256i weights = _mm256_set1_epi32(1 | (step << 16));
-    const __m256i vbase = _mm256_set1_epi32(base);
-    const __m256i xlo = _mm256_set1_epi32(x_lo - 1), xhi = _mm256_set1_epi32(x_hi);
-    const __m256i ylo = _mm256_set1_epi32(y_lo - 1), yhi = _mm256_set1_epi32(y_hi);
-    const __m256i byte = _mm256_set1_epi32(0xFF);
-    for (int j = 0; j < count; j += 8) {
-      const __m256 uj = _mm256_loadu_ps(u + j), vj = _mm256_loadu_ps(v + j);
-      const __m256 x = _mm256_fmadd_ps(m00, uj, _mm256_fmadd_ps(m01, vj, ox));
-      const __m256 y = _mm256_fmadd_ps(m10, uj, _mm256_fmadd_ps(m11, vj, oy));
-      const __m256i ix = _mm256_cvttps_epi32(x), iy = _mm256_cvttps_epi32(y);
-      __m256i off = _mm256_add_epi32(
-          _mm256_madd_epi16(_mm256_or_si256(ix, _mm256_slli_epi32(iy, 16)), weights), vbase);
-      if constexpr (kClip) {
-        const __m256i on = _mm256_and_si256(
-            _mm256_and_si256(_mm256_cmpgt_epi32(ix, xlo), _mm256_cmpgt_epi32(xhi, ix)),
-            _mm256_and_si256(_mm256_cmpgt_epi32(iy, ylo), _mm256_cmpgt_epi32(yhi, iy)));
-        off = _mm256_and_si256(off, on);
-        _mm256_store_si256(reinterpret_cast<__m256i*>(keep + j), _mm256_and_si256(on, byte));
-      }
-      _mm256_store_si256(reinterpret_cast<__m256i*>(offset + j), off);
-    }
-#elif defined(__SSE2__)
-#if defined(STEREODOCK_FITNESS_AVX2_DISPATCH)
-    if (HasAvx2()) {  // (pu, pv are padded to a multiple of 8 points)
-      OffsetsAvx2<kClip>(m, u, v, count, step, base, x_lo, x_hi, y_lo, y_hi, offset, keep);
-    } else
-#endif
-    {
-      const __m128 ox = _mm_set1_ps(m.ox), oy = _mm_set1_ps(m.oy);
-      const __m128 m00 = _mm_set1_ps(m.m00), m01 = _mm_set1_ps(m.m01);
-      const __m128 m10 = _mm_set1_ps(m.m10), m11 = _mm_set1_ps(m.m11);
-      // pmaddwd on (ix | iy << 16) with weights (1 | step << 16) gives ix + iy * step.
-      const __m128i weights = _mm_set1_epi32(1 | (step << 16));
-      const __m128i vbase = _mm_set1_epi32(base);
-      const __m128i xlo = _mm_set1_epi32(x_lo - 1), xhi = _mm_set1_epi32(x_hi);
-      const __m128i ylo = _mm_set1_epi32(y_lo - 1), yhi = _mm_set1_epi32(y_hi);
-      const __m128i byte = _mm_set1_epi32(0xFF);
-      for (int j = 0; j < count; j += 4) {
-        const __m128 uj = _mm_loadu_ps(u + j), vj = _mm_loadu_ps(v + j);
-        const __m128 x = _mm_add_ps(ox, _mm_add_ps(_mm_mul_ps(m00, uj), _mm_mul_ps(m01, vj)));
-        const __m128 y = _mm_add_ps(oy, _mm_add_ps(_mm_mul_ps(m10, uj), _mm_mul_ps(m11, vj)));
-        const __m128i ix = _mm_cvttps_epi32(x), iy = _mm_cvttps_epi32(y);
-        __m128i off =
-            _mm_add_epi32(_mm_madd_epi16(_mm_or_si128(ix, _mm_slli_epi32(iy, 16)), weights), vbase);
-        if constexpr (kClip) {
-          const __m128i on = _mm_and_si128(
-              _mm_and_si128(_mm_cmpgt_epi32(ix, xlo), _mm_cmpgt_epi32(xhi, ix)),
-              _mm_and_si128(_mm_cmpgt_epi32(iy, ylo), _mm_cmpgt_epi32(yhi, iy)));
-          off = _mm_and_si128(off, on);  // off-raster points read byte 0, then get masked
-          _mm_store_si128(reinterpret_cast<__m128i*>(keep + j), _mm_and_si128(on, byte));
-        }
-        _mm_store_si128(reinterpret_cast<__m128i*>(offset + j), off);
-      }
-    }
-#else
-    for (int j = 0; j < count; ++j) {
-      const int ix = static_cast<int>(m.ox + (m.m00 * u[j] + m.m01 * v[j]));
-      const int iy = static_cast<int>(m.oy + (m.m10 * u[j] + m.m11 * v[j]));
-      const bool on = ix >= x_lo && ix < x_hi && iy >= y_lo && iy < y_hi;
-      offset[j] = (!kClip || on) ? base + iy * step + ix : 0;
-      keep[j] = on ? 0xFF : 0;
-    }
-#endif
-    // Pass 2: gather. Summing byte & bit (and shifting once at the end) saves a shift per
-    // point over testing the bit; four independent sums keep the loads in flight.
-    std::uint32_t s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    const int full = count & ~3;
-    int j = 0;
-    for (; j < full; j += 4) {
-      if constexpr (kClip) {
-        s0 += data[offset[j]] & mask & keep[j];
-        s1 += data[offset[j + 1]] & mask & keep[j + 1];
-        s2 += data[offset[j + 2]] & mask & keep[j + 2];
-        s3 += data[offset[j + 3]] & mask & keep[j + 3];
-      } else {
-        s0 += data[offset[j]] & mask;
-        s1 += data[offset[j + 1]] & mask;
-        s2 += data[offset[j + 2]] & mask;
-        s3 += data[offset[j + 3]] & mask;
-      }
-    }
-    for (; j < count; ++j) s0 += data[offset[j]] & mask & (kClip ? keep[j] : 0xFF);
-    sum += (s0 + s1) + (s2 + s3);
-  }
-  return sum;
-}
+// Affine map of pattern coordinates to local pixel coordinates (internal::SectionMap); the
+// caller keeps the local coordinates >= 0 for every pattern point, so truncation is floor.
+using LocalMap = internal::SectionMap;
 
 // What the fast path does with one sphere-camera pair.
 enum class PairMode {
@@ -309,7 +153,7 @@ struct PatternView {
   int inner_points, outer_points;
 };
 
-// True when the raster fits the 16-bit packing of SumSection.
+// True when the raster's offsets fit the section sums' limits (16-bit local coordinates).
 bool FastRaster(const cv::Mat& code) {
   return code.cols < 32768 && code.rows < 32768 && code.step < 32768;
 }
@@ -317,22 +161,14 @@ bool FastRaster(const cv::Mat& code) {
 // Inner and outer counts of a planned pair (kInside or kClip) of sphere `i`.
 void CountPlanned(const PairPlan& plan, const PatternView& p, const cv::Mat& code, int i,
                   int* inner, int* outer) {
-  const std::uint32_t bit = 1u << i;
-  const int step = static_cast<int>(code.step);
-  std::uint32_t si = 0, so = 0;
-  if (plan.mode == PairMode::kInside) {
-    si = SumSection<false>(plan.map, p.inner_u, p.inner_v, p.inner_points, code.data, step,
-                           code.cols, code.rows, bit);
-    so = SumSection<false>(plan.map, p.outer_u, p.outer_v, p.outer_points, code.data, step,
-                           code.cols, code.rows, bit);
-  } else {
-    si = SumSection<true>(plan.map, p.inner_u, p.inner_v, p.inner_points, code.data, step,
-                          code.cols, code.rows, bit);
-    so = SumSection<true>(plan.map, p.outer_u, p.outer_v, p.outer_points, code.data, step,
-                          code.cols, code.rows, bit);
-  }
-  *inner = static_cast<int>(si >> i);
-  *outer = static_cast<int>(so >> i);
+  const internal::SectionPoints sections[2] = {{p.inner_u, p.inner_v, p.inner_points},
+                                               {p.outer_u, p.outer_v, p.outer_points}};
+  const internal::SectionJob job{plan.map, {code.data, static_cast<int>(code.step), code.cols, code.rows}, 1u << i,
+                                 plan.mode == PairMode::kClip};
+  std::uint32_t sums[2];
+  internal::SumSections(&job, 1, sections, 2, sums);
+  *inner = static_cast<int>(sums[0] >> i);
+  *outer = static_cast<int>(sums[1] >> i);
 }
 
 }  // namespace
@@ -456,8 +292,24 @@ double FitnessFunction::Evaluate(const vision::StereoCodes& codes,
       plans[c][i] = fast ? ClassifyFootprint(footprints[c][i], code.cols, code.rows)
                          : PairPlan{PairMode::kReference, {}};
   }
-  const PatternView pattern{inner_u_.data(), inner_v_.data(), outer_u_.data(),
-                            outer_v_.data(), options_.inner_points, options_.outer_points};
+  // The inner and outer sums of every planned pair (kInside, kClip) in one kernel call.
+  const internal::SectionPoints sections[2] = {{inner_u_.data(), inner_v_.data(), options_.inner_points},
+                                               {outer_u_.data(), outer_v_.data(), options_.outer_points}};
+  std::array<internal::SectionJob, 2 * kMax> jobs;
+  std::array<std::array<int, kMax>, 2> job_of{};
+  int num_jobs = 0;
+  for (int c = 0; c < 2; ++c) {
+    const cv::Mat& code = codes.code[c];
+    for (int i = 0; i < n; ++i) {
+      const PairPlan& plan = plans[c][i];
+      if (plan.mode != PairMode::kInside && plan.mode != PairMode::kClip) continue;
+      job_of[c][i] = num_jobs;
+      jobs[num_jobs++] = {plan.map, {code.data, static_cast<int>(code.step), code.cols, code.rows}, 1u << i,
+                          plan.mode == PairMode::kClip};
+    }
+  }
+  std::array<std::uint32_t, 2 * 2 * kMax> sums;
+  if (num_jobs > 0) internal::SumSections(jobs.data(), num_jobs, sections, 2, sums.data());
   double total = 0.0;
   for (int c = 0; c < 2; ++c) {
     for (int i = 0; i < n; ++i) {
@@ -468,7 +320,9 @@ double FitnessFunction::Evaluate(const vision::StereoCodes& codes,
           internal::CountMatchesReference(*this, codes.code[c], geometry::kSides[c], i,
                                           center_C[c][i], &inner, &outer);
           break;
-        default: CountPlanned(plans[c][i], pattern, codes.code[c], i, &inner, &outer);
+        default:
+          inner = static_cast<int>(sums[2 * job_of[c][i]] >> i);
+          outer = static_cast<int>(sums[2 * job_of[c][i] + 1] >> i);
       }
       total += inner * wi - outer * wo;
     }

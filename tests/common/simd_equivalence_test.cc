@@ -2,6 +2,7 @@
 // runs on every target this build and CPU have (common/simd.h) and must give its scalar
 // reference's bytes, on seeded random inputs of random shapes (row tails, strides, sizes of
 // zero). Builds without OpenCV: scripts/cross-aarch64.sh runs it under qemu-aarch64 too.
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "stereodock/common/check.h"
 #include "stereodock/common/simd.h"
+#include "stereodock/estimation/fitness_section.h"
 #include "stereodock/estimation/frame_digest.h"
 
 namespace stereodock {
@@ -104,6 +106,58 @@ TEST(SimdEquivalenceTest, FrameDigestOnEveryTargetIsTheReferences) {
     const auto got = estimation::internal::DigestRows(data, stride, rows, row_bytes);
     EXPECT_EQ(got.hash, want.hash) << row_bytes << " x " << rows << ", stride " << stride;
     EXPECT_EQ(got.total, want.total) << row_bytes << " x " << rows << ", stride " << stride;
+  });
+}
+
+// Random pattern sections through random affine maps onto random code images, clipped or
+// (when the footprint fits) not; the maps keep every local coordinate in [0, 32768), as the
+// fitness does.
+TEST(SimdEquivalenceTest, FitnessSectionSumOnEveryTargetIsTheReferences) {
+  OnEveryTarget(18, 300, [](std::mt19937_64& rng) {
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    const int n = static_cast<int>(rng() % 200);
+    const int padded = (n + estimation::internal::kSectionPadding - 1) / estimation::internal::kSectionPadding *
+                       estimation::internal::kSectionPadding;
+    std::vector<float> u(padded, 0.0f), v(padded, 0.0f);
+    for (int j = 0; j < n; ++j) {
+      u[j] = unit(rng);
+      v[j] = unit(rng);
+    }
+    estimation::internal::SectionMap m{};
+    const float scale = static_cast<float>(1 + rng() % 60);
+    m.m00 = scale * unit(rng);
+    m.m01 = scale * unit(rng);
+    m.m10 = scale * unit(rng);
+    m.m11 = scale * unit(rng);
+    // Local coordinates lie in [ox - ext_x, ox + ext_x]: at least 0.5 from 0.
+    const float ext_x = std::abs(m.m00) + std::abs(m.m01), ext_y = std::abs(m.m10) + std::abs(m.m11);
+    m.ox = ext_x + 0.5f + 3.0f * (unit(rng) + 1.0f);
+    m.oy = ext_y + 0.5f + 3.0f * (unit(rng) + 1.0f);
+    const int span_x = static_cast<int>(m.ox + ext_x) + 1, span_y = static_cast<int>(m.oy + ext_y) + 1;
+    const bool clip = rng() % 3 != 0;
+    const int width = (clip ? 1 : span_x) + static_cast<int>(rng() % 150);
+    const int height = (clip ? 1 : span_y) + static_cast<int>(rng() % 150);
+    const int step = width + static_cast<int>(rng() % 40);
+    if (clip) {  // anywhere, also wholly off the raster
+      m.x0 = static_cast<int>(rng() % (width + 2 * span_x)) - span_x;
+      m.y0 = static_cast<int>(rng() % (height + 2 * span_y)) - span_y;
+    } else {  // the whole footprint on the raster
+      m.x0 = static_cast<int>(rng() % (width - span_x + 1));
+      m.y0 = static_cast<int>(rng() % (height - span_y + 1));
+    }
+    const std::vector<unsigned char> code = RandomBytes(rng, static_cast<std::size_t>(step) * height);
+    const estimation::internal::CodeRaster raster{code.data(), step, width, height};
+    const std::uint32_t mask = 1u << (rng() % 8);
+    // The section, and its first half as a second one; the job twice, the second with
+    // another bit.
+    const estimation::internal::SectionPoints sections[2] = {{u.data(), v.data(), n}, {u.data(), v.data(), n / 2}};
+    const estimation::internal::SectionJob jobs[2] = {{m, raster, mask, clip}, {m, raster, mask ^ 0x81u, clip}};
+    std::uint32_t want[4], got[4];
+    estimation::internal::SumSectionsScalar(jobs, 2, sections, 2, want);
+    estimation::internal::SumSections(jobs, 2, sections, 2, got);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(got[k], want[k]) << "sum " << k << ", " << n << " points, " << width << " x " << height
+                                 << (clip ? ", clipped" : "");
   });
 }
 
