@@ -11,3 +11,4 @@ target_compile_definitions(stereodock_bench PRIVATE STEREODOCK_SCENARIO_DIR="${P
 add_executable(stereodock_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_check/render_check.cc)
 set_target_properties(stereodock_render_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(stereodock_render_check PRIVATE stereodock stereodock_warnings)
+
