@@ -58,6 +58,10 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("colour_edge_plateau_gap_px must be >= 0.25 and colour_edge_plateau_width_px >= 0");
   if (!(colour_edge_local_passes >= 0 && colour_edge_local_passes <= 8))
     return fail("colour_edge_local_passes must be in [0, 8]");
+  if (!(colour_edge_limb_max >= 0.0 && colour_edge_limb_max < 1.0))
+    return fail("colour_edge_limb_max must be in [0, 1)");
+  if (!(colour_edge_limb_neighbours >= 1 && colour_edge_limb_neighbours <= 36))
+    return fail("colour_edge_limb_neighbours must be in [1, 36]");
   if (!(colour_edge_max_smear > 0.0)) return fail("colour_edge_max_smear must be positive");
   if (!(colour_edge_clip_dn > 0.0 && colour_edge_clip_dn <= 255.0))
     return fail("colour_edge_clip_dn must be in (0, 255]");
@@ -251,6 +255,84 @@ std::optional<double> HalfwayCrossing(const ColourProfile& p, double from_px, do
   return at_px;
 }
 
+// The outside's change between the local plateau and one gap further out, as a fraction of
+// the local contrast, that a sharp edge leaves: a Gaussian edge of σ = the gap (the sharp
+// edge's transition half-width), Φ(−(g + w/2)/g) − Φ(−(2g + w/2)/g) (0.093 at the defaults).
+// An outside changing more is a wider transition (a blur), where the local plateaus are
+// points on its ramp and the limb model does not hold.
+double SharpEdgeOutsideChange(const RefineOptions& options) {
+  const double g = options.colour_edge_plateau_gap_px, w = options.colour_edge_plateau_width_px;
+  auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  return phi(-(g + 0.5 * w) / g) - phi(-(2.0 * g + 0.5 * w) / g);
+}
+
+// The limb darkening at one colour profile's crossing `shift` (docs/fitness.md §4, 2a "The
+// limb"): a Lambertian sphere's shading rises as I(t) = A + B·√t at t px inside its outline,
+// so the sphere's part of the half-covered pixel, A + ⅔·B·√½, is darker than the local
+// inside plateau I(t1) by the returned fraction k of it. B is the inside's rise from the
+// local plateau to one gap deeper (t2) beyond the mirrored outside's change: a symmetric blur
+// changes both sides alike, so only the inside's excess is the limb's. Empty where the
+// outside is not flat as beside a sharp edge (SharpEdgeOutsideChange) or the inside is black.
+std::optional<double> LimbDarkening(const ColourProfile& p, double shift, const RefineOptions& options) {
+  const double gap = options.colour_edge_plateau_gap_px, width = options.colour_edge_plateau_width_px;
+  const Eigen::Vector3d in_local = MedianAlong(p, shift - gap - width, shift - gap);
+  const Eigen::Vector3d in_deep = MedianAlong(p, shift - 2.0 * gap - width, shift - 2.0 * gap);
+  const Eigen::Vector3d out_local = MedianAlong(p, shift + gap, shift + gap + width);
+  const Eigen::Vector3d out_far = MedianAlong(p, shift + 2.0 * gap, shift + 2.0 * gap + width);
+  const Eigen::Vector3d contrast = in_local - out_local;
+  if (!(contrast.squaredNorm() > 0.0) || !(in_local.squaredNorm() > 1.0)) return std::nullopt;
+  const double outside_change = std::abs((out_local - out_far).dot(contrast)) / contrast.squaredNorm();
+  if (outside_change > SharpEdgeOutsideChange(options)) return std::nullopt;
+  const Eigen::Vector3d limb_rise = (in_deep - in_local) - (out_local - out_far);
+  const double t1 = gap + 0.5 * width, t2 = 2.0 * gap + 0.5 * width;
+  const double b = limb_rise.dot(in_local) / in_local.squaredNorm() / (std::sqrt(t2) - std::sqrt(t1));
+  return b * (std::sqrt(t1) - (2.0 / 3.0) * std::sqrt(0.5));
+}
+
+// The crossing within the gap around `shift` with the inside plateau darkened by the limb
+// fraction `k`; empty where there is no single one within colour_edge_max_shift_px.
+std::optional<double> LimbCrossing(const ColourProfile& p, double shift, double k, const RefineOptions& options) {
+  const double gap = options.colour_edge_plateau_gap_px, width = options.colour_edge_plateau_width_px;
+  const auto c = HalfwayCrossing(p, shift - gap, shift + gap, (1.0 - k) * MedianAlong(p, shift - gap - width, shift - gap),
+                                 MedianAlong(p, shift + gap, shift + gap + width), options.colour_edge_min_contrast_dn);
+  if (!c || std::abs(*c) > options.colour_edge_max_shift_px) return std::nullopt;
+  return c;
+}
+
+// One edge point's colour profile, for the limb pass after all of a silhouette's profiles.
+struct LimbProfile {
+  std::size_t edge;      // index in the edge points
+  Vec2 mask_edge, dir;   // the profile (the mask's point and the outward normal, px)
+  double shift = 0.0;    // its colour crossing from the mask's point, px
+  double limb = std::numeric_limits<double>::quiet_NaN();  // LimbDarkening, NaN where none
+};
+
+// Moves each colour edge point by the limb darkening: the median over the profiles within
+// ±colour_edge_limb_neighbours directions around the outline (a sphere's shading changes
+// slowly around it; one profile's estimate is noisy), clamped to [0, colour_edge_limb_max].
+// A profile without its own estimate, or whose neighbourhood has fewer than 3, stays.
+void CorrectForLimb(const cv::Mat& bgr, const std::vector<LimbProfile>& profiles, const RefineOptions& options,
+                    std::vector<Vec2>* edges) {
+  const int m = static_cast<int>(profiles.size());
+  const int half = options.colour_edge_limb_neighbours;
+  std::vector<double> near;
+  for (int a = 0; a < m; ++a) {
+    const LimbProfile& lp = profiles[a];
+    if (std::isnan(lp.limb)) continue;
+    near.clear();
+    for (int d = -half; d <= half; ++d) {
+      const double k = profiles[((a + d) % m + m) % m].limb;
+      if (!std::isnan(k)) near.push_back(k);
+    }
+    if (near.size() < 3) continue;
+    std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+    const double k = std::clamp(near[near.size() / 2], 0.0, options.colour_edge_limb_max);
+    if (k <= 0.0) continue;
+    if (const auto c = LimbCrossing(ColourProfile{bgr, lp.mask_edge, lp.dir}, lp.shift, k, options))
+      (*edges)[lp.edge] = lp.mask_edge + *c * lp.dir;
+  }
+}
+
 // Moves an edge point found on the binary mask to where the colour profile across it is
 // half-way between the sphere's colour just inside the transition and the background's just
 // outside (for a blend of the two that is half the pixel covered, whatever the two colours
@@ -265,8 +347,10 @@ std::optional<double> HalfwayCrossing(const ColourProfile& p, double from_px, do
 // the half-way point. Empty (keep the mask's point) for a low contrast, an ambiguous profile
 // (not exactly one crossing) or a shift beyond colour_edge_max_shift_px. `clipped` is set
 // when an outer plateau has a channel at colour_edge_clip_dn or above (whatever the shift).
+// With colour_edge_limb, `limb` gets the profile's LimbDarkening (NaN where it has none).
 std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
-                                      double half_px, const RefineOptions& options, bool* clipped) {
+                                      double half_px, const RefineOptions& options, bool* clipped,
+                                      double* limb) {
   const ColourProfile p{bgr, edge, dir};
   const int n = static_cast<int>(std::lround(2.0 * half_px / kColourStepPx)) + 1;
   const double quarter_px = (std::max(2, n / 4) - 1) * kColourStepPx;  // its samples' span
@@ -289,6 +373,7 @@ std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, cons
     if (!within(local)) break;
     shift = *local;
   }
+  if (options.colour_edge_limb) *limb = LimbDarkening(p, shift, options).value_or(std::numeric_limits<double>::quiet_NaN());
   return shift;
 }
 
@@ -341,6 +426,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
   std::vector<double> prof(2 * steps + 1);
   std::vector<double> normal_angle_rad, mask_offset_px;  // per point found, for stats
   int clipped_profiles = 0;
+  std::vector<LimbProfile> limb_profiles;
   for (int k = 0; k < options.profile_directions; ++k) {
     const double t = 2.0 * M_PI * (k + 0.5) / options.profile_directions;
     const Vec2 p0 = e->center + e->semi_major * std::cos(t) * u + e->semi_minor * std::sin(t) * v;
@@ -393,7 +479,12 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     Vec2 edge = q0 + best_s * dir;
     if (colour_half_px > 0.0) {
       bool clipped = false;
-      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options, &clipped)) edge += *shift * dir;
+      LimbProfile lp{edges.size(), edge, dir};
+      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options, &clipped, &lp.limb)) {
+        edge += *shift * dir;
+        lp.shift = *shift;
+        if (options.colour_edge_limb) limb_profiles.push_back(lp);
+      }
       clipped_profiles += clipped;
     }
     if (stats) {
@@ -402,6 +493,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     }
     edges.push_back(edge);
   }
+  if (!limb_profiles.empty()) CorrectForLimb(*bgr, limb_profiles, options, &edges);
   if (stats) {
     stats->edge_points = static_cast<int>(edges.size());
     stats->clipped_profiles = clipped_profiles;

@@ -53,6 +53,18 @@ struct RefineOptions {
   int colour_edge_local_passes = 2;
   double colour_edge_plateau_gap_px = 1.0;
   double colour_edge_plateau_width_px = 0.5;
+  /// The limb (docs/fitness.md §4, 2a "The limb"): a sphere's shading darkens steeply
+  /// towards its outline (Lambertian: I = A + B·√t at t px inside), so the sphere's part of
+  /// the half-covered pixel is darker than the local inside plateau and the half-way point
+  /// lies inside the outline. Where the outside beside the crossing is as flat as beside a
+  /// sharp edge (a Gaussian edge of σ = the gap), B is the inside's rise from the local
+  /// plateau to one gap deeper beyond the mirrored outside's change (a symmetric blur changes
+  /// both sides alike), and the crossing is found again with the inside plateau darkened to
+  /// the half-covered pixel's. The darkening is the median over ±`neighbours` directions
+  /// around the outline, clamped to [0, `max`] (a fraction of the inside plateau).
+  bool colour_edge_limb = true;
+  double colour_edge_limb_max = 0.5;
+  int colour_edge_limb_neighbours = 4;
   /// Where the blend model does not hold, a sphere keeps the mask's edges in both cameras
   /// (docs/fitness.md §4, 2a): when in either camera its mask's outline is smeared (the
   /// second harmonic of the mask's edge offsets around it above this × the colour profile's

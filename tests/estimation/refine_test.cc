@@ -335,6 +335,7 @@ TEST_F(RefineTest, LocalPlateausKeepTheColourEdgeOnTheOutlineBesideTheLimbAndOth
   const double r_m = 0.02;
   RefineOptions local, quarters;
   quarters.colour_edge_local_passes = 0;
+  local.colour_edge_limb = quarters.colour_edge_limb = false;  // the local plateaus alone
   std::vector<double> gap_local, gap_quarters, off_local, off_quarters;
   for (int k = 0; k < 30; ++k) {
     const double r_px = 7.0 + 18.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
@@ -377,6 +378,88 @@ TEST_F(RefineTest, LocalPlateausKeepTheColourEdgeOnTheOutlineBesideTheLimbAndOth
               "outer quarters %.3f px\n", ol, oq, gl, gq);
   EXPECT_LT(ol, oq);
   EXPECT_LT(gl, 0.7 * gq);
+}
+
+// A red Lambertian sphere of image radius `r_img` px at `q` under a key light from the
+// direction `light` (camera frame, towards the light; ambient share `ambient`), on a uniform
+// `bg_bgr` background, lens blur `blur` px: its rim is dark on the side away from the light
+// and bright towards it.
+cv::Mat KeyLitDiscImage(const geometry::PinholeCamera& cam, const Vec2& q, double r_img, double blur, double ambient,
+                        const Vec3& light, const cv::Vec3f& bg_bgr) {
+  return DiscImage(
+      cam, q, r_img, blur,
+      [&](double px, double py, double rho) {
+        // Normal of the visible hemisphere, camera frame (z towards the camera is -z_C).
+        const Vec3 n(px / r_img, py / r_img, -std::sqrt(std::max(0.0, 1.0 - rho * rho)));
+        const double shade = ambient + (1.0 - ambient) * std::max(0.0, n.dot(light));
+        return cv::Vec3f(static_cast<float>(25 * shade), static_cast<float>(40 * shade), static_cast<float>(230 * shade));
+      },
+      [&](double, double) { return bg_bgr; });
+}
+
+// The limb (RefineOptions::colour_edge_limb, docs/fitness.md §4, 2a "The limb") is used only
+// where its model holds: beside a sharp edge. Seeded Lambertian spheres (radius 7-25 px,
+// ambient 0.1-0.4, a key light 30-60° off the view in a random direction) on a dark and a
+// pale background under a blur of σ 1.5-2.5 px (a transition wider than the gap, whose
+// outside is no plateau) keep nearly all their edges as without it; the same spheres under a
+// lens blur of σ 0.3-0.7 px keep their edges' centre as well as without it (within 0.005
+// px; this analytic shading moves it by only ~0.01 px either way: the gain on the scene
+// renderer's images is tests/report/limb_edges_test.cc's).
+TEST_F(RefineTest, TheLimbsDarkeningLeavesBlurredEdgesAndKeepsSharpOnesCentred) {
+  std::mt19937_64 rng(20261226);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
+  const double r_m = 0.02;
+  RefineOptions limb, plain;
+  plain.colour_edge_limb = false;
+  std::vector<double> off_limb, off_plain;
+  long blurred_points = 0, blurred_moved = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double r_px = 7.0 + 18.0 * u(rng), z = cam.intrinsics().fx * r_m / r_px;
+    const double r_img = cam.intrinsics().fx * r_m / std::sqrt(z * z - r_m * r_m);
+    const Vec2 q = cam.NormalizedToPixel(Vec2::Zero()) + Vec2(u(rng) - 0.5, u(rng) - 0.5);
+    const double sharp = 0.3 + 0.4 * u(rng), wide = 1.5 + u(rng), ambient = 0.2 + 0.3 * u(rng);
+    const double off_view = (30.0 + 30.0 * u(rng)) * M_PI / 180.0, towards = 2.0 * M_PI * u(rng);
+    const Vec3 light(std::sin(off_view) * std::cos(towards), std::sin(off_view) * std::sin(towards), -std::cos(off_view));
+    const Vec3 at_C((q.x() - cam.intrinsics().cx) / cam.intrinsics().fx * z,
+                    (q.y() - cam.intrinsics().cy) / cam.intrinsics().fy * z, z);
+    auto edges_of = [&](const cv::Mat& bgr, const RefineOptions& o) {
+      vision::HueMasker masker(marker_);
+      vision::StereoCodes codes;
+      masker.ComputeStereo(bgr, bgr, &codes);
+      return FindSilhouetteEdges(cam, codes.code[0], 0, at_C, r_m, 3.0, o, &bgr);
+    };
+    // |mean of the edge points - the sphere's centre in the image|, px.
+    auto centre_offset = [&](const std::vector<Vec2>& edges) {
+      Vec2 sum = Vec2::Zero();
+      for (const Vec2& e : edges) sum += e - q;
+      return (sum / static_cast<double>(std::max<std::size_t>(1, edges.size()))).norm();
+    };
+    for (const cv::Vec3f& bg : {cv::Vec3f(12, 14, 10), cv::Vec3f(170, 180, 160)}) {
+      // (a dark rim on a dark background can fall below the value gate: such a case counts
+      // only with min_edges_per_camera points)
+      const cv::Mat bgr = KeyLitDiscImage(cam, q, r_img, sharp, ambient, light, bg);
+      const auto sharp_limb = edges_of(bgr, limb), sharp_plain = edges_of(bgr, plain);
+      ASSERT_EQ(sharp_limb.size(), sharp_plain.size()) << k;
+      if (sharp_limb.size() >= 12u) {
+        off_limb.push_back(centre_offset(sharp_limb));
+        off_plain.push_back(centre_offset(sharp_plain));
+      }
+      const cv::Mat blurred = KeyLitDiscImage(cam, q, r_img, wide, ambient, light, bg);
+      const auto a = edges_of(blurred, limb), b = edges_of(blurred, plain);
+      ASSERT_EQ(a.size(), b.size()) << k;
+      for (std::size_t i = 0; i < a.size(); ++i) blurred_moved += (a[i] - b[i]).norm() > 1e-9;
+      blurred_points += static_cast<long>(a.size());
+    }
+  }
+  ASSERT_GE(off_limb.size(), 50u);
+  ASSERT_GE(blurred_points, 1000);
+  const double ol = testing::Quantile(off_limb, 0.5), op = testing::Quantile(off_plain, 0.5);
+  std::printf("median offset of the edges' centre under a key light: with the limb %.3f px, without %.3f px; "
+              "blurred (σ 1.5-2.5 px): %ld of %ld edge points moved by the limb\n",
+              ol, op, blurred_moved, blurred_points);
+  EXPECT_LE(ol, op + 0.005);
+  EXPECT_LT(blurred_moved, blurred_points / 20);
 }
 
 // The colour edges' model check (docs/fitness.md §4, 2a): the profile's half-way point is the
