@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything stereodock needs to build, test and plot, from Debian 12 packages only.
 # Safe to run twice: apt-get skips what is already installed. Run as root (or with sudo).
-# Usage: scripts/install-deps.sh [--test-data]
+# Usage: scripts/install-deps.sh [--test-data] [--cross-aarch64]
 #   --test-data  also the packages that only tests read (scripts/run-tests.sh, and so CI,
 #                passes it): opencv-doc, for OpenCV's stereo chessboard photographs in
 #                /usr/share/doc/opencv-doc/examples/data (tests/apps/cli_calibrate_photos_test.cc,
@@ -11,6 +11,10 @@
 #                And slurm-wlm, munge and parallel for the campaign tests (ctest campaign.slurm,
 #                campaign.parallel; tests/campaign/campaign_test.sh starts its own single-node
 #                Slurm on loopback; docs/campaigns.md): skipped, saying so, without them.
+#   --cross-aarch64  the aarch64 cross compiler and qemu-user for scripts/cross-aarch64.sh (the
+#                SIMD kernels' NEON paths under emulation, docs/simd.md "aarch64"; CI runs it),
+#                and arm64 as a foreign architecture so that apt can download Highway's arm64
+#                package (unpacked into the build folder, not installed).
 set -euo pipefail
 
 packages=(
@@ -24,11 +28,16 @@ packages=(
   clang libclang-rt-14-dev libomp-dev
 )
 test_data_packages=(opencv-doc slurm-wlm munge parallel)
-case "${1:-}" in
-  --test-data) packages+=("${test_data_packages[@]}") ;;
-  "") ;;
-  *) echo "usage: $0 [--test-data]" >&2; exit 2 ;;
-esac
+cross_packages=(g++-aarch64-linux-gnu qemu-user)
+test_data=false
+cross=false
+for arg in "$@"; do
+  case "$arg" in
+    --test-data) packages+=("${test_data_packages[@]}"); test_data=true ;;
+    --cross-aarch64) packages+=("${cross_packages[@]}"); cross=true ;;
+    *) echo "usage: $0 [--test-data] [--cross-aarch64]" >&2; exit 2 ;;
+  esac
+done
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
@@ -40,7 +49,14 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
+if $cross && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  echo "install-deps.sh: adding arm64 as a foreign architecture (apt-get download of libhwy-dev:arm64)"
+  $SUDO dpkg --add-architecture arm64
+  arm64_added=true
+else
+  arm64_added=false
+fi
+if [ ${#missing[@]} -eq 0 ] && ! $arm64_added; then
   echo "install-deps.sh: all ${#packages[@]} packages already installed"
 else
   echo "install-deps.sh: installing ${missing[*]}"
@@ -51,7 +67,7 @@ fi
 # The photographs themselves: an image whose dpkg excludes /usr/share/doc (path-exclude in
 # /etc/dpkg/dpkg.cfg.d/) installs opencv-doc without them, and the test would skip, not run.
 photo=/usr/share/doc/opencv-doc/examples/data/left01.jpg
-if [ "${1:-}" = --test-data ] && [ ! -f "$photo" ]; then
+if $test_data && [ ! -f "$photo" ]; then
   echo "install-deps.sh: opencv-doc is installed but $photo is not there (dpkg path-exclude?)" >&2
   exit 1
 fi
