@@ -61,8 +61,10 @@ struct RefineOptions {
   /// plateau to one gap deeper beyond the mirrored outside's change (a symmetric blur changes
   /// both sides alike), and the crossing is found again with the inside plateau darkened to
   /// the half-covered pixel's. The darkening is the median over ±`neighbours` directions
-  /// around the outline, clamped to [0, `max`] (a fraction of the inside plateau).
-  bool colour_edge_limb = true;
+  /// around the outline, clamped to [0, `max`] (a fraction of the inside plateau). Off by
+  /// default: it helps on our renderer's key light but moves the independent validation
+  /// set's depth errors further the same way in every case (docs/fitness.md, "The limb").
+  bool colour_edge_limb = false;
   double colour_edge_limb_max = 0.5;
   int colour_edge_limb_neighbours = 4;
   /// Where the blend model does not hold, a sphere keeps the mask's edges in both cameras

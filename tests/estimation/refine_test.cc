@@ -411,6 +411,7 @@ TEST_F(RefineTest, TheLimbsDarkeningLeavesBlurredEdgesAndKeepsSharpOnesCentred) 
   const geometry::PinholeCamera cam(geometry::CameraIntrinsics{});
   const double r_m = 0.02;
   RefineOptions limb, plain;
+  limb.colour_edge_limb = true;
   plain.colour_edge_limb = false;
   std::vector<double> off_limb, off_plain;
   long blurred_points = 0, blurred_moved = 0;

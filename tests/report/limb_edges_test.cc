@@ -61,6 +61,7 @@ TEST(LimbEdgesTest, TheLimbsDarkeningCutsTheColourEdgesDisparityErrorUnderAKeyLi
   const auto poses = SweepPoses(cfg, rig, world, false);
   render::SceneRenderer renderer(rig, world, FidelityRenderOptions(DisturbanceKind::kKeyLight, 0.6));
   estimation::RefineOptions limb, plain;
+  limb.colour_edge_limb = true;
   plain.colour_edge_limb = false;
   double sq_limb = 0.0, sq_plain = 0.0;
   int spheres = 0;
