@@ -50,6 +50,7 @@ sources=(
   stereodock/common/simd.cc
   stereodock/estimation/fitness_section.cc
   stereodock/estimation/frame_digest.cc
+  stereodock/vision/hue_kernel.cc
   tests/common/simd_equivalence_test.cc
 )
 objects=()

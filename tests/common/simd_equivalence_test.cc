@@ -1,7 +1,8 @@
 // The SIMD layer's equivalence harness (docs/simd.md): every kernel written with the layer
 // runs on every target this build and CPU have (common/simd.h) and must give its scalar
 // reference's bytes, on seeded random inputs of random shapes (row tails, strides, sizes of
-// zero). Builds without OpenCV: scripts/cross-aarch64.sh runs it under qemu-aarch64 too.
+// zero; colour kernels with every gate). Builds without OpenCV: scripts/cross-aarch64.sh runs it under qemu-aarch64 too.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -14,6 +15,7 @@
 #include "stereodock/common/simd.h"
 #include "stereodock/estimation/fitness_section.h"
 #include "stereodock/estimation/frame_digest.h"
+#include "stereodock/vision/hue_kernel.h"
 
 namespace stereodock {
 namespace {
@@ -158,6 +160,77 @@ TEST(SimdEquivalenceTest, FitnessSectionSumOnEveryTargetIsTheReferences) {
     for (int k = 0; k < 4; ++k)
       EXPECT_EQ(got[k], want[k]) << "sum " << k << ", " << n << " points, " << width << " x " << height
                                  << (clip ? ", clipped" : "");
+  });
+}
+
+// Random colour-code parameters: tables from random hue windows (a few arcs, wrap-around,
+// overlaps) or of random bytes (too many arcs: every target runs the reference) or flat;
+// every saturation test, with and without white balance, with and without grey spheres.
+vision::internal::HueKernelParams RandomHueParams(std::mt19937_64& rng) {
+  vision::internal::HueKernelParams p;
+  const int table_kind = static_cast<int>(rng() % 8);
+  if (table_kind == 0) {
+    for (auto& e : p.table) e = static_cast<std::uint8_t>(rng() % 4 == 0 ? rng() : 0);
+  } else if (table_kind == 1) {
+    p.table.fill(static_cast<std::uint8_t>(rng() % 2 ? rng() : 0));
+  } else {
+    const int windows = 1 + static_cast<int>(rng() % 8);
+    for (int i = 0; i < windows; ++i) {
+      const int lo = static_cast<int>(rng() % 256), len = 1 + static_cast<int>(rng() % 80);
+      for (int h = lo; h < lo + len; ++h) p.table[h % 256] |= static_cast<std::uint8_t>(1u << i);
+    }
+  }
+  vision::internal::BuildHueArcs(&p);
+  p.balance = rng() % 2 == 0;
+  for (int& g : p.gain_q7) g = rng() % 4 == 0 ? 128 : 1 + static_cast<int>(rng() % 255);
+  p.saturation = static_cast<vision::internal::SaturationTest>(rng() % 3);
+  p.line_a = static_cast<std::int16_t>(rng() % 32768);
+  p.grey_line_a = static_cast<std::int16_t>(rng() % 32768);
+  p.line_b = static_cast<std::int16_t>(rng() % 2 ? rng() % 256 : rng());  // any 16-bit value
+  p.grey_bits = static_cast<std::uint8_t>(rng() % 3 == 0 ? 0 : rng());
+  p.s_min = static_cast<std::uint8_t>(rng() % 3 == 0 ? rng() : rng() % 40);
+  p.v_min = static_cast<std::uint8_t>(rng() % 3 == 0 ? rng() : rng() % 40);
+  return p;
+}
+
+// Random BGR bytes: uniform, or channels from a few levels (many ties between the channels,
+// greys, black and white), or near-grey pixels (small d).
+std::vector<unsigned char> RandomColours(std::mt19937_64& rng, std::size_t n) {
+  std::vector<unsigned char> v(n);
+  const int kind = static_cast<int>(rng() % 3);
+  const unsigned char levels[4] = {0, static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng()), 255};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind == 0) {
+      v[i] = static_cast<unsigned char>(rng());
+    } else if (kind == 1) {
+      v[i] = levels[rng() % 4];
+    } else {
+      v[i] = static_cast<unsigned char>(i % 3 == 0 ? rng() : std::clamp<int>(v[i - i % 3] + static_cast<int>(rng() % 7) - 3, 0, 255));
+    }
+  }
+  return v;
+}
+
+// Random images of every width class (below one vector, whole vectors, tails), in rows with
+// padding at unaligned addresses; the codes' padding must stay untouched.
+TEST(SimdEquivalenceTest, HueCodesOnEveryTargetAreTheReferences) {
+  OnEveryTarget(19, 400, [](std::mt19937_64& rng) {
+    const vision::internal::HueKernelParams p = RandomHueParams(rng);
+    const int width = static_cast<int>(rng() % 3 == 0 ? rng() % 70 : rng() % 300);
+    const int rows = static_cast<int>(rng() % 6);
+    const std::size_t bgr_step = 3 * static_cast<std::size_t>(width) + rng() % 50;
+    const std::size_t codes_step = static_cast<std::size_t>(width) + rng() % 20;
+    const std::size_t offset = rng() % 64;
+    const std::vector<unsigned char> bgr = RandomColours(rng, offset + bgr_step * rows + 1);
+    std::vector<unsigned char> want(codes_step * rows + 1, 0xA5), got = want;
+    vision::internal::CodeRowsScalar(p, bgr.data() + offset, bgr_step, want.data(), codes_step, rows, width);
+    vision::internal::CodeRows(p, bgr.data() + offset, bgr_step, got.data(), codes_step, rows, width);
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_EQ(int(got[i]), int(want[i]))
+          << "byte " << i << " (row " << i / codes_step << ", x " << i % codes_step << ") of " << width << " x "
+          << rows << "; saturation test " << int(p.saturation) << ", balance " << p.balance << ", arcs "
+          << p.num_arcs << (p.use_arcs ? "" : " (reference)") << ", grey bits " << int(p.grey_bits);
+    }
   });
 }
 
