@@ -1,25 +1,26 @@
-// BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms; with the
-// fixed gates, and BM_HueMasksAdaptive with the per-frame adapted ones; the *Avx2 variants
-// force at most the AVX2 path, as on a CPU without AVX-512, the *Sse2 ones the SSE2 path, as
-// on a CPU without AVX2), and
-// the original cv::cvtColor(BGR2HSV_FULL) + table loop as the machine-independent baseline.
+// BM_HueMasks: colour codes of one 640x480 stereo pair on one core (target < 1 ms) with the
+// fixed gates, on every SIMD target (common/simd.h; argument: the target's index, named in
+// the label), and BM_HueMasksAdaptive with the per-frame adapted ones (statistics, white
+// balance, both code images). Beside them the hand-written SSE2 / AVX2 / AVX-512 kernels
+// the Highway kernel replaced (bench/hue_masks_intrinsics.h; *Intrinsics, argument 0
+// AVX-512, 1 AVX2, 2 SSE2), which must give the same codes, until docs/simd.md's comparison
+// is accepted; and the original cv::cvtColor(BGR2HSV_FULL) + table loop as the
+// machine-independent baseline.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "bench/bench_scene.h"
+#include "bench/hue_masks_intrinsics.h"
+#include "bench/simd_bench_util.h"
 
 namespace stereodock::bench {
 namespace {
 
-// The path forced: 2 SSE2 (as on a CPU without AVX2), 1 at most AVX2 (without AVX-512), for
-// the ratios in one process; 0 the path Compute chooses (the best the CPU has).
-enum Path { kBest = 0, kAvx2 = 1, kSse2 = 2 };
-void HueMasks(benchmark::State& state, int path) {
+void BM_HueMasks(benchmark::State& state) {
+  const BenchTarget target(state);
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker);
-  masker.ForceSse2(path == kSse2);
-  masker.ForceAvx2(path == kAvx2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     for (int c = 0; c < 2; ++c) masker.Compute(s.images.image[c], &codes.code[c]);
@@ -27,23 +28,15 @@ void HueMasks(benchmark::State& state, int path) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
-  state.counters["avx2"] = masker.UsesAvx2();
-  state.counters["avx512"] = masker.UsesAvx512();
 }
-void BM_HueMasks(benchmark::State& state) { HueMasks(state, kBest); }
-BENCHMARK(BM_HueMasks)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksAvx2(benchmark::State& state) { HueMasks(state, kAvx2); }
-BENCHMARK(BM_HueMasksAvx2)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksSse2(benchmark::State& state) { HueMasks(state, kSse2); }
-BENCHMARK(BM_HueMasksSse2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HueMasks)->ArgName("target")->Apply(EverySimdTarget)->Unit(benchmark::kMicrosecond);
 
 // The RM-GA's masks (docs/colour.md): statistics of the pair, white balance and adapted
 // gates, then both code images, per stereo pair.
-void HueMasksAdaptive(benchmark::State& state, int path) {
+void BM_HueMasksAdaptive(benchmark::State& state) {
+  const BenchTarget target(state);
   const BenchScene& s = Scene();
   vision::HueMasker masker(s.marker, vision::MaskOptions{});
-  masker.ForceSse2(path == kSse2);
-  masker.ForceAvx2(path == kAvx2);
   vision::StereoCodes codes;
   for (auto _ : state) {
     masker.ComputeStereo(s.images.image[0], s.images.image[1], &codes);
@@ -51,15 +44,44 @@ void HueMasksAdaptive(benchmark::State& state, int path) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());  // stereo pairs
-  state.counters["avx2"] = masker.UsesAvx2();
-  state.counters["avx512"] = masker.UsesAvx512();
 }
-void BM_HueMasksAdaptive(benchmark::State& state) { HueMasksAdaptive(state, kBest); }
-BENCHMARK(BM_HueMasksAdaptive)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksAdaptiveAvx2(benchmark::State& state) { HueMasksAdaptive(state, kAvx2); }
-BENCHMARK(BM_HueMasksAdaptiveAvx2)->Unit(benchmark::kMicrosecond);
-void BM_HueMasksAdaptiveSse2(benchmark::State& state) { HueMasksAdaptive(state, kSse2); }
-BENCHMARK(BM_HueMasksAdaptiveSse2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HueMasksAdaptive)->ArgName("target")->Apply(EverySimdTarget)->Unit(benchmark::kMicrosecond);
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The old kernels on `path` (0 AVX-512, 1 AVX2, 2 SSE2), after checking that they give the
+// Highway kernel's codes; with `adaptive`, Adapt (the same code for both) then both images.
+void HueMasksIntrinsics(benchmark::State& state, bool adaptive) {
+  const int path = static_cast<int>(state.range(0));
+  if (!hue_intrinsics::PathAvailable(path)) {
+    state.SkipWithError("the CPU lacks this path's instructions");
+    return;
+  }
+  const BenchScene& s = Scene();
+  vision::HueMasker masker(s.marker, vision::MaskOptions{});
+  if (adaptive) masker.Adapt(s.images.image, 2);
+  vision::StereoCodes want, codes;
+  for (int c = 0; c < 2; ++c) {
+    masker.Compute(s.images.image[c], &want.code[c]);
+    hue_intrinsics::Compute(masker.kernel_params(), path, s.images.image[c], &codes.code[c]);
+    if (cv::countNonZero(want.code[c] != codes.code[c]) != 0) {
+      state.SkipWithError("the intrinsics give other codes");
+      return;
+    }
+  }
+  for (auto _ : state) {
+    if (adaptive) masker.Adapt(s.images.image, 2);
+    for (int c = 0; c < 2; ++c) hue_intrinsics::Compute(masker.kernel_params(), path, s.images.image[c], &codes.code[c]);
+    benchmark::DoNotOptimize(codes.code[1].data);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(hue_intrinsics::PathName(path));
+}
+void BM_HueMasksIntrinsics(benchmark::State& state) { HueMasksIntrinsics(state, false); }
+BENCHMARK(BM_HueMasksIntrinsics)->ArgName("path")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+void BM_HueMasksAdaptiveIntrinsics(benchmark::State& state) { HueMasksIntrinsics(state, true); }
+BENCHMARK(BM_HueMasksAdaptiveIntrinsics)->ArgName("path")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+#endif
 
 // The implementation before docs/benchmarks.md's changes: a full HSV image, then a table.
 void BM_HueMasksReference(benchmark::State& state) {

@@ -15,7 +15,7 @@ stereodock_module(marker
   PUBLIC stereodock_geometry)
 stereodock_module(vision
   PUBLIC stereodock_geometry stereodock_marker opencv_core
-  PRIVATE stereodock_common opencv_imgproc opencv_calib3d)
+  PRIVATE stereodock_common opencv_imgproc opencv_calib3d hwy::hwy)
 stereodock_module(optim
   PRIVATE stereodock_common)
 stereodock_module(estimation

@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 
 #include "stereodock/marker/marker_model.h"
+#include "stereodock/vision/hue_kernel.h"
 
 namespace stereodock::vision {
 
@@ -77,7 +78,9 @@ struct FrameGates {
 
 /// Builds colour-code images. Hue is quantised to 256 bins over 360° (1.41° per bin, from
 /// OpenCV's 8-bit HSV_FULL conversion); a bin matches a sphere when the bin's centre hue
-/// lies within that sphere's tolerance. Not thread-safe (one masker per thread).
+/// lies within that sphere's tolerance. Compute runs on the active SIMD target (common/simd.h;
+/// simd::ScopedTarget chooses one; every target gives the same codes). Not thread-safe (one
+/// masker per thread).
 class HueMasker {
  public:
   /// Starts with the marker's fixed gates; `options` only matter for Adapt/ComputeStereo.
@@ -98,63 +101,28 @@ class HueMasker {
   /// what Adapt does with the gates it estimated.
   void UseGates(const FrameGates& gates);
 
-  /// With `on`, Compute takes the SSE2 path even on a CPU with AVX2, as on one without
-  /// (for the tests and benchmarks that compare the two; the codes are the same).
-  void ForceSse2(bool on) { force_sse2_ = on; }
-  /// Whether Compute takes the AVX2 path: the CPU has AVX2 and ForceSse2 is off.
-  bool UsesAvx2() const;
-  /// With `on`, Compute takes the AVX2 path even on a CPU with AVX-512 (tests and
-  /// benchmarks; the codes are the same).
-  void ForceAvx2(bool on) { force_avx2_ = on; }
-  /// Whether Compute takes the AVX-512 path (64 pixels a step, AVX512F/BW/DQ): UsesAvx2, the
-  /// CPU has AVX-512 and ForceAvx2 is off.
-  bool UsesAvx512() const;
-
   const MaskOptions& options() const { return options_; }
   const FrameGates& gates() const { return gates_; }
 
   /// The 256-entry hue table: bit i of entry h set when hue bin h matches sphere i.
-  const std::array<std::uint8_t, 256>& hue_table() const { return hue_lut_; }
+  const std::array<std::uint8_t, 256>& hue_table() const { return kernel_.table; }
   std::uint8_t saturation_min_u8() const { return s_min_; }
+  /// The table and gates in force as the kernel takes them (benchmarks, tests).
+  const internal::HueKernelParams& kernel_params() const { return kernel_; }
   std::uint8_t value_min_u8() const { return v_min_; }
 
  private:
-  /// A run of hue bins [lo, lo + len) (mod 256) whose table entries contain `bits`.
-  struct HueArc {
-    std::uint8_t lo = 0, len_minus_1 = 0, bits = 0;
-  };
-  static constexpr int kMaxArcs = 32;
-
-  void ComputeRowScalar(const std::uint8_t* bgr, std::uint8_t* out, int n) const;
   void SetFixedSaturationGate();
-  void BuildArcs();
 
   MaskOptions options_;
   FrameGates gates_;
   std::uint8_t fixed_s_min_ = 0, fixed_v_min_ = 0;
-  std::array<std::uint8_t, 256> hue_lut_{};
   std::uint8_t s_min_ = 0, v_min_ = 0;
-  /// Adapted gates: white balance on (gains_q7_), and the saturation gate is the line itself.
-  bool balanced_ = false;
-  std::array<int, 3> gains_q7_{128, 128, 128};
-  std::int16_t grey_a_ = 0;
-  std::uint8_t grey_bits_ = 0;
   std::vector<std::pair<double, double>> sphere_hues_;  ///< (hue_deg, hue_tol_deg) per sphere
-  /// hue_lut_ as runs of equal entries, for the SIMD path (which compares instead of
-  /// looking up); empty arcs_ with use_arcs_ false falls back to the scalar path.
-  std::array<HueArc, kMaxArcs> arcs_{};
-  int num_arcs_ = 0;
-  bool use_arcs_ = false;
-  /// OpenCV's fixed-point reciprocal tables (scalar path).
-  std::array<int, 256> sdiv_{}, hdiv_{};
-  /// How the SIMD path tests S >= s_min: not at all (s_min = 0), as d >= a line in V
-  /// (floor((gate_a_ V + 256 gate_b_) / 2^15), verified at construction for every V), or
-  /// with OpenCV's reciprocal in float.
-  enum class GateS { kNone, kLinear, kFloat };
-  GateS gate_s_ = GateS::kFloat;
-  std::int16_t gate_a_ = 0, gate_b_ = 0;
-  bool force_sse2_ = false;
-  bool force_avx2_ = false;
+  /// The table, its arcs and the gates in force, as the kernel takes them (vision/hue_kernel.h).
+  /// Fixed gates test S >= s_min as d >= a line in V where one takes the same decision for
+  /// every d <= V (found and verified at construction), else with OpenCV's reciprocal.
+  internal::HueKernelParams kernel_;
 };
 
 /// Binary 0/255 mask of sphere `index` from a code image (for display and tests).

@@ -1,12 +1,15 @@
-// HueMasker::Compute computes OpenCV's 8-bit HSV_FULL itself (AVX2 when the CPU has it,
-// else SSE2, fused with the table lookup). Its contract, code = hue_table()[H] & (S >= s_min
-// && V >= v_min) with H, S, V from cv::cvtColor(COLOR_BGR2HSV_FULL), is checked here on
-// every one of the 2^24 BGR colours, through the 32-pixel AVX2 path, the 16-pixel SSE2 path
-// (also forced, as on a CPU without AVX2) and the scalar path of row tails, for markers
-// whose hue windows, wrap-around and gates differ.
+// HueMasker::Compute computes OpenCV's 8-bit HSV_FULL itself, fused with the table lookup,
+// in one kernel written for every SIMD target (vision/hue_kernel.h, common/simd.h). Its
+// contract, code = hue_table()[H] & (S >= s_min && V >= v_min) with H, S, V from
+// cv::cvtColor(COLOR_BGR2HSV_FULL), is checked here on every one of the 2^24 BGR colours on
+// every target this build and CPU have (simd::ScopedTarget; the scalar target is the kernel's
+// reference), with row tails on the default target, for markers whose hue windows,
+// wrap-around and gates differ. tests/common/simd_equivalence_test.cc compares the targets
+// with the reference byte for byte on random parameters.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <tuple>
@@ -15,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "stereodock/common/simd.h"
 #include "stereodock/vision/hue_masks.h"
 
 namespace stereodock::vision {
@@ -84,20 +88,24 @@ std::vector<marker::MarkerModel> Markers() {
   return out;
 }
 
-// Which SIMD path a test forces: the best the CPU has (AVX-512 where it has it), at most
-// AVX2 (the path of CPUs without AVX-512), or SSE2 (CPUs without AVX2).
-enum class Simd { kAuto, kAvx2, kSse2 };
-
-void Force(HueMasker* masker, Simd simd) {
-  masker->ForceSse2(simd == Simd::kSse2);
-  masker->ForceAvx2(simd == Simd::kAvx2);
-}
-
-// (row width, path): the width decides which pixels take which path.
-class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<std::tuple<int, Simd>> {
+// (row width, SIMD target name or "default"): the width decides how many pixels a row's
+// tail has; the target is forced for the test (simd::ScopedTarget), "default" keeps the
+// process's (the best available, or STEREODOCK_SIMD's).
+class HueMasksSpeedEquivalenceTest : public ::testing::TestWithParam<std::tuple<int, std::string>> {
  protected:
+  void SetUp() override {
+    const std::string& name = std::get<1>(GetParam());
+    if (name == "default") return;
+    simd::Target t;
+    ASSERT_TRUE(simd::ParseTarget(name, &t)) << name;
+    if (!simd::IsAvailable(t)) GTEST_SKIP() << "SIMD target " << name << " not available on this build and CPU";
+    scoped_.emplace(t);
+  }
+  void TearDown() override { scoped_.reset(); }
   int Width() const { return std::get<0>(GetParam()); }
-  Simd Path() const { return std::get<1>(GetParam()); }
+
+ private:
+  std::optional<simd::ScopedTarget> scoped_;
 };
 
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
@@ -106,15 +114,14 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesCvtColor) {
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);
   for (const marker::MarkerModel& m : Markers()) {
     HueMasker masker(m);
-    Force(&masker, Path());
     cv::Mat codes;
     masker.Compute(bgr, &codes);
     const cv::Mat expected = ExpectedCodes(masker, hsv);
     ASSERT_EQ(codes.size(), expected.size());
     const int mismatches = cv::countNonZero(codes != expected);
     EXPECT_EQ(mismatches, 0) << "s_min " << int(masker.saturation_min_u8()) << " v_min "
-                             << int(masker.value_min_u8()) << " spheres " << m.size() << " AVX2 "
-                             << masker.UsesAvx2() << " AVX-512 " << masker.UsesAvx512();
+                             << int(masker.value_min_u8()) << " spheres " << m.size() << " target "
+                             << simd::TargetName(simd::ActiveTarget());
   }
 }
 
@@ -153,7 +160,6 @@ cv::Mat ExpectedAdaptedCodes(const HueMasker& masker, const cv::Mat& bgr) {
 TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
   const cv::Mat bgr = AllColours(Width());
   HueMasker masker(marker::MarkerModel::Default());
-  Force(&masker, Path());
   // Gains below, at and above 1 (up to the largest, 255/128), shallow and steep lines, one
   // or two grey spheres.
   std::vector<FrameGates> settings(3);
@@ -181,7 +187,7 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
     const cv::Mat expected = ExpectedAdaptedCodes(masker, bgr);
     EXPECT_EQ(cv::countNonZero(codes != expected), 0)
         << "gains " << g.gain_q7[0] << "," << g.gain_q7[1] << "," << g.gain_q7[2] << " slope " << g.saturation_slope
-        << " AVX2 " << masker.UsesAvx2() << " AVX-512 " << masker.UsesAvx512();
+        << " target " << simd::TargetName(simd::ActiveTarget());
   }
   // UseFixedGates restores the fixed contract exactly.
   masker.UseFixedGates();
@@ -191,46 +197,26 @@ TEST_P(HueMasksSpeedEquivalenceTest, EveryColourMatchesTheAdaptedContract) {
   EXPECT_EQ(cv::countNonZero(codes != ExpectedCodes(masker, hsv)), 0);
 }
 
-// "4093Sse2" etc. (Appending: GCC 12 warns falsely, -Wrestrict, on "W" + std::to_string.)
-std::string ParamName(const ::testing::TestParamInfo<std::tuple<int, Simd>>& param_info) {
+// "4096avx2", "4093default" etc. (Appending: GCC 12 warns falsely, -Wrestrict, on "W" + std::to_string.)
+std::string ParamName(const ::testing::TestParamInfo<std::tuple<int, std::string>>& param_info) {
   std::string name = std::to_string(std::get<0>(param_info.param));
-  const Simd simd = std::get<1>(param_info.param);
-  name += simd == Simd::kSse2 ? "Sse2" : (simd == Simd::kAvx2 ? "Avx2" : "Auto");
+  name += std::get<1>(param_info.param);
   return name;
 }
 
-// 4096: every pixel through the 64-wide AVX-512 path (at most AVX2: the 32-wide one; SSE2
-// forced: the 16-wide one); 15: every pixel through the scalar path; 4093: all of them, 4032 +
-// 32 + 16 + 13 pixels per row (AVX2: 4064 + 16 + 13; SSE2: 4080 + 13).
+// 4096: whole vectors on every target (the scalar target: the kernel's reference); 15 and
+// 4093 (tails of 15, 13, 29 or 61 pixels on 16-, 32- and 64-byte vectors) on the default.
 INSTANTIATE_TEST_SUITE_P(Widths, HueMasksSpeedEquivalenceTest,
-                         ::testing::Values(std::make_tuple(4096, Simd::kAuto), std::make_tuple(4096, Simd::kAvx2),
-                                           std::make_tuple(4096, Simd::kSse2), std::make_tuple(15, Simd::kAuto),
-                                           std::make_tuple(4093, Simd::kAuto), std::make_tuple(4093, Simd::kAvx2),
-                                           std::make_tuple(4093, Simd::kSse2)),
+                         ::testing::Values(std::make_tuple(4096, "avx512"), std::make_tuple(4096, "avx2"),
+                                           std::make_tuple(4096, "sse4"), std::make_tuple(4096, "ssse3"),
+                                           std::make_tuple(4096, "neon"), std::make_tuple(4096, "scalar"),
+                                           std::make_tuple(15, "default"), std::make_tuple(4093, "default")),
                          ParamName);
 
-TEST(HueMasksSpeedTest, ChoosesAvx2WhereTheCpuHasItUnlessForcedOff) {
-  HueMasker masker(marker::MarkerModel::Default());
-#if defined(__x86_64__) && defined(__GNUC__)
-  EXPECT_EQ(masker.UsesAvx2(), __builtin_cpu_supports("avx2") != 0);
-#endif
-#if defined(__x86_64__) && defined(__GNUC__)
-  EXPECT_EQ(masker.UsesAvx512(), __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
-                                     __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq"));
-#endif
-  masker.ForceAvx2(true);
-  EXPECT_FALSE(masker.UsesAvx512());
-  EXPECT_EQ(masker.UsesAvx2(), HueMasker(marker::MarkerModel::Default()).UsesAvx2());
-  masker.ForceAvx2(false);
-  masker.ForceSse2(true);
-  EXPECT_FALSE(masker.UsesAvx2());
-  EXPECT_FALSE(masker.UsesAvx512());
-}
-
-// The AVX-512, AVX2 and SSE2 paths give the same codes on random images of every width
-// 1..200 (every split into 64-, 32-, 16-pixel and scalar parts), in views at odd offsets,
-// with the fixed gates of several markers and with random adapted gates.
-TEST(HueMasksSpeedTest, Avx2AndSse2PathsAgreeOnEveryWidth) {
+// Every target gives the scalar target's codes on random images of every width 1..200 (every
+// split into vectors and a tail), in views at odd offsets, with the fixed gates of several
+// markers and with random adapted gates.
+TEST(HueMasksSpeedTest, EveryTargetAgreesWithTheReferenceOnEveryWidth) {
   std::mt19937 rng(12345);
   cv::Mat big(9, 3 + 200 + 5, CV_8UC3);
   cv::randu(big, 0, 256);
@@ -251,17 +237,18 @@ TEST(HueMasksSpeedTest, Avx2AndSse2PathsAgreeOnEveryWidth) {
   for (HueMasker& masker : maskers) {
     for (int width = 1; width <= 200; ++width) {
       const cv::Mat view = big(cv::Rect(3, 1, width, 7));
-      cv::Mat auto_codes, avx2_codes, sse2_codes;
-      Force(&masker, Simd::kAuto);
-      masker.Compute(view, &auto_codes);
-      Force(&masker, Simd::kAvx2);
-      masker.Compute(view, &avx2_codes);
-      Force(&masker, Simd::kSse2);
-      masker.Compute(view, &sse2_codes);
-      ASSERT_EQ(cv::countNonZero(auto_codes != sse2_codes), 0)
-          << "width " << width << " adapted " << masker.gates().adapted;
-      ASSERT_EQ(cv::countNonZero(avx2_codes != sse2_codes), 0)
-          << "width " << width << " adapted " << masker.gates().adapted;
+      cv::Mat want;
+      {
+        simd::ScopedTarget scalar(simd::Target::kScalar);
+        masker.Compute(view, &want);
+      }
+      for (const simd::Target t : simd::AvailableTargets()) {
+        simd::ScopedTarget scoped(t);
+        cv::Mat got;
+        masker.Compute(view, &got);
+        ASSERT_EQ(cv::countNonZero(got != want), 0)
+            << "width " << width << " adapted " << masker.gates().adapted << " target " << simd::TargetName(t);
+      }
     }
   }
 }
