@@ -15,8 +15,9 @@
 //    rounding error (< 0.07 / v, resp. < 0.021 / d; for hdiv, (2^20 / 6) / d has two
 //    roundings, still < 0.016 / d), so the rounded values equal the tables;
 //  - every later product and sum is an integer below 2^24, hence exact in float (d <= V
-//    bounds d * sdiv[V] by 2^20 + 128; |h' * hdiv[d]| < 2^20), and no multiply-add is
-//    contracted (ISO C++: GCC contracts none; an FMA would be exact here too);
+//    bounds d * sdiv[V] by 2^20 + 128; |h' * hdiv[d]| < 2^20), so that GCC's contraction of
+//    h' hdiv + c into an FMA on the targets that have one (C++'s default -ffp-contract=fast)
+//    changes nothing;
 //  - small integers enter and leave float through the bit pattern 0x4B000000 | k (the float
 //    2^23 + k), which avoids conversion instructions.
 // The table lookup becomes comparisons with the table's runs of equal entries (arcs).
@@ -159,7 +160,7 @@ using VF = hn::Vec<DF>;
 struct Constants {
   explicit Constants(const HueKernelParams& p);
 
-  V16 gain_b, gain_g, gain_r;  // white balance, 16-bit lanes
+  V16 gain_b, gain_g, gain_r;  // white balance: 128 gain in 16-bit lanes
   V8 v_min, grey_bits;
   // kLine: the weights (a, 0) and (0, a) of 16-bit pairs (V of the low resp. high 16 bits of
   // a 32-bit lane), and 256 b.
@@ -175,9 +176,9 @@ Constants::Constants(const HueKernelParams& p) {
   const D8 d8;
   const D16 d16;
   const D32 d32;
-  k->gain_b = hn::Set(d16, static_cast<std::uint16_t>(p.gain_q7[0]));
-  k->gain_g = hn::Set(d16, static_cast<std::uint16_t>(p.gain_q7[1]));
-  k->gain_r = hn::Set(d16, static_cast<std::uint16_t>(p.gain_q7[2]));
+  k->gain_b = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[0]));
+  k->gain_g = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[1]));
+  k->gain_r = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[2]));
   k->v_min = hn::Set(d8, p.v_min);
   k->grey_bits = hn::Set(d8, p.grey_bits);
   const auto a = static_cast<std::uint32_t>(static_cast<std::uint16_t>(p.line_a));
@@ -212,16 +213,19 @@ HWY_INLINE V32 Quarter(V16 x) {
   return hn::And(hn::BitCast(d32, x), hn::Set(d32, 0xFFFF));
 }
 
-// min(255, (x · gain + 64) >> 7) of every byte (x · gain + 64 < 2^16 for gain <= 255).
-HWY_INLINE V8 Balance(V8 x, V16 gain) {
+// min(255, (x · gain + 64) >> 7) of every byte, gain_x128 = 128 gain: the rounded
+// fixed-point product (2 x · 128 gain + 2^14) >> 15 (pmulhrsw, NEON's vqrdmulh) is exactly
+// floor((x gain + 64) / 128), and both factors fit in 15 bits.
+HWY_INLINE V8 Balance(V8 x, V16 gain_x128) {
   const D8 d8;
   const D16 d16;
   const DI16 di16;
-  const auto half = hn::Set(d16, 64);
+  const auto x16 = hn::BitCast(d16, x);
+  const auto two_x_mask = hn::Set(d16, 0x01FE);
+  const auto g = hn::BitCast(di16, gain_x128);
   const auto max = hn::Set(di16, 255);
-  // Below 2^9 after the shift: signed 16-bit minima (SSE2's pminsw) suffice.
-  const auto even = hn::Min(hn::BitCast(di16, hn::ShiftRight<7>(hn::Add(hn::Mul(Half<0>(x), gain), half))), max);
-  const auto odd = hn::Min(hn::BitCast(di16, hn::ShiftRight<7>(hn::Add(hn::Mul(Half<1>(x), gain), half))), max);
+  const auto even = hn::Min(hn::MulFixedPoint15(hn::BitCast(di16, hn::And(hn::ShiftLeft<1>(x16), two_x_mask)), g), max);
+  const auto odd = hn::Min(hn::MulFixedPoint15(hn::BitCast(di16, hn::And(hn::ShiftRight<7>(x16), two_x_mask)), g), max);
   return hn::BitCast(d8, hn::Or(even, hn::ShiftLeft<8>(odd)));
 }
 
@@ -348,7 +352,12 @@ HWY_INLINE void CodeVector(const std::uint8_t* HWY_RESTRICT src, std::uint8_t* H
   V8 code = hn::Zero(d8);
   for (int a = 0; a < k.num_arcs; ++a) {
     const V8 rel = hn::Sub(hue, k.arc_lo[a]);
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    // An unsigned compare is one instruction here (two elsewhere, where min + equal is).
+    code = hn::Or(code, hn::IfThenZeroElse(hn::Gt(rel, k.arc_len[a]), k.arc_bits[a]));
+#else
     code = hn::Or(code, hn::IfThenElseZero(hn::Eq(hn::Min(rel, k.arc_len[a]), rel), k.arc_bits[a]));
+#endif
   }
   hn::StoreU(hn::And(code, gate), d8, dst);
 }
