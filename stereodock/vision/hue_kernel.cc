@@ -162,10 +162,9 @@ struct Constants {
 
   V16 gain_b, gain_g, gain_r;  // white balance: 128 gain in 16-bit lanes
   V8 v_min, grey_bits;
-  // kLine: the weights (a, 0) and (0, a) of 16-bit pairs (V of the low resp. high 16 bits of
-  // a 32-bit lane), and 256 b.
-  V16 line_lo, line_hi, grey_lo, grey_hi;
-  hn::Vec<DI32> line_c;
+  // kLine: the slopes a, and 256 b = 2^15 B1 + B0 (BelowLine).
+  hn::Vec<DI16> line_a, grey_a, line_b1;
+  V16 line_b0;
   VF s_threshold;  // kOpenCv: 2^12 s_min - 2^11
   V8 arc_lo[kMaxHueArcs], arc_len[kMaxHueArcs], arc_bits[kMaxHueArcs];
   int num_arcs;
@@ -175,19 +174,16 @@ Constants::Constants(const HueKernelParams& p) {
   Constants* k = this;
   const D8 d8;
   const D16 d16;
-  const D32 d32;
   k->gain_b = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[0]));
   k->gain_g = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[1]));
   k->gain_r = hn::Set(d16, static_cast<std::uint16_t>(128 * p.gain_q7[2]));
   k->v_min = hn::Set(d8, p.v_min);
   k->grey_bits = hn::Set(d8, p.grey_bits);
-  const auto a = static_cast<std::uint32_t>(static_cast<std::uint16_t>(p.line_a));
-  const auto a_grey = static_cast<std::uint32_t>(static_cast<std::uint16_t>(p.grey_line_a));
-  k->line_lo = hn::BitCast(d16, hn::Set(d32, a));
-  k->line_hi = hn::BitCast(d16, hn::Set(d32, a << 16));
-  k->grey_lo = hn::BitCast(d16, hn::Set(d32, a_grey));
-  k->grey_hi = hn::BitCast(d16, hn::Set(d32, a_grey << 16));
-  k->line_c = hn::Set(DI32(), 256 * static_cast<std::int32_t>(p.line_b));
+  const DI16 di16;
+  k->line_a = hn::Set(di16, p.line_a);
+  k->grey_a = hn::Set(di16, p.grey_line_a);
+  k->line_b1 = hn::Set(di16, static_cast<std::int16_t>(p.line_b >> 7));  // C++20: arithmetic shift
+  k->line_b0 = hn::Set(d16, static_cast<std::uint16_t>(256 * (p.line_b & 127)));
   k->s_threshold = hn::Set(DF(), 4096.0f * p.s_min - 2048.0f);
   k->num_arcs = p.num_arcs;
   for (int i = 0; i < p.num_arcs; ++i) {
@@ -257,17 +253,18 @@ HWY_INLINE V32 SaturationOk(V32 d, V32 v1, VF threshold) {
   return hn::BitCast(D32(), hn::VecFromMask(df, hn::Ge(hn::Mul(FromBits(d, 0.0f), sdiv), threshold)));
 }
 
-// floor((a V + 256 b) / 2^15) of 16-bit V, a in the weights w_lo, w_hi, 256 b in c.
-HWY_INLINE hn::Vec<DI16> Line(V16 v, V16 w_lo, V16 w_hi, hn::Vec<DI32> c) {
+// d < floor((a V + 256 b) / 2^15) (the pixel fails the line) in 16-bit lanes: with
+// Q = floor(a V / 2^15) = MulHigh(a, 2 V), R = a V mod 2^15 and 256 b = 2^15 B1 + B0
+// (0 <= B0 < 2^15), the line is Q + B1 + [R + B0 >= 2^15] (R + B0 < 2^16). d - B1 is
+// shared by both lines.
+HWY_INLINE hn::Mask<DI16> BelowLine(hn::Vec<DI16> two_v, hn::Vec<DI16> v, hn::Vec<DI16> a, V16 b0,
+                                    hn::Vec<DI16> d_minus_b1) {
+  const D16 d16;
   const DI16 di16;
-  const DI32 di32;
-  auto lo1 = hn::Zero(di32), hi1 = hn::Zero(di32);
-  const auto lo0 = hn::ReorderWidenMulAccumulate(di32, hn::BitCast(di16, v), hn::BitCast(di16, w_lo), hn::Zero(di32), lo1);
-  const auto hi0 = hn::ReorderWidenMulAccumulate(di32, hn::BitCast(di16, v), hn::BitCast(di16, w_hi), hn::Zero(di32), hi1);
-  const auto lo = hn::ShiftRight<15>(hn::Add(hn::RearrangeToOddPlusEven(lo0, lo1), c));
-  const auto hi = hn::ShiftRight<15>(hn::Add(hn::RearrangeToOddPlusEven(hi0, hi1), c));
-  // |line| < 2^10: its low 16 bits are the 16-bit value.
-  return hn::BitCast(di16, hn::Or(hn::And(lo, hn::Set(di32, 0xFFFF)), hn::ShiftLeft<16>(hi)));
+  const auto q = hn::MulHigh(a, two_v);
+  const V16 r = hn::And(hn::BitCast(d16, hn::Mul(a, v)), hn::Set(d16, 0x7FFF));
+  const V16 carry = hn::ShiftRight<15>(hn::Add(r, b0));
+  return hn::Gt(hn::Add(q, hn::BitCast(di16, carry)), d_minus_b1);
 }
 
 // One half's results, in 16-bit lanes: the hue in the low byte, the gates' masks. (A
@@ -302,10 +299,12 @@ HWY_INLINE HalfResult HalfCodes(V8 b, V8 g, V8 r, V8 v, V8 d, V8 d1, V8 v1, cons
     out.s_ok = hn::BitCast(d16, hn::Or(hn::And(m0, hn::Set(d32, 0xFF)), hn::And(m1, hn::Set(d32, 0xFF0000))));
   }
   if constexpr (kS == SaturationTest::kLine) {
-    const auto dd = hn::BitCast(di16, d16v);
-    out.fail = hn::BitCast(d16, hn::VecFromMask(di16, hn::Gt(Line(v16, k.line_lo, k.line_hi, k.line_c), dd)));
+    const auto vi = hn::BitCast(di16, v16);
+    const auto two_v = hn::ShiftLeft<1>(vi);
+    const auto d_minus_b1 = hn::Sub(hn::BitCast(di16, d16v), k.line_b1);
+    out.fail = hn::BitCast(d16, hn::VecFromMask(di16, BelowLine(two_v, vi, k.line_a, k.line_b0, d_minus_b1)));
     if constexpr (kGrey)
-      out.fail_grey = hn::BitCast(d16, hn::VecFromMask(di16, hn::Gt(Line(v16, k.grey_lo, k.grey_hi, k.line_c), dd)));
+      out.fail_grey = hn::BitCast(d16, hn::VecFromMask(di16, BelowLine(two_v, vi, k.grey_a, k.line_b0, d_minus_b1)));
   }
   return out;
 }
