@@ -14,12 +14,13 @@ stereodock_module(geometry
 stereodock_module(marker
   PUBLIC stereodock_geometry)
 stereodock_module(vision
-  PUBLIC stereodock_geometry stereodock_marker opencv_core
+  PUBLIC stereodock_geometry stereodock_marker stereodock_params opencv_core
   PRIVATE stereodock_common opencv_imgproc opencv_calib3d)
 stereodock_module(optim
+  PUBLIC stereodock_params
   PRIVATE stereodock_common)
 stereodock_module(estimation
-  PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
+  PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_params stereodock_vision opencv_core
   PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX hwy::hwy)
 stereodock_module(control
   PUBLIC stereodock_geometry stereodock_params)
@@ -42,7 +43,7 @@ stereodock_module(sim
   PUBLIC stereodock_control stereodock_docking stereodock_estimation stereodock_geometry stereodock_io
          stereodock_marker stereodock_params stereodock_pipeline stereodock_render stereodock_world
          Eigen3::Eigen
-  PRIVATE stereodock_common yaml-cpp)
+  PRIVATE stereodock_common stereodock_optim stereodock_vision yaml-cpp)
 stereodock_module(runtime
   PUBLIC stereodock_io stereodock_pipeline)
 stereodock_module(report

@@ -2,6 +2,7 @@
 #include "stereodock/estimation/frame_guard.h"
 
 #include "stereodock/estimation/frame_digest.h"
+#include "stereodock/estimation/frame_guard_fields.h"
 
 namespace stereodock::estimation {
 
@@ -17,15 +18,8 @@ const char* FrameCheckName(FrameCheck c) {
 }
 
 bool FrameGuardOptions::IsValid(std::string* why) const {
-  if (!(black_max_mean >= 0.0 && black_max_mean < 255.0)) {
-    if (why) *why = "black_max_mean must be in [0, 255)";
-    return false;
-  }
-  if (frozen_after < 1) {
-    if (why) *why = "frozen_after must be >= 1";
-    return false;
-  }
-  return true;
+  // Every range is the field table's (frame_guard_fields.cc).
+  return params::CheckFields(FrameGuardFields(), *this, why);
 }
 
 FrameGuard::FrameGuard(const FrameGuardOptions& options) : options_(options) {}

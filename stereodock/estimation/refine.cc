@@ -1,5 +1,6 @@
 // Silhouette-edge refinement of the sphere centres and the marker pose.
 #include "stereodock/estimation/refine.h"
+#include "stereodock/estimation/refine_fields.h"
 
 #include <algorithm>
 #include <array>
@@ -22,58 +23,12 @@ using geometry::Vec2;
 using geometry::Vec3;
 
 bool RefineOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
+  // Every range is the field table's (refine_fields.cc); one condition joins two fields.
+  if (!params::CheckFields(RefineFields(), *this, why)) return false;
+  if (!(colour_edge_max_px >= colour_edge_min_px)) {
+    if (why) *why = "colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px";
     return false;
-  };
-  if (profile_directions < 8) return fail("profile_directions must be at least 8");
-  if (!(profile_step_px > 0.0 && profile_step_px <= 2.0)) return fail("profile_step_px must be in (0, 2]");
-  if (!(window_fraction > 0.0)) return fail("window_fraction must be positive");
-  if (!(window_min_px > 0.0)) return fail("window_min_px must be positive");
-  if (iterations < 1) return fail("iterations must be at least 1");
-  if (!(converged_m >= 0.0)) return fail("converged_m must be >= 0");
-  if (!(huber_px > 0.0)) return fail("huber_px must be positive");
-  if (!(radius_prior_sigma > 0.0)) return fail("radius_prior_sigma must be positive");
-  if (min_edges_per_camera < 3) return fail("min_edges_per_camera must be at least 3");
-  if (!(max_correction_m > 0.0)) return fail("max_correction_m must be positive");
-  if (!(acquire_lateral_m > 0.0 && acquire_depth_m > 0.0))
-    return fail("acquisition box half-widths must be positive");
-  if (acquire_grid < 3) return fail("acquire_grid must be at least 3");
-  if (acquire_levels < 1) return fail("acquire_levels must be at least 1");
-  if (!(max_fit_rms_m > 0.0)) return fail("max_fit_rms_m must be positive");
-  if (!(partial_min_coverage >= 0.0 && partial_min_coverage <= 1.0))
-    return fail("partial_min_coverage must be in [0, 1]");
-  if (!(partial_max_rms_px > 0.0)) return fail("partial_max_rms_px must be positive");
-  if (!(partial_pair_tol_m > 0.0)) return fail("partial_pair_tol_m must be positive");
-  if (!(partial_max_rms_frac >= 0.0 && partial_max_rms_frac < 1.0))
-    return fail("partial_max_rms_frac must be in [0, 1)");
-  if (!(partial_max_tilt_deg > 0.0 && partial_max_tilt_deg <= 180.0))
-    return fail("partial_max_tilt_deg must be in (0, 180]");
-  if (!(colour_edge_window_fraction > 0.0)) return fail("colour_edge_window_fraction must be positive");
-  if (!(colour_edge_min_px >= 0.5 && colour_edge_max_px >= colour_edge_min_px))
-    return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
-  if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
-  if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
-  if (!(colour_edge_plateau_gap_px >= 0.25 && colour_edge_plateau_width_px >= 0.0))
-    return fail("colour_edge_plateau_gap_px must be >= 0.25 and colour_edge_plateau_width_px >= 0");
-  if (!(colour_edge_local_passes >= 0 && colour_edge_local_passes <= 8))
-    return fail("colour_edge_local_passes must be in [0, 8]");
-  if (!(colour_edge_limb_max >= 0.0 && colour_edge_limb_max < 1.0))
-    return fail("colour_edge_limb_max must be in [0, 1)");
-  if (!(colour_edge_limb_neighbours >= 1 && colour_edge_limb_neighbours <= 36))
-    return fail("colour_edge_limb_neighbours must be in [1, 36]");
-  if (!(colour_edge_max_smear > 0.0)) return fail("colour_edge_max_smear must be positive");
-  if (!(colour_edge_clip_dn > 0.0 && colour_edge_clip_dn <= 255.0))
-    return fail("colour_edge_clip_dn must be in (0, 255]");
-  if (!(colour_edge_max_clipped >= 0.0 && colour_edge_max_clipped <= 1.0))
-    return fail("colour_edge_max_clipped must be in [0, 1]");
-  if (!(partial_turn_max_deg > 0.0 && partial_turn_max_deg <= 90.0))
-    return fail("partial_turn_max_deg must be in (0, 90]");
-  if (partial_turn_min_edges < 3) return fail("partial_turn_min_edges must be at least 3");
-  if (!(partial_turn_max_outside_fraction >= 0.0 && partial_turn_max_outside_fraction <= 1.0))
-    return fail("partial_turn_max_outside_fraction must be in [0, 1]");
-  if (partial_roll != PartialRoll::kLevel && partial_roll != PartialRoll::kInitial)
-    return fail("partial_roll must be level or initial");
+  }
   return true;
 }
 

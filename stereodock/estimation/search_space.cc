@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "stereodock/estimation/search_space_fields.h"
+
 namespace stereodock::estimation {
 
 using geometry::Isometry3;
@@ -10,17 +12,15 @@ using geometry::PoseParams;
 using geometry::Vec3;
 
 bool SearchSpace::IsValid(std::string* why) const {
+  // Every range is the field table's (search_space_fields.cc); the order of the bounds by hand.
+  if (!params::CheckFields(SearchSpaceFields(), *this, why)) return false;
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
-  for (double v : {x_min_m, x_max_m, y_min_m, y_max_m, z_min_m, z_max_m, epsilon_max})
-    if (!std::isfinite(v)) return fail("search space bounds must be finite");
   if (!(x_min_m < x_max_m)) return fail("x_min_m must be below x_max_m");
-  if (!(x_min_m > 0.0)) return fail("x_min_m must be positive (in front of the cameras)");
   if (!(y_min_m < y_max_m)) return fail("y_min_m must be below y_max_m");
   if (!(z_min_m < z_max_m)) return fail("z_min_m must be below z_max_m");
-  if (!(epsilon_max > 0.0 && epsilon_max < 0.5)) return fail("epsilon_max must be in (0, 0.5)");
   return true;
 }
 

@@ -7,21 +7,13 @@
 #include <stdexcept>
 
 #include "stereodock/common/check.h"
+#include "stereodock/optim/rmga_fields.h"
 
 namespace stereodock::optim {
 
 bool RmgaOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (population_size < 3) return fail("population_size must be at least 3");
-  if (bits_per_gene < 1 || bits_per_gene > 16) return fail("bits_per_gene must be in 1..16");
-  if (!(selection_fraction > 0.0 && selection_fraction <= 1.0))
-    return fail("selection_fraction must be in (0, 1]");
-  if (!(mutation_rate >= 0.0 && mutation_rate <= 1.0))
-    return fail("mutation_rate must be in [0, 1]");
-  return true;
+  // Every range is the field table's (rmga_fields.cc).
+  return params::CheckFields(RmgaFields(), *this, why);
 }
 
 int RmgaOptions::num_selected() const {

@@ -52,6 +52,7 @@
 #endif
 
 #include "stereodock/common/check.h"
+#include "stereodock/vision/mask_fields.h"
 #include "stereodock/common/avx512_kernels.h"
 #include "stereodock/common/cpu_features.h"
 
@@ -63,23 +64,8 @@ double HueDistanceDeg(double a_deg, double b_deg) {
 }
 
 bool MaskOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (stats_step_px < 1 || stats_step_px > 64) return fail("stats_step_px must be in 1..64");
-  if (!(white_balance_strength >= 0.0 && white_balance_strength <= 1.0))
-    return fail("white_balance_strength must be in 0..1");
-  if (!(max_gain >= 1.0 && max_gain <= 1.95)) return fail("max_gain must be in 1..1.95");
-  if (!(min_saturation >= 0.0 && min_saturation <= 0.99)) return fail("min_saturation must be in 0..0.99");
-  if (!(grey_factor >= 0.0 && grey_factor <= 4.0)) return fail("grey_factor must be in 0..4");
-  if (!(grey_hue_margin_deg >= 0.0 && grey_hue_margin_deg <= 180.0)) return fail("grey_hue_margin_deg must be in 0..180");
-  if (!(noise_factor >= 0.0 && noise_factor <= 20.0)) return fail("noise_factor must be in 0..20");
-  if (!(min_chroma_dn >= 0.0 && min_chroma_dn <= 128.0)) return fail("min_chroma_dn must be in 0..128");
-  if (!(value_fraction >= 0.0 && value_fraction <= 1.0)) return fail("value_fraction must be in 0..1");
-  if (!(grey_surface_area_fraction >= 0.0 && grey_surface_area_fraction <= 1.0))
-    return fail("grey_surface_area_fraction must be in 0..1");
-  return true;
+  // Every range is the field table's (mask_fields.cc).
+  return params::CheckFields(MaskFields(), *this, why);
 }
 
 HueMasker::HueMasker(const marker::MarkerModel& marker, const MaskOptions& options) : options_(options) {
