@@ -53,12 +53,14 @@ void ReadFields(const YamlReader& r, const YAML::Node& n, const std::string& pre
   }
 }
 
-/// The map `root[key]` (absent: nothing changes), its keys checked against the table's.
+/// The map `root[key]` (absent: nothing changes), its keys checked against the table's;
+/// `prefix` is the field path of `root` ending in '.' ("" at the top: `estimator.` for the
+/// map `estimator.refinement`).
 template <typename S>
 void ReadSection(const YamlReader& r, const YAML::Node& root, const std::string& key, const params::Table<S>& table,
-                 S* s) {
-  const YAML::Node n = r.Map(root, key, key, FileKeys(table));
-  if (n.IsDefined()) ReadFields(r, n, key + ".", table, s);
+                 S* s, const std::string& prefix = "") {
+  const YAML::Node n = r.Map(root, key, prefix + key, FileKeys(table));
+  if (n.IsDefined()) ReadFields(r, n, prefix + key + ".", table, s);
 }
 
 /// Writes one field's key and value (in file units) into the open map of `e`.
@@ -80,6 +82,22 @@ template <typename S>
 void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, std::size_t first = 0) {
   for (std::size_t i = first; i < table.size(); ++i)
     if (table[i].in_file && !table[i].alternative) WriteField(e, table[i], s);
+}
+
+/// Writes `key:` and a map of the file keys of `table` whose value in `s` differs from the one
+/// in `defaults`, in the table's order; nothing when none does (a nested map of options most
+/// scenarios leave alone, which then read back to the same values).
+template <typename S>
+void WriteChangedSection(YAML::Emitter& e, const std::string& key, const params::Table<S>& table, const S& s,
+                         const S& defaults) {
+  bool open = false;
+  for (const auto& f : table) {
+    if (!f.in_file || f.alternative || f.get(s) == f.get(defaults)) continue;
+    if (!open) e << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    open = true;
+    WriteField(e, f, s);
+  }
+  if (open) e << YAML::EndMap;
 }
 
 /// Writes `key:` and a map of every file key of `table`, in its order.

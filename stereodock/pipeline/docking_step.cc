@@ -33,7 +33,14 @@ bool PipelineOptions::IsValid(std::string* field, std::string* why) const {
   std::string w;
   if (!controller.IsValid(&w)) return fail("controller", w);
   if (!docking.IsValid(&w)) return fail("docking", w);
-  if (!estimator.options.IsValid(&w)) return fail("estimator", w);
+  // The parts a scenario sets in the nested maps of its `estimator:` first, named as there.
+  const estimation::EstimatorOptions& eo = estimator.options;
+  if (!eo.space.IsValid(&w)) return fail("estimator.search_space", w);
+  if (!eo.ga.IsValid(&w)) return fail("estimator.rmga", w);
+  if (!eo.refine.IsValid(&w)) return fail("estimator.refinement", w);
+  if (!eo.mask.IsValid(&w)) return fail("estimator.masks", w);
+  if (!guard.IsValid(&w)) return fail("estimator.frame_guard", w);
+  if (!eo.IsValid(&w)) return fail("estimator", w);
   if (estimator.budget.generations > 0 && estimator.latency_s > docking.max_pose_age_s) {
     std::ostringstream os;
     os << "latency " << 1e3 * estimator.latency_s << " ms exceeds the oldest pose the controller may use ("
@@ -42,7 +49,6 @@ bool PipelineOptions::IsValid(std::string* field, std::string* why) const {
   }
   if (!estimator.budget.IsValid(&w)) return fail("estimator", w);
   if (std::string f; !params::CheckFields(EstimatorFields(), estimator, &f, &w)) return fail("estimator." + f, w);
-  if (!guard.IsValid(&w)) return fail("guard", w);
   return true;
 }
 

@@ -44,7 +44,8 @@ struct PipelineOptions {
   std::uint64_t seed = 1;  ///< the RM-GA's random generator
 
   /// Every part valid, and a fixed-count latency the controller may use. On failure `field`
-  /// names the part (estimator, estimator.latency_ms, controller, docking, guard).
+  /// names the part as a scenario's key (estimator, estimator.latency_ms, estimator.refinement,
+  /// estimator.frame_guard, ..., controller, docking).
   bool IsValid(std::string* field, std::string* why) const;
 };
 

@@ -90,6 +90,7 @@ pipeline::PipelineOptions PipelineOptionsOf(const Scenario& s) {
   o.controller = s.controller;
   o.docking = s.docking;
   o.docking.dock_enabled = s.mode == RunMode::kDock;
+  o.guard = s.frame_guard;
   o.seed = s.seed;
   return o;
 }

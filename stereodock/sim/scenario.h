@@ -125,6 +125,8 @@ struct Scenario {
   control::ControllerOptions controller;
   docking::DockingOptions docking;
   EstimatorConfig estimator;
+  /// The frame guard before the estimator (the scenario's `estimator.frame_guard:`).
+  estimation::FrameGuardOptions frame_guard;
   DisturbanceParams disturbances;
   CameraFaultParams camera;
   ImageDisturbanceParams image_disturbances;
@@ -143,7 +145,7 @@ struct Scenario {
 };
 
 /// The perception-to-decision step's options of a scenario (its estimator, controller,
-/// docking and seed; docking enabled in dock mode only), as sim::ClosedLoop builds its step.
+/// docking, frame guard and seed; docking enabled in dock mode only), as sim::ClosedLoop builds its step.
 pipeline::PipelineOptions PipelineOptionsOf(const Scenario& scenario);
 
 }  // namespace stereodock::sim

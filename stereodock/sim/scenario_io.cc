@@ -12,13 +12,18 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/control/controller_fields.h"
 #include "stereodock/docking/docking_fields.h"
+#include "stereodock/estimation/frame_guard_fields.h"
+#include "stereodock/estimation/refine_fields.h"
+#include "stereodock/estimation/search_space_fields.h"
 #include "stereodock/io/field_yaml.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_reader.h"
+#include "stereodock/optim/rmga_fields.h"
 #include "stereodock/pipeline/estimator_fields.h"
 #include "stereodock/sim/disturbance_fields.h"
 #include "stereodock/sim/image_fields.h"
 #include "stereodock/sim/thruster_fields.h"
+#include "stereodock/vision/mask_fields.h"
 
 namespace stereodock::sim {
 
@@ -26,6 +31,7 @@ using geometry::Vec3;
 using io::FileKeys;
 using io::ReadFields;
 using io::ReadSection;
+using io::WriteChangedSection;
 using io::WriteField;
 using io::WriteFields;
 using io::WriteSection;
@@ -52,6 +58,8 @@ const std::vector<std::string> kThrusterNames = {"horizontal_left", "horizontal_
                                                  "lateral"};
 const std::vector<std::string> kCameraNames = {"left", "right", "both"};
 const std::vector<std::string> kAxisNames = {"x", "y", "z", "yaw"};
+// The nested maps of `estimator:` beside its own keys, in the order the writer writes them.
+const char* const kEstimatorMaps[] = {"search_space", "rmga", "refinement", "masks", "frame_guard"};
 
 geometry::Isometry3 PoseOf(const Vec3& p, double yaw_rad) {
   return geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, yaw_rad), p);
@@ -97,7 +105,7 @@ class ScenarioParser {
     s.start_W_T_H = Pose(start, "start.");
     const YAML::Node mp = r_.Map(root, "marker_pose", "marker_pose", {"position_m", "yaw_deg"});
     if (mp.IsDefined()) s.world.station.W_T_M = Pose(mp, "marker_pose.");
-    Estimator(root, &s.estimator);
+    Estimator(root, &s.estimator, &s.frame_guard);
     Controller(root, &s.controller);
     Docking(root, &s.docking);
     Image(root, &s.image);
@@ -122,10 +130,18 @@ class ScenarioParser {
     return PoseOf(p, yaw_deg * kDeg);
   }
 
-  void Estimator(const YAML::Node& root, sim::EstimatorConfig* e) {
+  void Estimator(const YAML::Node& root, sim::EstimatorConfig* e, estimation::FrameGuardOptions* guard) {
     const params::Table<sim::EstimatorConfig>& table = pipeline::EstimatorFields();
-    const YAML::Node n = r_.Map(root, "estimator", "estimator", FileKeys(table));
+    std::vector<std::string> keys = FileKeys(table);
+    keys.insert(keys.end(), std::begin(kEstimatorMaps), std::end(kEstimatorMaps));
+    const YAML::Node n = r_.Map(root, "estimator", "estimator", keys);
     if (!n.IsDefined()) return;
+    // The library options' nested maps (docs/scenarios.md "estimator"), each its own table.
+    ReadSection(r_, n, "search_space", estimation::SearchSpaceFields(), &e->options.space, "estimator.");
+    ReadSection(r_, n, "rmga", optim::RmgaFields(), &e->options.ga, "estimator.");
+    ReadSection(r_, n, "refinement", estimation::RefineFields(), &e->options.refine, "estimator.");
+    ReadSection(r_, n, "masks", vision::MaskFields(), &e->options.mask, "estimator.");
+    ReadSection(r_, n, "frame_guard", estimation::FrameGuardFields(), guard, "estimator.");
     // generations and budget_ms are alternatives (estimator_fields.h): the one given sets the
     // budget's mode here (Generations zeroes budget_s, Seconds generations), its value below.
     const bool has_generations = YamlReader::Optional(n, "generations").IsDefined();
@@ -420,6 +436,15 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::Key << "budget_ms" << YAML::Value << 1e3 * s.estimator.budget.budget_s;
   }
   WriteFields(e, estimator_fields, s.estimator, 1);
+  // The library options' maps, only the keys a scenario changed (most change none).
+  const Scenario d;
+  WriteChangedSection(e, "search_space", estimation::SearchSpaceFields(), s.estimator.options.space,
+                      d.estimator.options.space);
+  WriteChangedSection(e, "rmga", optim::RmgaFields(), s.estimator.options.ga, d.estimator.options.ga);
+  WriteChangedSection(e, "refinement", estimation::RefineFields(), s.estimator.options.refine,
+                      d.estimator.options.refine);
+  WriteChangedSection(e, "masks", vision::MaskFields(), s.estimator.options.mask, d.estimator.options.mask);
+  WriteChangedSection(e, "frame_guard", estimation::FrameGuardFields(), s.frame_guard, d.frame_guard);
   e << YAML::EndMap;
   WriteSection(e, "controller", control::ControllerFields(), s.controller);
   WriteSection(e, "docking", docking::DockingFields(), s.docking);

@@ -378,3 +378,86 @@ TEST(ScenarioIoTest, BadMismatchValuesAreNamed) {
 
 }  // namespace
 }  // namespace stereodock::sim
+
+namespace stereodock::sim {
+namespace {
+
+// The estimator's library options as nested maps of `estimator:` (docs/scenarios.md
+// "estimator"): read into the options, checked strictly (unknown key, type, range, the
+// cross-field checks, each naming the field), and written back only where they differ from
+// the defaults, so that a scenario without them resolves exactly as before.
+TEST(ScenarioIoTest, EstimatorOptionMapsAreReadCheckedAndWrittenBackWhenChanged) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\n";
+  const Scenario s = ParseScenario(
+      head +
+          "estimator: {refine: true, refinement: {colour_edge_limb: true, partial_roll: initial, iterations: 4},\n"
+          "  rmga: {population_size: 40, elitism: false}, masks: {max_gain: 1.5},\n"
+          "  search_space: {x_max_m: 1.2}, frame_guard: {frozen_after: 3, black_max_mean: 6}}\n",
+      "t.yaml");
+  const estimation::EstimatorOptions& o = s.estimator.options;
+  EXPECT_TRUE(o.refine.colour_edge_limb);
+  EXPECT_EQ(o.refine.partial_roll, estimation::PartialRoll::kInitial);
+  EXPECT_EQ(o.refine.iterations, 4);
+  EXPECT_EQ(o.ga.population_size, 40);
+  EXPECT_FALSE(o.ga.elitism);
+  EXPECT_DOUBLE_EQ(o.mask.max_gain, 1.5);
+  EXPECT_DOUBLE_EQ(o.space.x_max_m, 1.2);
+  EXPECT_EQ(s.frame_guard.frozen_after, 3);
+  EXPECT_EQ(PipelineOptionsOf(s).guard.frozen_after, 3) << "the pipeline's step gets the scenario's guard";
+  EXPECT_EQ(o.refine.profile_directions, estimation::RefineOptions{}.profile_directions) << "others keep defaults";
+
+  const std::string resolved = FormatScenario(s);
+  const Scenario back = ParseScenario(resolved, "resolved.yaml");
+  EXPECT_EQ(FormatScenario(back), resolved);
+  EXPECT_TRUE(back.estimator.options.refine.colour_edge_limb);
+  EXPECT_EQ(back.estimator.options.refine.partial_roll, estimation::PartialRoll::kInitial);
+  EXPECT_FALSE(back.estimator.options.ga.elitism);
+  EXPECT_DOUBLE_EQ(back.frame_guard.black_max_mean, 6.0);
+  EXPECT_NE(resolved.find("  refinement:\n    iterations: 4\n    colour_edge_limb: true\n    partial_roll: initial\n"),
+            std::string::npos)
+      << "only the changed keys, in the table's order:\n" << resolved;
+  EXPECT_EQ(resolved.find("profile_directions"), std::string::npos) << resolved;
+
+  const std::string plain = FormatScenario(ParseScenario(head, "t.yaml"));
+  for (const char* key : {"\n  search_space:", "\n  rmga:", "\n  refinement:", "\n  masks:", "\n  frame_guard:"})
+    EXPECT_EQ(plain.find(key), std::string::npos) << key << " written with every value at its default:\n" << plain;
+}
+
+TEST(ScenarioIoTest, BadEstimatorOptionMapsAreNamed) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4]}\nestimator: ";
+  const struct {
+    const char* section;
+    const char* field;
+    const char* reason;
+  } cases[] = {
+      {"{refinement: {colour_edge_limbs: true}}", "estimator.refinement.colour_edge_limbs", "unknown key"},
+      {"{refinement: {colour_edge_limb: 2}}", "estimator.refinement.colour_edge_limb", "true or false"},
+      {"{refinement: {colour_edge_limb_neighbours: 37}}", "estimator.refinement.colour_edge_limb_neighbours",
+       "must be in 1..36"},
+      {"{refinement: {partial_roll: tilted}}", "estimator.refinement.partial_roll", "tilted"},
+      {"{refinement: {colour_edge_min_px: 2, colour_edge_max_px: 1}}", "estimator.refinement",
+       "colour_edge_min_px <= colour_edge_max_px"},
+      {"{refinement: 3}", "estimator.refinement", "map"},
+      {"{rmga: {bits_per_gene: 17}}", "estimator.rmga.bits_per_gene", "must be in 1..16"},
+      {"{rmga: {population: 40}}", "estimator.rmga.population", "unknown key"},
+      {"{masks: {max_gain: 2}}", "estimator.masks.max_gain", "must be in 1..1.95"},
+      {"{masks: {adaptive: false}}", "estimator.masks.adaptive", "unknown key"},
+      {"{search_space: {epsilon_max: 0.5}}", "estimator.search_space.epsilon_max", "must be in (0, 0.5)"},
+      {"{search_space: {x_max_m: 0.1}}", "estimator.search_space", "x_min_m must be below x_max_m"},
+      {"{search_space: {dof: 4}}", "estimator.search_space.dof", "unknown key"},
+      {"{frame_guard: {frozen_after: 0}}", "estimator.frame_guard.frozen_after", "must be >= 1"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ParseScenario(head + c.section + "\n", "bad.yaml");
+      ADD_FAILURE() << c.section << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.yaml") << c.section;
+      EXPECT_EQ(e.field(), c.field) << c.section << ": " << e.what();
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << c.section << ": " << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace stereodock::sim
