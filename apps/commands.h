@@ -23,5 +23,6 @@ Command AddSweepCommand(CLI::App& app);
 Command AddRunCommand(CLI::App& app);
 Command AddCalibrateCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
+Command AddParamsCommand(CLI::App& app);
 
 }  // namespace stereodock::apps

@@ -41,6 +41,7 @@ int Main(int argc, char** argv) {
       stereodock::apps::AddRunCommand(app),
       stereodock::apps::AddCalibrateCommand(app),
       stereodock::apps::AddValidateCommand(app),
+      stereodock::apps::AddParamsCommand(app),
   };
   try {
     app.parse(argc, argv);
