@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "stereodock/common/tone_curve.h"
 #include "stereodock/io/calibration_io.h"
 #include "stereodock/io/marker_io.h"
 #include "stereodock/io/pose_io.h"
@@ -50,11 +51,15 @@ void AddSearchOptions(CLI::App* sub, EstimatorArgs* a) {
   sub->add_option("--threads", a->threads, "threads evaluating a generation")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  sub->add_option("--camera-tone", a->camera_tone,
+                  "both cameras' tone curve: linear, srgb, gamma (2.2) or gamma:G; the refinement's colour "
+                  "edges decode the images to linear light with it (docs/fitness.md §4, 2a)")
+      ->capture_default_str();
 }
 
 std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub) {
   std::vector<const CLI::Option*> out;
-  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads"})
+  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads", "--camera-tone"})
     out.push_back(sub->get_option(name));
   return out;
 }
@@ -98,6 +103,9 @@ estimation::EstimatorOptions MakeEstimatorOptions(const EstimatorArgs& a) {
   o.space.dof = a.dof == 4 ? estimation::SearchDof::kFour : estimation::SearchDof::kSix;
   o.refine_enabled = !a.no_refine;
   o.threads = a.threads;
+  const auto tone = ParseToneResponse(a.camera_tone);
+  if (!tone) throw InputError("", "--camera-tone", "'" + a.camera_tone + "' is not linear, srgb, gamma or gamma:G with G in 0.2..5");
+  o.refine.camera_tone = {*tone, *tone};
   return o;
 }
 

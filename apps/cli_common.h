@@ -34,16 +34,19 @@ struct EstimatorArgs {
   int dof = 6;
   bool no_refine = false;
   int threads = 1;
+  /// Both cameras' tone curve (linear, srgb, gamma, gamma:G): the refinement's colour edges
+  /// decode the images to linear light with it (RefineOptions::camera_tone).
+  std::string camera_tone = "linear";
 };
 
 /// Registers --calib --marker --left --right --frames --generations --budget-ms --seed
-/// --dof --no-refine --threads on `sub`.
+/// --dof --no-refine --threads --camera-tone on `sub`.
 void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* args);
 /// Registers only the search options: --frames --generations --budget-ms --seed --dof
-/// --no-refine --threads.
+/// --no-refine --threads --camera-tone.
 void AddSearchOptions(CLI::App* sub, EstimatorArgs* args);
 /// The options of `sub` (registered by AddSearchOptions) that apply to the RM-GA only:
-/// --generations --budget-ms --seed --dof --no-refine --threads.
+/// --generations --budget-ms --seed --dof --no-refine --threads --camera-tone.
 std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub);
 /// Throws InputError(field "--estimator blob") when one of `ga_only` was given.
 void RejectGaOnlyOptions(const std::vector<const CLI::Option*>& ga_only);

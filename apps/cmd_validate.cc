@@ -117,7 +117,8 @@ io::StereoPair LoadCasePair(const ValidationSet& set, std::size_t i) {
   }
 }
 
-/// "30 frames of 33.0 ms", "30 frames x 300 generations", or the blob's frames.
+/// "30 frames of 33.0 ms", "30 frames x 300 generations", or the blob's frames (and the
+/// cameras' tone curve where it is not linear).
 std::string BudgetText(const ValidateArgs& a, estimation::EstimatorKind kind) {
   char text[160];
   const estimation::FrameBudget b = MakeBudget(a.est);
@@ -129,6 +130,8 @@ std::string BudgetText(const ValidateArgs& a, estimation::EstimatorKind kind) {
   else
     std::snprintf(text, sizeof text, "%d frames of %.1f ms, seed %llu", a.est.frames, b.budget_s * 1e3,
                   static_cast<unsigned long long>(a.est.seed));
+  if (kind != estimation::EstimatorKind::kBlob && a.est.camera_tone != "linear")
+    return std::string(text) + ", camera tone " + a.est.camera_tone;
   return text;
 }
 

@@ -19,8 +19,8 @@ stereodock_module(vision
 stereodock_module(optim
   PRIVATE stereodock_common)
 stereodock_module(estimation
-  PUBLIC stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
-  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX hwy::hwy)
+  PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_optim stereodock_vision opencv_core
+  PRIVATE Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX hwy::hwy)
 stereodock_module(control
   PUBLIC stereodock_geometry stereodock_params)
 stereodock_module(docking

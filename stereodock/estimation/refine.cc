@@ -54,6 +54,8 @@ bool RefineOptions::IsValid(std::string* why) const {
     return fail("colour edge windows must satisfy 0.5 <= colour_edge_min_px <= colour_edge_max_px");
   if (!(colour_edge_min_contrast_dn >= 0.0)) return fail("colour_edge_min_contrast_dn must be >= 0");
   if (!(colour_edge_max_shift_px > 0.0)) return fail("colour_edge_max_shift_px must be positive");
+  for (const ToneResponse& t : camera_tone)
+    if (!t.IsValid(nullptr)) return fail("camera_tone gamma must be in 0.2..5");
   if (!(colour_edge_plateau_gap_px >= 0.25 && colour_edge_plateau_width_px >= 0.0))
     return fail("colour_edge_plateau_gap_px must be >= 0.25 and colour_edge_plateau_width_px >= 0");
   if (!(colour_edge_local_passes >= 0 && colour_edge_local_passes <= 8))
@@ -186,8 +188,9 @@ struct SphereFit {
 
 namespace {
 
-// Bilinear BGR sample (DN) at a pixel position, clamped to the raster.
-Eigen::Vector3d SampleBgr(const cv::Mat& bgr, const Vec2& p) {
+// Bilinear BGR sample at a pixel position, clamped to the raster, of the pixels' linear
+// light (`linear`: each 8-bit value's, on the 0..255 scale).
+Eigen::Vector3d SampleBgr(const cv::Mat& bgr, const LinearizingTable& linear, const Vec2& p) {
   const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
   const double ax = p.x() - x0, ay = p.y() - y0;
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
@@ -195,7 +198,7 @@ Eigen::Vector3d SampleBgr(const cv::Mat& bgr, const Vec2& p) {
     const std::uint8_t* row = bgr.ptr<std::uint8_t>(std::clamp(y0 + dy, 0, bgr.rows - 1));
     for (int dx = 0; dx < 2; ++dx) {
       const std::uint8_t* px = row + 3 * std::clamp(x0 + dx, 0, bgr.cols - 1);
-      out += ((dx ? ax : 1.0 - ax) * (dy ? ay : 1.0 - ay)) * Eigen::Vector3d(px[0], px[1], px[2]);
+      out += ((dx ? ax : 1.0 - ax) * (dy ? ay : 1.0 - ay)) * Eigen::Vector3d(linear[px[0]], linear[px[1]], linear[px[2]]);
     }
   }
   return out;
@@ -213,11 +216,27 @@ Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int t
   return m;
 }
 
-// Bilinear BGR samples along the normal through an edge point: s px outwards along `dir`.
-struct ColourProfile {
+// A camera's image with its tone curve: samples in linear light, and the encoded values of
+// linear colours for the gates that concern the sensor (contrast against its noise, clipping).
+struct ToneImage {
   const cv::Mat& bgr;
+  ToneResponse tone;
+  LinearizingTable linear;
+  ToneImage(const cv::Mat& image, const ToneResponse& t) : bgr(image), tone(t), linear(LinearizingTableOf(t)) {}
+  Eigen::Vector3d Encoded(const Eigen::Vector3d& linear_dn) const {
+    if (tone.IsLinear()) return linear_dn;
+    Eigen::Vector3d out;
+    for (int c = 0; c < 3; ++c) out[c] = 255.0 * EncodeTone(tone.curve, tone.gamma, linear_dn[c] / 255.0);
+    return out;
+  }
+};
+
+// Bilinear BGR samples (linear light) along the normal through an edge point: s px outwards
+// along `dir`.
+struct ColourProfile {
+  const ToneImage& image;
   Vec2 edge, dir;
-  Eigen::Vector3d At(double s_px) const { return SampleBgr(bgr, edge + s_px * dir); }
+  Eigen::Vector3d At(double s_px) const { return SampleBgr(image.bgr, image.linear, edge + s_px * dir); }
 };
 
 constexpr double kColourStepPx = 0.25;  // the colour profiles' sample spacing
@@ -231,13 +250,13 @@ Eigen::Vector3d MedianAlong(const ColourProfile& p, double from_px, double to_px
 }
 
 // Where the profile, sampled every step over [from, to], is half-way between `inside` and
-// `outside` (projected on their difference); empty for a contrast below `min_contrast_dn`
-// or not exactly one crossing.
+// `outside` (linear light, projected on their difference); empty for an encoded contrast
+// below `min_contrast_dn` or not exactly one crossing.
 std::optional<double> HalfwayCrossing(const ColourProfile& p, double from_px, double to_px,
                                       const Eigen::Vector3d& inside, const Eigen::Vector3d& outside,
                                       double min_contrast_dn) {
   const Eigen::Vector3d d = inside - outside;
-  if (d.norm() < min_contrast_dn) return std::nullopt;
+  if ((p.image.Encoded(inside) - p.image.Encoded(outside)).norm() < min_contrast_dn) return std::nullopt;
   const double inv = 1.0 / d.squaredNorm();
   const int n = static_cast<int>(std::floor((to_px - from_px) / kColourStepPx + 1e-9)) + 1;
   int crossings = 0;
@@ -311,7 +330,7 @@ struct LimbProfile {
 // ±colour_edge_limb_neighbours directions around the outline (a sphere's shading changes
 // slowly around it; one profile's estimate is noisy), clamped to [0, colour_edge_limb_max].
 // A profile without its own estimate, or whose neighbourhood has fewer than 3, stays.
-void CorrectForLimb(const cv::Mat& bgr, const std::vector<LimbProfile>& profiles, const RefineOptions& options,
+void CorrectForLimb(const ToneImage& image, const std::vector<LimbProfile>& profiles, const RefineOptions& options,
                     std::vector<Vec2>* edges) {
   const int m = static_cast<int>(profiles.size());
   const int half = options.colour_edge_limb_neighbours;
@@ -328,7 +347,7 @@ void CorrectForLimb(const cv::Mat& bgr, const std::vector<LimbProfile>& profiles
     std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
     const double k = std::clamp(near[near.size() / 2], 0.0, options.colour_edge_limb_max);
     if (k <= 0.0) continue;
-    if (const auto c = LimbCrossing(ColourProfile{bgr, lp.mask_edge, lp.dir}, lp.shift, k, options))
+    if (const auto c = LimbCrossing(ColourProfile{image, lp.mask_edge, lp.dir}, lp.shift, k, options))
       (*edges)[lp.edge] = lp.mask_edge + *c * lp.dir;
   }
 }
@@ -348,16 +367,16 @@ void CorrectForLimb(const cv::Mat& bgr, const std::vector<LimbProfile>& profiles
 // (not exactly one crossing) or a shift beyond colour_edge_max_shift_px. `clipped` is set
 // when an outer plateau has a channel at colour_edge_clip_dn or above (whatever the shift).
 // With colour_edge_limb, `limb` gets the profile's LimbDarkening (NaN where it has none).
-std::optional<double> ColourEdgeShift(const cv::Mat& bgr, const Vec2& edge, const Vec2& dir,
+std::optional<double> ColourEdgeShift(const ToneImage& image, const Vec2& edge, const Vec2& dir,
                                       double half_px, const RefineOptions& options, bool* clipped,
                                       double* limb) {
-  const ColourProfile p{bgr, edge, dir};
+  const ColourProfile p{image, edge, dir};
   const int n = static_cast<int>(std::lround(2.0 * half_px / kColourStepPx)) + 1;
   const double quarter_px = (std::max(2, n / 4) - 1) * kColourStepPx;  // its samples' span
   const Eigen::Vector3d inside = MedianAlong(p, -half_px, -half_px + quarter_px);
   const double last_px = -half_px + (n - 1) * kColourStepPx;  // about half_px
   const Eigen::Vector3d outside = MedianAlong(p, last_px - quarter_px, last_px);
-  *clipped = std::max(inside.maxCoeff(), outside.maxCoeff()) >= options.colour_edge_clip_dn;
+  *clipped = std::max(image.Encoded(inside).maxCoeff(), image.Encoded(outside).maxCoeff()) >= options.colour_edge_clip_dn;
   const auto first = HalfwayCrossing(p, -half_px, last_px, inside, outside, options.colour_edge_min_contrast_dn);
   auto within = [&](const std::optional<double>& s) { return s && std::abs(*s) <= options.colour_edge_max_shift_px; };
   if (!within(first)) return std::nullopt;
@@ -405,7 +424,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                       const cv::Mat& code, int index, const Vec3& center_C,
                                       double radius_m, double half_window_px,
                                       const RefineOptions& options, const cv::Mat* bgr,
-                                      SilhouetteEdgeStats* stats) {
+                                      SilhouetteEdgeStats* stats, const ToneResponse& tone) {
   std::vector<Vec2> edges;
   if (stats) *stats = SilhouetteEdgeStats{};
   const auto e = geometry::SphereSilhouette(center_C, radius_m);
@@ -421,6 +440,8 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
       colour ? std::clamp(options.colour_edge_window_fraction * camera.intrinsics().fx * e->semi_minor,
                           options.colour_edge_min_px, options.colour_edge_max_px)
              : 0.0;
+  std::optional<ToneImage> tone_image;
+  if (colour) tone_image.emplace(*bgr, tone);
   // Profile samples j = 0 .. 2·steps at q0 + (j - steps)·step·dir, computed lazily (NaN:
   // not yet sampled).
   std::vector<double> prof(2 * steps + 1);
@@ -480,7 +501,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     if (colour_half_px > 0.0) {
       bool clipped = false;
       LimbProfile lp{edges.size(), edge, dir};
-      if (const auto shift = ColourEdgeShift(*bgr, edge, dir, colour_half_px, options, &clipped, &lp.limb)) {
+      if (const auto shift = ColourEdgeShift(*tone_image, edge, dir, colour_half_px, options, &clipped, &lp.limb)) {
         edge += *shift * dir;
         lp.shift = *shift;
         if (options.colour_edge_limb) limb_profiles.push_back(lp);
@@ -493,7 +514,7 @@ std::vector<Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
     }
     edges.push_back(edge);
   }
-  if (!limb_profiles.empty()) CorrectForLimb(*bgr, limb_profiles, options, &edges);
+  if (!limb_profiles.empty()) CorrectForLimb(*tone_image, limb_profiles, options, &edges);
   if (stats) {
     stats->edge_points = static_cast<int>(edges.size());
     stats->clipped_profiles = clipped_profiles;
@@ -661,7 +682,8 @@ std::optional<SphereEdgeFit> FitSphereEdges(const geometry::StereoRig& rig,
         const double window = std::max(options.window_min_px, window_scale * r_px);
         SilhouetteEdgeStats stats;
         edges[c] = FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_now, window, options,
-                                       colour ? &(*images)[c] : nullptr, colour ? &stats : nullptr);
+                                       colour ? &(*images)[c] : nullptr, colour ? &stats : nullptr,
+                                       options.camera_tone[c]);
         if (static_cast<int>(edges[c].size()) < options.min_edges_per_camera) return std::nullopt;
         model_holds = model_holds && stats.ColourModelHolds(options);
       }
@@ -827,7 +849,8 @@ std::optional<double> TurnFromMissingSphere(const geometry::StereoRig& rig, cons
       if (!(c_C.z() > r)) return std::nullopt;
       const double window = std::max(options.window_min_px, 0.25 * cam.intrinsics().fx * r / c_C.z());
       for (const Vec2& q : FindSilhouetteEdges(cam, codes.code[c], missing, c_C, r, window, options,
-                                               images ? &(*images)[c] : nullptr)) {
+                                               images ? &(*images)[c] : nullptr, nullptr,
+                                               options.camera_tone[c])) {
         const Vec3 ray = cam.PixelRay(q);
         const double e = residual_px(c, ray, c_H);
         ++total;

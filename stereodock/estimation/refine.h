@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "stereodock/common/tone_curve.h"
 #include "stereodock/estimation/fitness.h"
 
 namespace stereodock::estimation {
@@ -45,6 +46,13 @@ struct RefineOptions {
   double colour_edge_max_px = 3.0;
   double colour_edge_min_contrast_dn = 10.0;  ///< |inside - outside colour| below this: keep the mask's point
   double colour_edge_max_shift_px = 1.5;      ///< a larger move: keep the mask's point
+  /// The cameras' tone curves (left, right; photometric calibration, docs/fitness.md §4, 2a
+  /// "The camera's tone curve"): the colour profiles are decoded to linear light, where a
+  /// half-covered pixel holds the mean of its two colours; in gamma-encoded values that mean
+  /// lies nearer the brighter colour and the half-way point moves towards the darker side.
+  /// The contrast and clipping gates stay on the encoded values (the sensor's noise and
+  /// range). Linear (no decoding) by default.
+  std::array<ToneResponse, 2> camera_tone{};
   /// The half-way point between local plateaus: after the transition is found between the
   /// profile's outer quarters, this many times the plateaus are taken again just beside it,
   /// `gap` px from the crossing on either side and `width` px wide, and the crossing found
@@ -194,13 +202,15 @@ struct SilhouetteEdgeStats {
 /// the normals of the predicted ellipse of a sphere at `center_C` with radius `radius_m`;
 /// with `bgr` (that camera's image) each point then moved to the colour profile's half-way
 /// point. Returns pixel positions. Exposed for tests and overlays. `stats` (optional)
-/// receives what the search saw (SilhouetteEdgeStats).
+/// receives what the search saw (SilhouetteEdgeStats); `tone` is that camera's tone curve
+/// (RefineOptions::camera_tone).
 std::vector<geometry::Vec2> FindSilhouetteEdges(const geometry::PinholeCamera& camera,
                                                 const cv::Mat& code, int index,
                                                 const geometry::Vec3& center_C,
                                                 double radius_m, double half_window_px,
                                                 const RefineOptions& options,
                                                 const cv::Mat* bgr = nullptr,
-                                                SilhouetteEdgeStats* stats = nullptr);
+                                                SilhouetteEdgeStats* stats = nullptr,
+                                                const ToneResponse& tone = {});
 
 }  // namespace stereodock::estimation

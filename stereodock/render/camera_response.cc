@@ -8,15 +8,6 @@
 
 namespace stereodock::render {
 
-const char* ToneCurveName(ToneCurve c) {
-  switch (c) {
-    case ToneCurve::kLinear: return "linear";
-    case ToneCurve::kSrgb: return "srgb";
-    case ToneCurve::kGamma: return "gamma";
-  }
-  return "?";
-}
-
 bool CameraResponse::IsIdentity() const {
   return curve == ToneCurve::kLinear && gain_bgr == cv::Vec3d(1.0, 1.0, 1.0);
 }
@@ -34,16 +25,6 @@ bool CameraResponse::IsValid(std::string* why) const {
 }
 
 cv::Vec3d WarmerGains(double w) { return {1.0 - w, 1.0, 1.0 + w}; }
-
-double EncodeTone(ToneCurve curve, double gamma, double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  switch (curve) {
-    case ToneCurve::kLinear: return x;
-    case ToneCurve::kSrgb: return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-    case ToneCurve::kGamma: return std::pow(x, 1.0 / gamma);
-  }
-  return x;
-}
 
 std::array<std::array<std::uint8_t, 256>, 3> ResponseTable(const CameraResponse& r) {
   std::array<std::array<std::uint8_t, 256>, 3> t{};

@@ -11,14 +11,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "stereodock/common/tone_curve.h"
+
 namespace stereodock::render {
 
-enum class ToneCurve {
-  kLinear,  ///< out = in (what the renderer makes; the default)
-  kSrgb,    ///< IEC 61966-2-1: 12.92 x up to 0.0031308, else 1.055 x^(1/2.4) - 0.055
-  kGamma,   ///< out = x^(1/gamma)
-};
-const char* ToneCurveName(ToneCurve c);
+using stereodock::ToneCurve;  // common/tone_curve.h: shared with the estimator, which decodes it
+using stereodock::ToneCurveName;
+using stereodock::EncodeTone;
 
 /// Per camera: out = 255 · curve(min(1, gain_c · in / 255)), rounded, per channel (B, G, R).
 /// White balance acts on the linear signal before the encoding, as in a camera's pipeline.
@@ -35,9 +34,6 @@ struct CameraResponse {
 /// Gains (B, G, R) = (1 - w, 1, 1 + w) of a camera `w` warmer (w = 0.1: 10 % more red and
 /// 10 % less blue than its partner), |w| < 1.
 cv::Vec3d WarmerGains(double w);
-
-/// The encoding curve on x in 0..1.
-double EncodeTone(ToneCurve curve, double gamma, double x);
 
 /// The table of `r`: per channel, the output for each input value 0..255.
 std::array<std::array<std::uint8_t, 256>, 3> ResponseTable(const CameraResponse& r);

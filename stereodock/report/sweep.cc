@@ -656,6 +656,9 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
   if (config_.rmga_unconfirmed_threshold >= 0.0)
     rmga_options.unconfirmed_detection_threshold = config_.rmga_unconfirmed_threshold;
   rmga_options.refine.partial_pose = config_.rmga_partial_pose;
+  // The cameras' tone curves are calibration, as the rig is: the estimator decodes what rendered.
+  for (int c = 0; c < 2; ++c)
+    rmga_options.refine.camera_tone[c] = {renderer.options().response[c].curve, renderer.options().response[c].gamma};
   const estimation::BlobEstimatorOptions blob_options;
   const std::vector<Vec3> eyes_H = EyesH(rig_);
   render::StereoImages im;
