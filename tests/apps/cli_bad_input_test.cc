@@ -160,6 +160,14 @@ TEST(CliBadInput, UnsupportedDofExitsWith2) {
   ExpectOneLineError(r, {"--dof"});
 }
 
+TEST(CliBadInput, UnknownCameraToneExitsWith2) {
+  for (const char* tone : {"gamma:9", "gamma:", "srgb2", "gamma:2.2x"}) {
+    const CliResult r = RunCli({"estimate", "--calib", kCalib, "--marker", kMarker, "--left", kPlain,
+                                "--right", kPlain, "--generations", "2", "--frames", "1", "--camera-tone", tone});
+    ExpectOneLineError(r, {"--camera-tone"});
+  }
+}
+
 TEST(CliBadInput, NoSubcommandExitsWith2) { ExpectOneLineError(RunCli({}), {"subcommand"}); }
 
 TEST(Cli, HelpExitsWith0) {
