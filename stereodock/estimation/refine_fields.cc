@@ -34,6 +34,17 @@ const params::Table<RefineOptions>& RefineFields() {
                         "\\|inside − outside colour\\| below this: keep the mask's point"),
       params::Number<O>("colour_edge_max_shift_px", &O::colour_edge_max_shift_px, "px", Range::Above(0),
                         "a larger move: keep the mask's point"),
+      params::Choice<O>("camera_tone_left", [](auto& o) -> auto& { return o.camera_tone[0].curve; },
+                        {"linear", "srgb", "gamma"},
+                        "the left camera's tone curve: the colour profiles are decoded to linear light with it "
+                        "(docs/fitness.md §4, 2a \"The camera's tone curve\"); the simulator and sweeps use "
+                        "the rendered one"),
+      params::Number<O>("camera_tone_left_gamma", [](auto& o) -> auto& { return o.camera_tone[0].gamma; }, "–",
+                        Range::Closed(0.2, 5), "with `camera_tone_left: gamma`: the encoding exponent is 1/this"),
+      params::Choice<O>("camera_tone_right", [](auto& o) -> auto& { return o.camera_tone[1].curve; },
+                        {"linear", "srgb", "gamma"}, "the right camera's tone curve"),
+      params::Number<O>("camera_tone_right_gamma", [](auto& o) -> auto& { return o.camera_tone[1].gamma; }, "–",
+                        Range::Closed(0.2, 5), "with `camera_tone_right: gamma`: the encoding exponent is 1/this"),
       params::Integer<O>("colour_edge_local_passes", &O::colour_edge_local_passes, "count", Range::Closed(0, 8),
                          "crossings found again between the local plateaus (0: between the profile's outer "
                          "quarters only)"),
