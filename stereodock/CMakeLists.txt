@@ -49,7 +49,7 @@ stereodock_module(report
   PUBLIC stereodock_docking stereodock_estimation stereodock_geometry stereodock_io stereodock_marker
          stereodock_pipeline stereodock_render stereodock_sim stereodock_world opencv_core
          nlohmann_json::nlohmann_json
-  PRIVATE stereodock_common Eigen3::Eigen opencv_imgproc)
+  PRIVATE stereodock_common stereodock_optim Eigen3::Eigen opencv_imgproc)
 
 get_property(STEREODOCK_MODULE_NAMES GLOBAL PROPERTY STEREODOCK_MODULES)
 foreach(m IN LISTS STEREODOCK_MODULE_NAMES)
