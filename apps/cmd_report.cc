@@ -2,8 +2,9 @@
 // experiments (report/paper_report.h, docs/results.md), the stress and the mismatch reports
 // (report/stress_report.h, report/mismatch_report.h), a suite file (`--suite FILE`,
 // report/suite_run.h, docs/suites.md), every report and suite behind a figure of docs/
-// (`--all`), or the merge of a sweep's shards (`--merge DIR... --out DIR`,
-// report/sweep_shard.h, docs/campaigns.md). The runs spread over threads.
+// (`--all`), a suite file's shard (`--suite FILE --shard K/N`, report/suite_shard.h), or the
+// merge of a sweep's or a suite's shards (`--merge DIR... --out DIR`, report/sweep_shard.h,
+// docs/campaigns.md). The runs spread over threads.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include "stereodock/report/report_text.h"
 #include "stereodock/report/stress_report.h"
 #include "stereodock/report/suite_run.h"
+#include "stereodock/report/suite_shard.h"
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
 #include "stereodock_source_dir.h"
@@ -44,6 +46,7 @@ struct ReportArgs {
   int stress_seeds = 20;
   std::vector<std::string> sets;  ///< --set KEY=VALUE on every run of a suite file
   bool no_plots = false;
+  std::string shard;              ///< --shard K/N of a suite file ("" : the whole suite)
   std::string doc_dir = "docs";   ///< --all: where results.md and stress.md go
 };
 
@@ -135,15 +138,44 @@ int RunReport(const ReportArgs& a) {
   return RunPaperReport(a);
 }
 
+// The Markdown's info of a suite file's run: the command without the options that change
+// nothing in the files (--out, --threads, --no-plots, --shard).
+report::SuiteDocInfo SuiteInfo(const ReportArgs& a, bool seeds_given) {
+  report::SuiteDocInfo info;
+  info.suite_path = a.suite;
+  info.sets = a.sets;
+  info.revision = SourceRevision();
+  info.command = "stereodock report --suite " + a.suite + (seeds_given ? " --seeds " + std::to_string(a.seeds) : "") +
+                 SetArguments(a.sets);
+  return info;
+}
+
+// Writes a suite's OUT/NAME.csv and OUT/NAME.md (and --doc when given), printing the Markdown.
+void WriteSuiteFiles(const fs::path& out, const report::SuiteConfig& config, const report::SuitePlan& plan,
+                     const std::vector<report::SuiteRunResult>& runs, const report::SuiteDocInfo& info,
+                     const std::string& doc) {
+  const std::string md = report::FormatSuiteMarkdown(config, plan, runs, info);
+  io::WriteFileBytes((out / (config.name + ".csv")).string(), report::FormatSuiteCsv(config, plan, runs), "--out");
+  io::WriteFileBytes((out / (config.name + ".md")).string(), md, "--out");
+  if (!doc.empty()) io::WriteFileBytes(doc, md, "--doc");
+  std::cout << md;
+}
+
 // A suite file (report/suite_run.h, docs/suites.md): its runs under OUT/runs/, OUT/NAME.csv
 // (one row per run) and OUT/NAME.md (one row per cell, also printed; and written to --doc
-// when given). `seeds_given`: --seeds was on the command line; `out_given`: --out was.
+// when given). `seeds_given`: --seeds was on the command line; `out_given`: --out was. With
+// --shard K/N (a.shard), only that shard's runs and OUT/suite_shard.json (report/suite_shard.h).
 int RunSuiteFile(const ReportArgs& a, bool seeds_given, bool out_given, bool doc_given) {
   const report::SuiteConfig config = report::LoadSuite(a.suite, a.scenarios);
   report::SuiteOptions o;
   o.seeds = seeds_given ? a.seeds : 0;
   o.overrides = io::ParseYamlOverrides(a.sets);
   o.threads = a.threads;
+  if (!a.shard.empty()) {
+    o.shard = report::ParseShardSpec(a.shard);
+    if (!out_given) throw InputError(a.shard, "--shard", "needs --out: each shard's own directory");
+    if (doc_given) throw InputError(a.shard, "--shard", "not with --doc: the merge (--merge) writes the suite's files");
+  }
   const fs::path out = out_given ? fs::path(a.out) : fs::path("out/suites") / config.name;
   o.runs_dir = (out / "runs").string();
   if (!a.no_plots)
@@ -157,20 +189,44 @@ int RunSuiteFile(const ReportArgs& a, bool seeds_given, bool out_given, bool doc
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<report::SuiteRunResult> runs = report::RunSuite(config, plan, o);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const report::SuiteDocInfo info = SuiteInfo(a, seeds_given);
+  if (a.shard.empty()) {
+    WriteSuiteFiles(out, config, plan, runs, info, doc_given ? a.doc : "");
+    std::cerr << "wrote " << (out / (config.name + ".md")).string() << " and " << config.name << ".csv (" << plan.runs
+              << " runs, " << Minutes(wall_s) << " min)\n";
+    return 0;
+  }
+  report::SuiteShardManifest m;
+  m.suite_path = a.suite;
+  m.suite_text = io::ReadFileBytes(a.suite);
+  m.suite_hash = report::Fnv1a64Hex(m.suite_text);
+  m.shard = o.shard;
+  m.runs_total = plan.runs;
+  m.runs = report::ShardCellIndices(o.shard, plan.runs);
+  m.seeds = o.seeds;
+  m.sets = a.sets;
+  m.command = info.command;
+  m.revision = info.revision;
+  m.wall_s = wall_s;
+  m.threads = a.threads;
+  report::WriteSuiteShard(out.string(), m, runs);
+  std::cerr << "shard " << a.shard << " of " << a.suite << ": " << runs.size() << " of " << plan.runs << " runs into "
+            << (out / report::kSuiteShardFile).string() << " (" << Minutes(wall_s) << " min)\n";
+  return 0;
+}
+
+// The merge of a suite's shards into `out`: the suite's files, as one process writes them.
+int RunSuiteMerge(const std::vector<std::string>& dirs, const std::string& out, const std::string& scenarios) {
+  const report::MergedSuite merged = report::MergeSuiteShards(dirs, scenarios);
+  MakeOutputDir(out);
   report::SuiteDocInfo info;
-  info.suite_path = a.suite;
-  info.sets = a.sets;
-  info.revision = SourceRevision();
-  // The command without the options that change nothing in the files (--out, --threads, --no-plots).
-  info.command = "stereodock report --suite " + a.suite + (seeds_given ? " --seeds " + std::to_string(a.seeds) : "") +
-                 SetArguments(a.sets);
-  const std::string md = report::FormatSuiteMarkdown(config, plan, runs, info);
-  io::WriteFileBytes((out / (config.name + ".csv")).string(), report::FormatSuiteCsv(config, plan, runs), "--out");
-  io::WriteFileBytes((out / (config.name + ".md")).string(), md, "--out");
-  if (doc_given) io::WriteFileBytes(a.doc, md, "--doc");
-  std::cout << md;
-  std::cerr << "wrote " << (out / (config.name + ".md")).string() << " and " << config.name << ".csv (" << plan.runs
-            << " runs, " << Minutes(wall_s) << " min)\n";
+  info.suite_path = merged.manifest.suite_path;
+  info.sets = merged.manifest.sets;
+  info.revision = merged.manifest.revision;
+  info.command = merged.manifest.command;
+  WriteSuiteFiles(out, merged.config, merged.plan, merged.runs, info, "");
+  std::cerr << "merged " << dirs.size() << " shards of " << info.suite_path << " (" << merged.plan.runs << " runs) into "
+            << out << "/" << merged.config.name << ".csv and " << merged.config.name << ".md\n";
   return 0;
 }
 
@@ -304,13 +360,19 @@ Command AddReportCommand(CLI::App& app) {
   auto merge = std::make_shared<std::vector<std::string>>();
   auto no_plots = std::make_shared<bool>(false);
   sub->add_option("--merge", *merge,
-                  "merge the shard directories of a sweep (`stereodock sweep FILE --shard K/N --out DIR`) into "
-                  "--out: the files of the whole sweep (docs/campaigns.md)")
+                  "merge the shard directories of a sweep (`stereodock sweep FILE --shard K/N --out DIR`) or of a "
+                  "suite file (`report --suite FILE --shard K/N --out DIR`) into --out: the files of the whole sweep "
+                  "or suite (docs/campaigns.md, docs/suites.md)")
       ->expected(1, -1);
+  sub->add_option("--shard", args->shard,
+                  "with a suite file: run only shard K of N of its runs (K/N, 1 <= K <= N), into --out with "
+                  "suite_shard.json for --merge (docs/suites.md)");
   sub->add_flag("--no-plots", *no_plots, "with --merge or a suite file: skip the matplotlib plots");
   return {sub, [args, sub, merge, no_plots, all, list] {
             if (sub->count("--merge")) {
               if (!sub->count("--out")) throw InputError("--merge", "--out", "must be given: the directory for the merged files");
+              if (!merge->empty() && report::IsSuiteShardDir(merge->front()))
+                return RunSuiteMerge(*merge, args->out, args->scenarios);
               return RunMerge(*merge, args->out, !*no_plots);
             }
             ReportArgs a = *args;
@@ -319,9 +381,12 @@ Command AddReportCommand(CLI::App& app) {
               if (!sub->count("--out")) a.out = "out/all";
               if (sub->count("--suite") || sub->count("--doc") || !a.sets.empty())
                 throw InputError("--all", "--all", "runs every report and suite: not with --suite, --doc or --set");
+              if (!a.shard.empty()) throw InputError("--all", "--shard", "only with a suite file (--suite FILE)");
               return RunAll(a, *list, sub->count("--seeds") > 0);
             }
             if (*list) throw InputError("--list", "--list", "only with --all");
+            if (!a.shard.empty() && !IsSuiteFile(a.suite))
+              throw InputError(a.shard, "--shard", "only with a suite file (--suite FILE)");
             if (IsSuiteFile(a.suite)) return RunSuiteFile(a, sub->count("--seeds") > 0, sub->count("--out") > 0, sub->count("--doc") > 0);
             if (a.suite != "paper" && a.suite != "stress" && a.suite != "mismatch")
               throw InputError(a.suite, "--suite", "must be paper, stress, mismatch or a suite file (a path or NAME.yaml)");

@@ -110,6 +110,11 @@ std::vector<SuiteRunResult> RunSuite(const SuiteConfig& config, const SuitePlan&
       r.seed = static_cast<std::uint64_t>(k);
       runs.push_back(r);
     }
+  if (options.shard.n > 1) {
+    std::vector<SuiteRunResult> mine;
+    for (std::size_t i : ShardCellIndices(options.shard, runs.size())) mine.push_back(runs[i]);
+    runs = std::move(mine);
+  }
   const geometry::StereoRig rig = geometry::StereoRig::Default();
   RunOnThreads(
       runs.size(), options.threads,

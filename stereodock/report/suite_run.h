@@ -12,6 +12,7 @@
 
 #include "stereodock/io/yaml_overrides.h"
 #include "stereodock/report/suite.h"
+#include "stereodock/report/sweep_shard.h"
 #include "stereodock/sim/scenario.h"
 
 namespace stereodock::report {
@@ -22,6 +23,9 @@ struct SuiteOptions {
   /// `--set KEY=VALUE`: applied to every run, after the scenario's and the variant's own.
   std::vector<io::YamlOverride> overrides;
   int threads = 1;
+  /// Shard K of N (suite_shard.h): only the runs numbered i in the plan's order (0-based) with
+  /// i mod N = K - 1 run; 1/1 runs them all.
+  ShardSpec shard;
   /// Not empty: each run's files (scenario.yaml, telemetry.csv, events.log, summary.json) in
   /// runs_dir/<scenario>/<variant>/seed_<k>/.
   std::string runs_dir;
@@ -62,7 +66,7 @@ struct SuiteRunResult {
   std::vector<std::string> texts;
 };
 
-/// The runs of `plan`, cell by cell, each cell's seeds in order.
+/// The runs of `plan`, cell by cell, each cell's seeds in order (those of options.shard).
 std::vector<SuiteRunResult> RunSuite(const SuiteConfig& config, const SuitePlan& plan, const SuiteOptions& options);
 
 /// What the Markdown says about how it was made besides the results.

@@ -30,7 +30,7 @@ ReportStamp TestStamp() {
 
 // A run with `outcome`, time to dock `t_s` (docked runs), and, when rms_y_mm is finite, a
 // docking phase with RMS e_y / e_z of rms_y_mm / rms_z_mm.
-RunSummary Run(const std::string& outcome, double t_s, double rms_y_mm = NAN, double rms_z_mm = NAN) {
+RunSummary Summary(const std::string& outcome, double t_s, double rms_y_mm = NAN, double rms_z_mm = NAN) {
   RunSummary s;
   s.outcome = outcome;
   s.time_to_dock_s = outcome == "docked" ? t_s : -1.0;
@@ -57,19 +57,19 @@ std::string LineStartingWith(const std::string& md, const std::string& prefix) {
 }
 
 TEST(StressReportTest, RowsTakeTimesFromDockedRunsAndWorstP95OverRuns) {
-  RunSummary docked = Run("docked", 10.0, 3.0, 4.0);
+  RunSummary docked = Summary("docked", 10.0, 3.0, 4.0);
   docked.docking_attempts = 1;
   docked.lost_marker_s = 0.5;
   docked.est_position_error_median_m = 0.001;
   docked.est_position_error_p95_m = 0.002;
-  RunSummary timeout = Run("timeout", 0.0);
+  RunSummary timeout = Summary("timeout", 0.0);
   timeout.docking_attempts = 3;
   timeout.lost_marker_s = 2.5;
   timeout.est_position_error_median_m = 0.002;
   timeout.est_position_error_p95_m = 0.005;
   timeout.thrust_on_stale_pose = 1;
   const std::vector<StressRow> rows = {{"stress/bubbles", "many bubbles", {docked, timeout}},
-                                       {"stress/dark", "no light", {Run("aborted", 0.0)}}};
+                                       {"stress/dark", "no light", {Summary("aborted", 0.0)}}};
   StressReportOptions o;
   o.seeds = 2;
   o.threads = 3;
@@ -94,11 +94,12 @@ MismatchRun WithYawBias(RunSummary s, double bias_yaw_deg) {
 }
 
 TEST(MismatchReportTest, RunsSplitByTheSizeOfTheirYawBias) {
-  RunSummary a = Run("docked", 10.0, 2.0, 1.0), b = Run("docked", 30.0, 8.0, 1.0), c = Run("docked", 20.0, 4.0, 1.0);
+  RunSummary a = Summary("docked", 10.0, 2.0, 1.0), b = Summary("docked", 30.0, 8.0, 1.0),
+             c = Summary("docked", 20.0, 4.0, 1.0);
   a.docking_attempts = 1;
   b.docking_attempts = 4;
   c.docking_attempts = 2;
-  RunSummary d = Run("timeout", 0.0);
+  RunSummary d = Summary("timeout", 0.0);
   d.docking_attempts = 7;
   const std::vector<MismatchRows> scenarios = {
       {"dock-front-mismatch", {WithYawBias(a, 0.1), WithYawBias(b, 0.3), WithYawBias(c, 0.5), WithYawBias(d, NAN)}}};
@@ -141,8 +142,8 @@ PaperResults HandMadePaperResults(const PaperReportOptions& o) {
   PaperResults res;
   for (const ReportJob& j : PaperReportJobs(o)) {
     PaperRun run;
-    run.summary = Run("timeout", 0.0);
-    if (j.scenario == "dock-front") run.summary = Run("docked", j.seed == 1 ? 12.0 : 20.0, 5.0, 6.0);
+    run.summary = Summary("timeout", 0.0);
+    if (j.scenario == "dock-front") run.summary = Summary("docked", j.seed == 1 ? 12.0 : 20.0, 5.0, 6.0);
     res.runs[ReportKey(j)].push_back(run);
   }
   res.runs["paper-method/dock-left"][1].summary.outcome = "aborted";
