@@ -1,4 +1,6 @@
 // The Markdown of the paper report (paper_report.h): one function per section.
+#include "stereodock/report/paper_report.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -6,7 +8,6 @@
 
 #include "stereodock/report/order_statistics.h"
 #include "stereodock/report/paper_differences.h"
-#include "stereodock/report/paper_report.h"
 
 namespace stereodock::report {
 
