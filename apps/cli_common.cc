@@ -9,7 +9,9 @@
 #include <stdexcept>
 
 #include "stereodock/common/tone_curve.h"
+#include "stereodock/estimation/refine_fields.h"
 #include "stereodock/io/calibration_io.h"
+#include "stereodock/io/field_yaml.h"
 #include "stereodock/io/marker_io.h"
 #include "stereodock/io/pose_io.h"
 
@@ -55,11 +57,16 @@ void AddSearchOptions(CLI::App* sub, EstimatorArgs* a) {
                   "both cameras' tone curve: linear, srgb, gamma (2.2) or gamma:G; the refinement's colour "
                   "edges decode the images to linear light with it (docs/fitness.md §4, 2a)")
       ->capture_default_str();
+  sub->add_option("--refinement", a->refinement,
+                  "a refinement option KEY=VALUE (repeatable; the keys of `estimator.refinement` in "
+                  "docs/parameters.md, e.g. colour_edge_limb=true)")
+      ->type_name("KEY=VALUE");
 }
 
 std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub) {
   std::vector<const CLI::Option*> out;
-  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads", "--camera-tone"})
+  for (const char* name : {"--generations", "--budget-ms", "--seed", "--dof", "--no-refine", "--threads", "--camera-tone",
+                           "--refinement"})
     out.push_back(sub->get_option(name));
   return out;
 }
@@ -106,6 +113,15 @@ estimation::EstimatorOptions MakeEstimatorOptions(const EstimatorArgs& a) {
   const auto tone = ParseToneResponse(a.camera_tone);
   if (!tone) throw InputError("", "--camera-tone", "'" + a.camera_tone + "' is not linear, srgb, gamma or gamma:G with G in 0.2..5");
   o.refine.camera_tone = {*tone, *tone};
+  // Each KEY=VALUE read as the scenario's `estimator.refinement` map is (strict: key, type, range).
+  const io::YamlReader reader("--refinement");
+  for (const std::string& kv : a.refinement) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("", "--refinement", "'" + kv + "' is not KEY=VALUE");
+    const YAML::Node root = reader.LoadMap("refinement: {" + kv.substr(0, eq) + ": " + kv.substr(eq + 1) + "}");
+    io::ReadSection(reader, root, "refinement", estimation::RefineFields(), &o.refine);
+  }
+  if (std::string why; !o.refine.IsValid(&why)) throw InputError("", "--refinement", why);
   return o;
 }
 

@@ -37,16 +37,19 @@ struct EstimatorArgs {
   /// Both cameras' tone curve (linear, srgb, gamma, gamma:G): the refinement's colour edges
   /// decode the images to linear light with it (RefineOptions::camera_tone).
   std::string camera_tone = "linear";
+  /// Refinement options as KEY=VALUE (the table of docs/parameters.md "estimator.refinement"),
+  /// applied after --camera-tone.
+  std::vector<std::string> refinement;
 };
 
 /// Registers --calib --marker --left --right --frames --generations --budget-ms --seed
-/// --dof --no-refine --threads --camera-tone on `sub`.
+/// --dof --no-refine --threads --camera-tone --refinement on `sub`.
 void AddEstimatorOptions(CLI::App* sub, EstimatorArgs* args);
 /// Registers only the search options: --frames --generations --budget-ms --seed --dof
-/// --no-refine --threads --camera-tone.
+/// --no-refine --threads --camera-tone --refinement.
 void AddSearchOptions(CLI::App* sub, EstimatorArgs* args);
 /// The options of `sub` (registered by AddSearchOptions) that apply to the RM-GA only:
-/// --generations --budget-ms --seed --dof --no-refine --threads --camera-tone.
+/// --generations --budget-ms --seed --dof --no-refine --threads --camera-tone --refinement.
 std::vector<const CLI::Option*> GaOnlyOptions(CLI::App* sub);
 /// Throws InputError(field "--estimator blob") when one of `ga_only` was given.
 void RejectGaOnlyOptions(const std::vector<const CLI::Option*>& ga_only);

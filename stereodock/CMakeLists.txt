@@ -23,6 +23,9 @@ stereodock_module(estimation
   PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_optim stereodock_params stereodock_vision
          opencv_core
   PRIVATE Eigen3::Eigen opencv_imgproc opencv_calib3d OpenMP::OpenMP_CXX hwy::hwy)
+# The fitness kernel's float steps must round as its scalar reference on every SIMD target:
+# no multiply-add contracted into an FMA (GCC's C++ default is -ffp-contract=fast; docs/simd.md).
+set_source_files_properties(estimation/fitness_section.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 stereodock_module(control
   PUBLIC stereodock_geometry stereodock_params)
 stereodock_module(docking

@@ -1,8 +1,8 @@
 // The fitness's section sum (estimation/fitness_section.h): the scalar reference and one
 // Highway kernel compiled for every target of common/simd_targets.h. Pass 1 turns a chunk of
 // points into byte offsets (and on-raster masks) with vector float steps, the same IEEE
-// operations as the reference in the same order (separate multiplies and adds: the project
-// compiles ISO C++, where GCC contracts none into FMA); pass 2 gathers the bytes with scalar
+// operations as the reference in the same order (separate multiplies and adds: this file is
+// compiled with -ffp-contract=off, stereodock/CMakeLists.txt); pass 2 gathers the bytes with scalar
 // loads. The sum is an integer, the same on every target.
 #include "stereodock/common/simd_targets.h"
 #undef HWY_TARGET_INCLUDE

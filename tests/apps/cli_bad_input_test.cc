@@ -168,6 +168,15 @@ TEST(CliBadInput, UnknownCameraToneExitsWith2) {
   }
 }
 
+TEST(CliBadInput, BadRefinementOptionsExitWith2) {
+  for (const char* kv : {"colour_edge_limb=maybe", "colour_edge_limbo=true", "colour_edge_limb_max=2",
+                         "colour_edge_limb", "=1"}) {
+    const CliResult r = RunCli({"estimate", "--calib", kCalib, "--marker", kMarker, "--left", kPlain,
+                                "--right", kPlain, "--generations", "2", "--frames", "1", "--refinement", kv});
+    ExpectOneLineError(r, {"--refinement"});
+  }
+}
+
 TEST(CliBadInput, NoSubcommandExitsWith2) { ExpectOneLineError(RunCli({}), {"subcommand"}); }
 
 TEST(Cli, HelpExitsWith0) {

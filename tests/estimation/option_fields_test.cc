@@ -49,6 +49,9 @@ bool LegacyRefineValid(const RefineOptions& o) {
   if (!(o.colour_edge_min_px >= 0.5 && o.colour_edge_max_px >= o.colour_edge_min_px)) return false;
   if (!(o.colour_edge_min_contrast_dn >= 0.0)) return false;
   if (!(o.colour_edge_max_shift_px > 0.0)) return false;
+  // camera_tone came after 078b4d8 with its table rows: a gamma in 0.2..5 for either camera.
+  for (const ToneResponse& t : o.camera_tone)
+    if (!(t.gamma >= 0.2 && t.gamma <= 5.0)) return false;
   if (!(o.colour_edge_plateau_gap_px >= 0.25 && o.colour_edge_plateau_width_px >= 0.0)) return false;
   if (!(o.colour_edge_local_passes >= 0 && o.colour_edge_local_passes <= 8)) return false;
   if (!(o.colour_edge_limb_max >= 0.0 && o.colour_edge_limb_max < 1.0)) return false;
