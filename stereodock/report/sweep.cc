@@ -609,10 +609,11 @@ struct EstimatorTally {
 
 }  // namespace
 
-std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, double severity) const {
-  const DisturbanceKind kind = spec.kind;
-  // A renderer of its own where the disturbance is a renderer option.
-  std::unique_ptr<render::SceneRenderer> own;
+namespace {
+
+// The cell's own renderer where its disturbance is a renderer option (empty: the default one).
+std::unique_ptr<render::SceneRenderer> OwnRenderer(DisturbanceKind kind, double severity,
+                                                   const geometry::StereoRig& rig, const world::World& world) {
   if (kind == DisturbanceKind::kNoise || kind == DisturbanceKind::kLed) {
     render::SceneRenderOptions ro;
     if (kind == DisturbanceKind::kNoise) ro.sensor.noise_sigma = severity;
@@ -620,10 +621,133 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       ro.light.leds_on = severity > 0.0;
       if (severity > 0.0) ro.light.led_power *= severity;
     }
-    own = std::make_unique<render::SceneRenderer>(rig_, world_, ro);
-  } else if (IsFidelityKind(kind) && kind != DisturbanceKind::kSpherePx) {
-    own = std::make_unique<render::SceneRenderer>(rig_, world_, FidelityRenderOptions(kind, severity));
+    return std::make_unique<render::SceneRenderer>(rig, world, ro);
   }
+  if (IsFidelityKind(kind) && kind != DisturbanceKind::kSpherePx)
+    return std::make_unique<render::SceneRenderer>(rig, world, FidelityRenderOptions(kind, severity));
+  return nullptr;
+}
+
+// The name of the cell's measured quantity (CellResult::measure_name), "" for none.
+std::string MeasureName(DisturbanceKind kind) {
+  switch (kind) {
+    case DisturbanceKind::kBubbles: return "bubble_coverage";
+    case DisturbanceKind::kOcclusion: return "hidden_fraction";
+    case DisturbanceKind::kTurbidity: return "transmittance";
+    case DisturbanceKind::kDistractors:
+    case DisturbanceKind::kNoMarkerAway:
+    case DisturbanceKind::kNoMarkerFar: return "distractors_placed";
+    case DisturbanceKind::kSpherePx: return "sphere_radius_px";
+    default: return "";
+  }
+}
+
+// The RM-GA's options for a cell (defaults: 6-DoF, refinement on, 1 thread).
+estimation::EstimatorOptions RmgaOptionsFor(const SweepConfig& config, const render::SceneRenderer& renderer) {
+  estimation::EstimatorOptions o;
+  if (config.rmga_unconfirmed_threshold >= 0.0) o.unconfirmed_detection_threshold = config.rmga_unconfirmed_threshold;
+  o.refine.partial_pose = config.rmga_partial_pose;
+  // The cameras' tone curves are calibration, as the rig is: the estimator decodes what rendered.
+  for (int c = 0; c < 2; ++c)
+    o.refine.camera_tone[c] = {renderer.options().response[c].curve, renderer.options().response[c].gamma};
+  return o;
+}
+
+// The mean of a cell's measured quantity over what was added.
+struct Measure {
+  double sum = 0.0;
+  long count = 0;
+  void Add(double v) {
+    sum += v;
+    ++count;
+  }
+  double Mean() const { return count ? sum / static_cast<double>(count) : NAN; }
+};
+
+// What one cell's pose holds: the occluders, spheres of the marker's colours, water and
+// light that stay for all its frames, and the measured quantity they contribute.
+struct PoseScene {
+  const DisturbanceSpec& spec;
+  double severity;
+  const geometry::StereoRig& rig;
+  const world::World& world;
+  const render::SceneRenderer& renderer;
+
+  // The occluders that hide `severity` of the spheres `spec.sphere` names; adds the hidden
+  // fraction seen from the two eyes.
+  void AddOccluders(const Isometry3& W_T_H, render::FrameEffects* fx, Measure* m) const {
+    const Isometry3 W_T_M = world.station.W_T_M;
+    std::vector<Vec3> eyes_W;
+    for (const Vec3& e : EyesH(rig)) eyes_W.push_back(W_T_H * e);
+    double hidden = 0.0;
+    int count = 0;
+    for (const auto& sp : world.marker.spheres) {
+      if (spec.sphere != "all" && spec.sphere != sp.name) continue;
+      const Vec3 c_W = W_T_M * sp.center_M;
+      // Sideways outward (away from the marker's centre), so the others stay clear.
+      const Vec3 side = W_T_M.linear() * sp.center_M;
+      render::Occluder occ = render::OccluderForFraction(c_W, sp.radius_m, eyes_W, severity, side);
+      for (const Vec3& e : eyes_W) {
+        hidden += render::HiddenFraction(e, c_W, sp.radius_m, occ.center_W, occ.radius_m);
+        ++count;
+      }
+      if (severity > 0.0) fx->occluders.push_back(occ);
+    }
+    m->Add(count ? hidden / count : 0.0);
+  }
+
+  // The still scene's effects for the marker at H_T_M seen from W_T_H (rng: the pose's).
+  render::FrameEffects Effects(const Isometry3& H_T_M, const Isometry3& W_T_H, std::mt19937_64& rng,
+                               Measure* m) const {
+    const DisturbanceKind kind = spec.kind;
+    render::FrameEffects base;
+    if (kind == DisturbanceKind::kTurbidity) {
+      base.turbidity = severity;
+      const cv::Vec3d c = renderer.options().water.Attenuation(severity);
+      const double d = H_T_M.translation().norm();  // rig centre to the marker, m
+      m->Add((std::exp(-c[0] * d) + std::exp(-c[1] * d) + std::exp(-c[2] * d)) / 3.0);
+    }
+    if (kind == DisturbanceKind::kLight) base.light_gain = severity;
+    if (kind == DisturbanceKind::kSpherePx) m->Add(MeanSphereRadiusPx(rig, world.marker, H_T_M));
+    if (kind == DisturbanceKind::kOcclusion) AddOccluders(W_T_H, &base, m);
+    if (kind == DisturbanceKind::kDistractors || kind == DisturbanceKind::kNoMarkerAway ||
+        kind == DisturbanceKind::kNoMarkerFar) {
+      const Isometry3* in_view = kind == DisturbanceKind::kNoMarkerAway ? nullptr : &H_T_M;
+      // In front of the block face (0.16 m before the marker), so none sits inside it.
+      const double x_max = kind == DisturbanceKind::kDistractors ? std::max(0.3, H_T_M.translation().x() - 0.2) : 0.8;
+      auto d = MakeDistractorsH(static_cast<int>(severity), rig, world.marker, renderer.options().look, in_view,
+                                x_max, rng);
+      for (auto& o : d) o.center_W = W_T_H * o.center_W;
+      m->Add(static_cast<double>(d.size()));
+      base.occluders = d;
+    }
+    return base;
+  }
+
+  // Renders frame `k` of the pose into *im (fresh noise and, for their kinds, bubbles, salt
+  // and pepper, motion blur).
+  void RenderFrame(const Isometry3& H_T_M, const Isometry3& W_T_H, const render::FrameEffects& base,
+                   std::uint64_t noise_seed, std::mt19937_64& rng, Measure* m, render::StereoImages* im) const {
+    render::FrameEffects fx = base;
+    fx.noise_seed = noise_seed;
+    if (spec.kind == DisturbanceKind::kBubbles) {
+      fx.bubbles = MakeBubbles(static_cast<int>(severity), H_T_M, rng);
+      m->Add(BubbleCoverage(rig, world.marker, H_T_M, fx.bubbles));
+    }
+    renderer.RenderInto(W_T_H, fx, im);
+    for (int c = 0; c < 2; ++c) {
+      if (spec.kind == DisturbanceKind::kSaltPepper)
+        ApplySaltPepper(&im->image[c], severity, fx.noise_seed * 2 + static_cast<std::uint64_t>(c));
+      if (spec.kind == DisturbanceKind::kMotionBlur) ApplyMotionBlur(&im->image[c], static_cast<int>(severity));
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, double severity) const {
+  const DisturbanceKind kind = spec.kind;
+  const std::unique_ptr<render::SceneRenderer> own = OwnRenderer(kind, severity, rig_, world_);
   const render::SceneRenderer& renderer = own ? *own : *renderer_;
   const marker::MarkerModel& marker = world_.marker;
   // Mismatch kinds: the frames are the truth's, the estimators get perturbed copies.
@@ -637,30 +761,11 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
   const int n = static_cast<int>(poses.size());
 
   std::vector<EstimatorTally> acc(config_.estimators.size());
-  double measure_sum = 0.0;
-  long measure_count = 0;
+  Measure measure;
   std::vector<double> pred_pos_mm, pred_depth_pct;
-  std::string measure_name;
-  switch (kind) {
-    case DisturbanceKind::kBubbles: measure_name = "bubble_coverage"; break;
-    case DisturbanceKind::kOcclusion: measure_name = "hidden_fraction"; break;
-    case DisturbanceKind::kTurbidity: measure_name = "transmittance"; break;
-    case DisturbanceKind::kDistractors:
-    case DisturbanceKind::kNoMarkerAway:
-    case DisturbanceKind::kNoMarkerFar: measure_name = "distractors_placed"; break;
-    case DisturbanceKind::kSpherePx: measure_name = "sphere_radius_px"; break;
-    default: break;
-  }
-
-  estimation::EstimatorOptions rmga_options;  // defaults: 6-DoF, refinement on, 1 thread
-  if (config_.rmga_unconfirmed_threshold >= 0.0)
-    rmga_options.unconfirmed_detection_threshold = config_.rmga_unconfirmed_threshold;
-  rmga_options.refine.partial_pose = config_.rmga_partial_pose;
-  // The cameras' tone curves are calibration, as the rig is: the estimator decodes what rendered.
-  for (int c = 0; c < 2; ++c)
-    rmga_options.refine.camera_tone[c] = {renderer.options().response[c].curve, renderer.options().response[c].gamma};
+  const estimation::EstimatorOptions rmga_options = RmgaOptionsFor(config_, renderer);
   const estimation::BlobEstimatorOptions blob_options;
-  const std::vector<Vec3> eyes_H = EyesH(rig_);
+  const PoseScene scene{spec, severity, rig_, world_, renderer};
   render::StereoImages im;
   for (int i = 0; i < n; ++i) {
     const Isometry3& H_T_M = poses[static_cast<std::size_t>(i)];
@@ -672,51 +777,7 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       const double yaw = (60.0 + 60.0 * u(rng)) * kDegToRad * (u(rng) < 0.5 ? -1.0 : 1.0);
       W_T_H = W_T_H * geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(0, 0, yaw), Vec3::Zero());
     }
-    render::FrameEffects base;
-    if (kind == DisturbanceKind::kTurbidity) {
-      base.turbidity = severity;
-      const cv::Vec3d c = renderer.options().water.Attenuation(severity);
-      const double d = H_T_M.translation().norm();  // rig centre to the marker, m
-      measure_sum += (std::exp(-c[0] * d) + std::exp(-c[1] * d) + std::exp(-c[2] * d)) / 3.0;
-      ++measure_count;
-    }
-    if (kind == DisturbanceKind::kLight) base.light_gain = severity;
-    if (kind == DisturbanceKind::kSpherePx) {
-      measure_sum += MeanSphereRadiusPx(rig_, marker, H_T_M);
-      ++measure_count;
-    }
-    if (kind == DisturbanceKind::kOcclusion) {
-      const Isometry3 W_T_M = world_.station.W_T_M;
-      std::vector<Vec3> eyes_W;
-      for (const Vec3& e : eyes_H) eyes_W.push_back(W_T_H * e);
-      double hidden = 0.0;
-      int count = 0;
-      for (const auto& sp : marker.spheres) {
-        if (spec.sphere != "all" && spec.sphere != sp.name) continue;
-        const Vec3 c_W = W_T_M * sp.center_M;
-        // Sideways outward (away from the marker's centre), so the others stay clear.
-        const Vec3 side = W_T_M.linear() * sp.center_M;
-        render::Occluder occ = render::OccluderForFraction(c_W, sp.radius_m, eyes_W, severity, side);
-        for (const Vec3& e : eyes_W) {
-          hidden += render::HiddenFraction(e, c_W, sp.radius_m, occ.center_W, occ.radius_m);
-          ++count;
-        }
-        if (severity > 0.0) base.occluders.push_back(occ);
-      }
-      measure_sum += count ? hidden / count : 0.0;
-      ++measure_count;
-    }
-    if (kind == DisturbanceKind::kDistractors || kind == DisturbanceKind::kNoMarkerAway ||
-        kind == DisturbanceKind::kNoMarkerFar) {
-      const Isometry3* in_view = kind == DisturbanceKind::kNoMarkerAway ? nullptr : &H_T_M;
-      // In front of the block face (0.16 m before the marker), so none sits inside it.
-      const double x_max = kind == DisturbanceKind::kDistractors ? std::max(0.3, H_T_M.translation().x() - 0.2) : 0.8;
-      auto d = MakeDistractorsH(static_cast<int>(severity), rig_, marker, renderer.options().look, in_view, x_max, rng);
-      for (auto& o : d) o.center_W = W_T_H * o.center_W;
-      measure_sum += static_cast<double>(d.size());
-      ++measure_count;
-      base.occluders = d;
-    }
+    const render::FrameEffects base = scene.Effects(H_T_M, W_T_H, rng, &measure);
 
     const marker::MarkerModel est_marker =
         sim::EstimatorMarker(marker, MismatchFor(spec, severity, MarkerSeed(config_, i)).marker, config_.seed);
@@ -730,25 +791,22 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
       estimators.push_back(estimation::AnyEstimator::Make(k, est_rig, est_marker, rmga_options, blob_options,
                                                           config_.seed * 7919ull + static_cast<std::uint64_t>(i)));
     for (auto& e : estimators) e.Reset();
+    bool any_rmga = false;
+    for (const auto& e : estimators) any_rmga |= e.kind() == estimation::EstimatorKind::kRmga;
     std::vector<estimation::FrameEstimate> last(estimators.size());
     for (int k = 0; k < config_.frames; ++k) {
-      render::FrameEffects fx = base;
-      fx.noise_seed = config_.seed * 1000003ull + static_cast<std::uint64_t>(i) * 1009ull + static_cast<std::uint64_t>(k);
-      if (kind == DisturbanceKind::kBubbles) {
-        fx.bubbles = MakeBubbles(static_cast<int>(severity), H_T_M, rng);
-        measure_sum += BubbleCoverage(rig_, marker, H_T_M, fx.bubbles);
-        ++measure_count;
-      }
       const bool final_frame = k + 1 == config_.frames;
-      bool any_rmga = false;
-      for (const auto& e : estimators) any_rmga |= e.kind() == estimation::EstimatorKind::kRmga;
-      if (!final_frame && !any_rmga) continue;
-      renderer.RenderInto(W_T_H, fx, &im);
-      for (int c = 0; c < 2; ++c) {
-        if (kind == DisturbanceKind::kSaltPepper)
-          ApplySaltPepper(&im.image[c], severity, fx.noise_seed * 2 + static_cast<std::uint64_t>(c));
-        if (kind == DisturbanceKind::kMotionBlur) ApplyMotionBlur(&im.image[c], static_cast<int>(severity));
+      const std::uint64_t noise_seed =
+          config_.seed * 1000003ull + static_cast<std::uint64_t>(i) * 1009ull + static_cast<std::uint64_t>(k);
+      // Bubbles are drawn for every frame (the pose's rng), rendered or not.
+      if (!final_frame && !any_rmga) {
+        if (kind == DisturbanceKind::kBubbles) {
+          const auto bubbles = MakeBubbles(static_cast<int>(severity), H_T_M, rng);
+          measure.Add(BubbleCoverage(rig_, marker, H_T_M, bubbles));
+        }
+        continue;
       }
+      scene.RenderFrame(H_T_M, W_T_H, base, noise_seed, rng, &measure, &im);
       for (std::size_t e = 0; e < estimators.size(); ++e) {
         if (!final_frame && estimators[e].kind() != estimation::EstimatorKind::kRmga) continue;
         const auto t0 = std::chrono::steady_clock::now();
@@ -771,8 +829,8 @@ std::vector<CellResult> SweepEvaluator::Evaluate(const DisturbanceSpec& spec, do
     r.estimator = config_.estimators[e];
     r.marker_present = present;
     acc[e].Fill(present, n, &r);
-    r.measure_name = measure_name;
-    r.measure = measure_count ? measure_sum / static_cast<double>(measure_count) : NAN;
+    r.measure_name = MeasureName(kind);
+    r.measure = measure.Mean();
     if (mismatch) {
       r.pred_pos_median_mm = Quantile(pred_pos_mm, 0.5);
       r.pred_depth_rel_median_pct = Quantile(pred_depth_pct, 0.5);

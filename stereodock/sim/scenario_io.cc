@@ -414,19 +414,13 @@ Scenario LoadScenario(const std::string& path, const std::vector<YamlOverride>& 
 
 Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
 
-std::string FormatScenario(const Scenario& s) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(10);
-  e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << s.name;
-  e << YAML::Key << "description" << YAML::Value << s.description;
-  e << YAML::Key << "mode" << YAML::Value << sim::RunModeName(s.mode);
-  e << YAML::Key << "duration_s" << YAML::Value << s.duration_s;
-  e << YAML::Key << "stop_after_docked_s" << YAML::Value << s.stop_after_docked_s;
-  e << YAML::Key << "seed" << YAML::Value << s.seed;
-  EmitPose(e, "start", s.start_W_T_H);
-  EmitPose(e, "marker_pose", s.world.station.W_T_M);
-  // The estimator's kind, then the one of its alternative budget keys in force, then the rest.
+namespace {
+
+// FormatScenario's sections, each written into the open top-level map of `e`.
+
+// The estimator's kind, then the one of its alternative budget keys in force, then the rest;
+// then the library options' maps with only the keys the scenario changed.
+void EmitEstimator(YAML::Emitter& e, const Scenario& s) {
   const params::Table<sim::EstimatorConfig>& estimator_fields = pipeline::EstimatorFields();
   e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
   WriteField(e, estimator_fields.front(), s.estimator);
@@ -446,12 +440,11 @@ std::string FormatScenario(const Scenario& s) {
   WriteChangedSection(e, "masks", vision::MaskFields(), s.estimator.options.mask, d.estimator.options.mask);
   WriteChangedSection(e, "frame_guard", estimation::FrameGuardFields(), s.frame_guard, d.frame_guard);
   e << YAML::EndMap;
-  WriteSection(e, "controller", control::ControllerFields(), s.controller);
-  WriteSection(e, "docking", docking::DockingFields(), s.docking);
-  WriteSection(e, "image", sim::ImageFields(), s.image);
-  WriteSection(e, "thruster", sim::ThrusterFields(), s.thruster);
-  // The preset, then only the lists the scenario changed (a preset's own values would lose
-  // digits at the emitter's precision and no longer reproduce the run exactly).
+}
+
+// The vehicle: the preset, then only the lists the scenario changed (a preset's own values
+// would lose digits at the emitter's precision and no longer reproduce the run exactly).
+void EmitVehicle(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap << YAML::Key << "preset" << YAML::Value << s.vehicle_preset;
   const sim::VehicleParams preset_vehicle = VehiclePreset(s.vehicle_preset);
   for (const auto& [key, vec, base] : {std::tuple{"added_mass", &s.vehicle.added_mass, &preset_vehicle.added_mass},
@@ -463,6 +456,10 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::EndSeq;
   }
   e << YAML::EndMap;
+}
+
+// Pushes, the current, and the image disturbances (bubbles, occluders, distractors, light).
+void EmitDisturbances(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "pushes" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : s.disturbances.pushes) {
@@ -517,6 +514,10 @@ std::string FormatScenario(const Scenario& s) {
   for (const auto& l : s.image_disturbances.light_steps)
     e << YAML::BeginMap << YAML::Key << "time_s" << YAML::Value << l.time_s << YAML::Key << "gain" << YAML::Value << l.gain << YAML::EndMap;
   e << YAML::EndSeq << YAML::EndMap;
+}
+
+// Camera faults, thruster failures, NaN poses.
+void EmitFaults(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "faults" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "drop_probability" << YAML::Value << s.camera.drop_probability;
@@ -550,6 +551,10 @@ std::string FormatScenario(const Scenario& s) {
     e << YAML::EndMap;
   }
   e << YAML::EndSeq << YAML::EndMap;
+}
+
+// The estimator's calibration and marker mismatch.
+void EmitMismatch(YAML::Emitter& e, const Scenario& s) {
   const auto& cal = s.mismatch.calibration;
   auto px = [&](const char* key, const geometry::Vec2& v) {
     e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << YAML::EndSeq;
@@ -578,6 +583,31 @@ std::string FormatScenario(const Scenario& s) {
     << YAML::Key << "sphere_hue_error_deg" << YAML::Value << mk.sphere_hue_error_deg;
   if (mk.seed) e << YAML::Key << "seed" << YAML::Value << *mk.seed;  // absent: the scenario's seed
   e << YAML::EndMap << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string FormatScenario(const Scenario& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(10);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "description" << YAML::Value << s.description;
+  e << YAML::Key << "mode" << YAML::Value << sim::RunModeName(s.mode);
+  e << YAML::Key << "duration_s" << YAML::Value << s.duration_s;
+  e << YAML::Key << "stop_after_docked_s" << YAML::Value << s.stop_after_docked_s;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  EmitPose(e, "start", s.start_W_T_H);
+  EmitPose(e, "marker_pose", s.world.station.W_T_M);
+  EmitEstimator(e, s);
+  WriteSection(e, "controller", control::ControllerFields(), s.controller);
+  WriteSection(e, "docking", docking::DockingFields(), s.docking);
+  WriteSection(e, "image", sim::ImageFields(), s.image);
+  WriteSection(e, "thruster", sim::ThrusterFields(), s.thruster);
+  EmitVehicle(e, s);
+  EmitDisturbances(e, s);
+  EmitFaults(e, s);
+  EmitMismatch(e, s);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
