@@ -62,11 +62,9 @@ void Event(std::ofstream& ev, double t, const std::string& kind, const std::stri
   ev << buf << "  " << kind << ": " << text << '\n' << std::flush;
 }
 
-}  // namespace
-
-int RunCameras(const RunArgs& a) {
-  // Configuration: the scenario's estimator, controller and docking sections (the rest of
-  // a scenario describes the simulator and is not used here).
+// The scenario's estimator, controller and docking sections with the command line's
+// overrides (the rest of a scenario describes the simulator and is not used here).
+sim::Scenario RunScenario(const RunArgs& a) {
   const std::vector<io::YamlOverride> overrides = io::ParseYamlOverrides(a.sets);
   if (a.scenario.empty() && !overrides.empty())
     throw InputError(a.sets.front(), "--set", "needs --scenario FILE (the keys are a scenario file's)");
@@ -75,6 +73,136 @@ int RunCameras(const RunArgs& a) {
   if (!a.estimator.empty()) s.estimator.kind = estimation::ParseEstimatorKind(a.estimator);
   if (a.generations > 0) s.estimator.budget = estimation::FrameBudget::Generations(a.generations);
   if (a.budget_ms > 0) s.estimator.budget = estimation::FrameBudget::Seconds(1e-3 * a.budget_ms);
+  return s;
+}
+
+// The first images must match the calibration: a wrong recording or rig is fatal.
+void CheckImageSizes(const RunArgs& a, const io::StereoFrame& f, const geometry::StereoRig& rig) {
+  const std::string side[2] = {a.sbs.empty() ? a.left : a.sbs, a.sbs.empty() ? a.right : a.sbs};
+  const cv::Mat* im[2] = {&f.left, &f.right};
+  for (int c = 0; c < 2; ++c) {
+    if (im[c]->empty()) continue;
+    if (im[c]->cols != rig.width() || im[c]->rows != rig.height()) {
+      std::ostringstream os;
+      os << "image " << f.index << " is " << im[c]->cols << " x " << im[c]->rows << " px, the calibration's "
+         << rig.width() << " x " << rig.height() << (a.sbs.empty() ? "" : " (each half)");
+      throw InputError(side[c], a.sbs.empty() ? (c == 0 ? "--left" : "--right") : "--sbs", os.str());
+    }
+  }
+}
+
+// Replay at the recorded rate: sleeps until frame time t_s - t_first_s after `t0`; false
+// when interrupted meanwhile.
+bool WaitForReplayTime(std::chrono::steady_clock::time_point t0, double t_s, double t_first_s) {
+  const auto due = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(t_s - t_first_s));
+  while (!g_stop && std::chrono::steady_clock::now() < due)
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+        due - std::chrono::steady_clock::now(), std::chrono::milliseconds(20)));
+  return !g_stop;
+}
+
+// The run's per-frame outputs: telemetry.csv, events.log (state changes, changes of the
+// frame check, holds) and the command stream a vehicle driver reads (one line per frame,
+// flushed).
+class RunLog {
+ public:
+  RunLog(const RunArgs& a, const std::filesystem::path& out, const std::string& source)
+      : csv_(OpenForWrite(out / "telemetry.csv")), ev_(OpenForWrite(out / "events.log")) {
+    csv_ << pipeline::FrameCsv().Header() << '\n' << std::flush;
+    Event(ev_, 0.0, "start", source);
+    Event(ev_, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of docs/parameters.md (no --calib)") : a.calib));
+    if (a.commands == "-") {
+      cmd_ = &std::cout;
+    } else if (!a.commands.empty()) {
+      cmd_file_ = OpenForWrite(a.commands, "--commands");
+      cmd_ = &cmd_file_;
+    }
+    if (cmd_) *cmd_ << "t_s,state,pose_used,v_hl_v,v_hr_v,v_vert_v,v_lat_v" << std::endl;
+  }
+
+  void Write(const pipeline::FrameRow& r, const docking::DockingStateMachine& sm) {
+    csv_ << pipeline::FrameCsv().Format(r) << '\n' << std::flush;
+    if (cmd_) {
+      const auto& v = r.thruster_v;
+      *cmd_ << r.t_s << ',' << docking::DockingStateName(r.state) << ',' << int(r.pose_used) << ','
+            << v.horizontal_left_v << ',' << v.horizontal_right_v << ',' << v.vertical_v << ',' << v.lateral_v
+            << std::endl;
+    }
+    // Events: state changes, and changes of the frame check (not every bad frame).
+    const std::string check = estimation::FrameCheckName(r.frame);
+    if (check != last_check_ || (!r.problem.empty() && !r.estimated && check == "fresh"))
+      Event(ev_, r.t_s, "frame", "frame " + std::to_string(r.index) + ": " + check +
+                                     (r.problem.empty() ? std::string() : " (" + r.problem + ")"));
+    last_check_ = check;
+    const auto& tr = sm.transitions();
+    for (; transitions_ < tr.size(); ++transitions_) {
+      const docking::Transition& t = tr[transitions_];
+      Event(ev_, t.time_s, "transition",
+            std::string(docking::DockingStateName(t.from)) + " -> " + docking::DockingStateName(t.to) + ": " + t.cause);
+      if (t.to == docking::DockingState::kDocked && docked_at_s_ < 0.0) docked_at_s_ = t.time_s;
+      if (t.to == docking::DockingState::kAborted && abort_cause_.empty()) abort_cause_ = t.cause;
+    }
+    const auto& nt = sm.notes();
+    for (; notes_ < nt.size(); ++notes_) Event(ev_, nt[notes_].time_s, "hold", nt[notes_].text);
+  }
+
+  void Outcome(double t_s, const std::string& text) { Event(ev_, t_s, "outcome", text); }
+  double docked_at_s() const { return docked_at_s_; }
+  const std::string& abort_cause() const { return abort_cause_; }
+
+ private:
+  std::ofstream csv_, ev_, cmd_file_;
+  std::ostream* cmd_ = nullptr;
+  std::size_t transitions_ = 0, notes_ = 0;
+  std::string last_check_ = "fresh";
+  double docked_at_s_ = -1.0;
+  std::string abort_cause_;
+};
+
+// video.mp4 (--video): both images side by side, the model overlaid where a pose was estimated.
+class RunVideo {
+ public:
+  RunVideo(const std::filesystem::path& path, double fps, const geometry::StereoRig& rig,
+           const marker::MarkerModel& marker)
+      : path_(path), fps_(fps), rig_(rig), marker_(marker) {}
+
+  void Write(const io::StereoFrame& f, const pipeline::FrameRow& r) {
+    if (!video_) {
+      video_ = std::make_unique<cv::VideoWriter>(path_.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_,
+                                                 cv::Size(2 * rig_.width(), rig_.height()));
+      if (!video_->isOpened()) std::cerr << "warning: cannot open an MP4 writer; no video\n";
+    }
+    if (!video_->isOpened() || f.left.empty() || f.right.empty() || f.left.size() != f.right.size() ||
+        f.left.cols != rig_.width() || f.left.rows != rig_.height())
+      return;
+    vision::OverlayOptions oo;
+    oo.fitness = r.fitness;
+    oo.label = docking::DockingStateName(r.state);
+    cv::Mat frame;
+    if (r.estimated) {
+      frame = vision::DrawOverlay(rig_, marker_, f.left, f.right, r.est_H_T_M, oo);
+    } else {
+      cv::hconcat(f.left, f.right, frame);
+    }
+    video_->write(frame);
+  }
+  void Close() {
+    if (video_) video_->release();
+  }
+
+ private:
+  std::filesystem::path path_;
+  double fps_;
+  const geometry::StereoRig& rig_;
+  const marker::MarkerModel& marker_;
+  std::unique_ptr<cv::VideoWriter> video_;
+};
+
+}  // namespace
+
+int RunCameras(const RunArgs& a) {
+  const sim::Scenario s = RunScenario(a);
   const geometry::StereoRig rig = a.calib.empty()
                                       ? geometry::StereoRig::Default()
                                       : WithOption("--calib", [&] { return io::LoadStereoCalibration(a.calib); });
@@ -104,24 +232,9 @@ int RunCameras(const RunArgs& a) {
       << "# source: " << source.Describe() << "\n"
       << sim::FormatScenario(s);
   }
-  std::ofstream csv = OpenForWrite(out / "telemetry.csv");
-  csv << pipeline::FrameCsv().Header() << '\n' << std::flush;
-  std::ofstream ev = OpenForWrite(out / "events.log");
-  Event(ev, 0.0, "start", source.Describe());
-  Event(ev, 0.0, "start", "calibration: " + (a.calib.empty() ? std::string("the default rig of docs/parameters.md (no --calib)") : a.calib));
+  RunLog log(a, out, source.Describe());
+  RunVideo video(out / "video.mp4", source.live() ? 30.0 : source.fps(), rig, marker);
 
-  // The command stream a vehicle driver reads: one line per frame, flushed.
-  std::ofstream cmd_file;
-  std::ostream* cmd = nullptr;
-  if (a.commands == "-") {
-    cmd = &std::cout;
-  } else if (!a.commands.empty()) {
-    cmd_file = OpenForWrite(a.commands, "--commands");
-    cmd = &cmd_file;
-  }
-  if (cmd) *cmd << "t_s,state,pose_used,v_hl_v,v_hr_v,v_vert_v,v_lat_v" << std::endl;
-
-  std::unique_ptr<cv::VideoWriter> video;
   g_stop = false;
   auto previous = std::signal(SIGINT, OnRunSigint);
   const bool tty = !a.quiet && isatty(fileno(stderr));  // progress on stderr, commands on stdout
@@ -129,10 +242,6 @@ int RunCameras(const RunArgs& a) {
   report::FrameTally tally(lo.pipeline.docking.max_pose_age_s);
   long frames = 0;
   double t_first = 0.0, t_last = 0.0;
-  double docked_at_s = -1.0;
-  std::string abort_cause;
-  std::size_t transitions = 0, notes = 0;
-  std::string last_check = "fresh";
   bool size_checked = false;
   const auto t0 = std::chrono::steady_clock::now();
   io::StereoFrame f;
@@ -144,31 +253,14 @@ int RunCameras(const RunArgs& a) {
     }
     if (!source.Next(&f)) break;
     if (a.realtime && !source.live()) {
-      // Replay at the recorded rate: frame k not before k / fps after the first.
       if (frames == 0) t_first = f.t_s;
-      const auto due = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(f.t_s - t_first));
-      while (!g_stop && std::chrono::steady_clock::now() < due)
-        std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
-            due - std::chrono::steady_clock::now(), std::chrono::milliseconds(20)));
-      if (g_stop) {
+      if (!WaitForReplayTime(t0, f.t_s, t_first)) {
         interrupted = true;
         break;
       }
     }
-    // The first images must match the calibration: a wrong recording or rig is fatal.
     if (!size_checked && (!f.left.empty() || !f.right.empty())) {
-      const std::string side[2] = {a.sbs.empty() ? a.left : a.sbs, a.sbs.empty() ? a.right : a.sbs};
-      const cv::Mat* im[2] = {&f.left, &f.right};
-      for (int c = 0; c < 2; ++c) {
-        if (im[c]->empty()) continue;
-        if (im[c]->cols != rig.width() || im[c]->rows != rig.height()) {
-          std::ostringstream os;
-          os << "image " << f.index << " is " << im[c]->cols << " x " << im[c]->rows << " px, the calibration's "
-             << rig.width() << " x " << rig.height() << (a.sbs.empty() ? "" : " (each half)");
-          throw InputError(side[c], a.sbs.empty() ? (c == 0 ? "--left" : "--right") : "--sbs", os.str());
-        }
-      }
+      CheckImageSizes(a, f, rig);
       size_checked = true;
     }
     const pipeline::FrameRow& r = loop.Process(f);
@@ -176,50 +268,8 @@ int RunCameras(const RunArgs& a) {
     t_last = r.t_s;
     ++frames;
     tally.Add(r, loop.last_period_s(), loop.state_machine().first_detection_time_s());
-    csv << pipeline::FrameCsv().Format(r) << '\n' << std::flush;
-    if (cmd) {
-      const auto& v = r.thruster_v;
-      *cmd << r.t_s << ',' << docking::DockingStateName(r.state) << ',' << int(r.pose_used) << ','
-           << v.horizontal_left_v << ',' << v.horizontal_right_v << ',' << v.vertical_v << ',' << v.lateral_v
-           << std::endl;
-    }
-    // Events: state changes, and changes of the frame check (not every bad frame).
-    const std::string check = estimation::FrameCheckName(r.frame);
-    if (check != last_check || (!r.problem.empty() && !r.estimated && check == "fresh"))
-      Event(ev, r.t_s, "frame", "frame " + std::to_string(r.index) + ": " + check +
-                                    (r.problem.empty() ? std::string() : " (" + r.problem + ")"));
-    last_check = check;
-    const auto& tr = loop.state_machine().transitions();
-    for (; transitions < tr.size(); ++transitions) {
-      const docking::Transition& t = tr[transitions];
-      Event(ev, t.time_s, "transition",
-            std::string(docking::DockingStateName(t.from)) + " -> " + docking::DockingStateName(t.to) + ": " + t.cause);
-      if (t.to == docking::DockingState::kDocked && docked_at_s < 0.0) docked_at_s = t.time_s;
-      if (t.to == docking::DockingState::kAborted && abort_cause.empty()) abort_cause = t.cause;
-    }
-    const auto& nt = loop.state_machine().notes();
-    for (; notes < nt.size(); ++notes) Event(ev, nt[notes].time_s, "hold", nt[notes].text);
-    if (a.video) {
-      if (!video) {
-        video = std::make_unique<cv::VideoWriter>((out / "video.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                                                  source.live() ? 30.0 : source.fps(),
-                                                  cv::Size(2 * rig.width(), rig.height()));
-        if (!video->isOpened()) std::cerr << "warning: cannot open an MP4 writer; no video\n";
-      }
-      if (video->isOpened() && !f.left.empty() && !f.right.empty() && f.left.size() == f.right.size() &&
-          f.left.cols == rig.width() && f.left.rows == rig.height()) {
-        vision::OverlayOptions oo;
-        oo.fitness = r.fitness;
-        oo.label = docking::DockingStateName(r.state);
-        cv::Mat frame;
-        if (r.estimated) {
-          frame = vision::DrawOverlay(rig, marker, f.left, f.right, r.est_H_T_M, oo);
-        } else {
-          cv::hconcat(f.left, f.right, frame);
-        }
-        video->write(frame);
-      }
-    }
+    log.Write(r, loop.state_machine());
+    if (a.video) video.Write(f, r);
     if (tty && frames % 15 == 0) {
       std::fprintf(stderr, "\rframe %6ld  t %7.2f s  %-9s F=%.2f  ", r.index, r.t_s,
                    docking::DockingStateName(r.state), r.fitness);
@@ -229,14 +279,14 @@ int RunCameras(const RunArgs& a) {
   std::signal(SIGINT, previous);
   if (tty) std::fputc('\n', stderr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (video) video->release();
+  video.Close();
   const docking::DockingState final_state = loop.state_machine().state();
   const std::string outcome = interrupted ? "interrupted"
                               : final_state == docking::DockingState::kDocked ? "docked"
                               : final_state == docking::DockingState::kAborted ? "aborted"
                               : frames == 0 ? "no_frames"
                                             : "ended";
-  Event(ev, t_last, "outcome", outcome + " after " + std::to_string(frames) + " frames");
+  log.Outcome(t_last, outcome + " after " + std::to_string(frames) + " frames");
   // The one run summary (report/run_summary.h), as `simulate` writes it; the truth fields null.
   report::CameraRunInfo info;
   info.scenario = s.name;
@@ -245,8 +295,8 @@ int RunCameras(const RunArgs& a) {
   info.source = source.Describe();
   info.live = source.live();
   info.first_detection_s = loop.state_machine().first_detection_time_s();
-  info.docked_at_s = docked_at_s;
-  info.abort_cause = abort_cause;
+  info.docked_at_s = log.docked_at_s();
+  info.abort_cause = log.abort_cause();
   info.first_t_s = t_first;
   info.last_t_s = t_last;
   info.wall_time_s = wall;
