@@ -37,15 +37,7 @@ std::vector<std::string> MismatchScenarios() {
 }
 
 bool MismatchReportOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* reason) {
-    if (why) *why = reason;
-    return false;
-  };
-  if (scenarios_dir.empty()) return fail("scenarios_dir is empty");
-  if (out_dir.empty()) return fail("out_dir is empty");
-  if (seeds < 1) return fail("seeds must be >= 1");
-  if (threads < 1) return fail("threads must be >= 1");
-  return true;
+  return CheckReportOptions(scenarios_dir, out_dir, seeds, threads, why);
 }
 
 namespace {

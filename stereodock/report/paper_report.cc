@@ -25,15 +25,11 @@ std::vector<std::string> PaperDisturbed() {
 }
 
 bool PaperReportOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* reason) {
-    if (why) *why = reason;
+  if (!CheckReportOptions(scenarios_dir, out_dir, seeds, threads, why)) return false;
+  if (disturbed_seeds < 0) {
+    if (why) *why = "disturbed_seeds must be >= 0";
     return false;
-  };
-  if (scenarios_dir.empty()) return fail("scenarios_dir is empty");
-  if (out_dir.empty()) return fail("out_dir is empty");
-  if (seeds < 1) return fail("seeds must be >= 1");
-  if (disturbed_seeds < 0) return fail("disturbed_seeds must be >= 0");
-  if (threads < 1) return fail("threads must be >= 1");
+  }
   return true;
 }
 

@@ -29,15 +29,21 @@ ReportJob MakeReportJob(const std::string& scenario, std::uint64_t seed, bool pa
   return j;
 }
 
-bool ReportRunOptions::IsValid(std::string* why) const {
+bool CheckReportOptions(const std::string& scenarios_dir, const std::string& out_dir, int seeds, int threads,
+                        std::string* why) {
   auto fail = [&](const char* reason) {
     if (why) *why = reason;
     return false;
   };
   if (scenarios_dir.empty()) return fail("scenarios_dir is empty");
   if (out_dir.empty()) return fail("out_dir is empty");
+  if (seeds < 1) return fail("seeds must be >= 1");
   if (threads < 1) return fail("threads must be >= 1");
   return true;
+}
+
+bool ReportRunOptions::IsValid(std::string* why) const {
+  return CheckReportOptions(scenarios_dir, out_dir, 1, threads, why);
 }
 
 namespace {

@@ -47,6 +47,11 @@ struct ReportRunOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// The checks the built-in reports' options share, in this order: scenarios_dir and out_dir
+/// given, seeds >= 1, threads >= 1; false with the first failure in *why.
+bool CheckReportOptions(const std::string& scenarios_dir, const std::string& out_dir, int seeds, int threads,
+                        std::string* why);
+
 /// Loads every job's scenario first (an InputError names a missing or bad file before
 /// anything runs), then runs the jobs on options.threads threads; returns their summaries
 /// in the jobs' order. Throws std::invalid_argument for options that are not valid.

@@ -18,32 +18,13 @@
 #include "stereodock/report/sweep_fidelity.h"
 #include "stereodock/vision/hue_masks.h"
 #include "stereodock/world/world.h"
+#include "tests/report/edge_harmonics.h"
 
 namespace stereodock::report {
 namespace {
 
 using geometry::Vec2;
 using geometry::Vec3;
-
-// Least squares of the edge points' radial offsets from the exact silhouette ellipse `e` on
-// a + b_x cos + b_y sin of the direction, px: (mean offset a, x shift of the centre b_x).
-Eigen::Vector2d EdgeOffsetAndShiftX(const geometry::PinholeCamera& cam, const geometry::SilhouetteEllipse& e,
-                                    const std::vector<Vec2>& edges) {
-  const Vec2 centre_px = cam.NormalizedToPixel(e.center);
-  const Vec2 u = e.major_dir, v(-u.y(), u.x());
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(edges.size()), 3);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(edges.size()));
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    const Vec2 d = edges[k] - centre_px;
-    const Vec2 rel = cam.PixelToNormalized(edges[k]) - e.center;
-    const double rho = std::hypot(rel.dot(u) / e.semi_major, rel.dot(v) / e.semi_minor);
-    const double angle = std::atan2(d.y(), d.x());
-    a.row(static_cast<Eigen::Index>(k)) << 1.0, std::cos(angle), std::sin(angle);
-    b[static_cast<Eigen::Index>(k)] = (1.0 - 1.0 / rho) * d.norm();
-  }
-  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
-  return {x[0], x[1]};
-}
 
 struct EdgeErrors {
   double mean_disparity_px = 0.0, rms_disparity_px = 0.0;

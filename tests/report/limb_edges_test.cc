@@ -18,6 +18,7 @@
 #include "stereodock/report/sweep_fidelity.h"
 #include "stereodock/vision/hue_masks.h"
 #include "stereodock/world/world.h"
+#include "tests/report/edge_harmonics.h"
 #include "tests/test_util.h"
 
 namespace stereodock::report {
@@ -25,26 +26,6 @@ namespace {
 
 using geometry::Vec2;
 using geometry::Vec3;
-
-// The first harmonic in x of the edge points' radial offsets from the exact silhouette
-// ellipse `e` (least squares on a + b_x cos + b_y sin of the direction), px: the x shift of
-// the edges' centre.
-double EdgeCentreShiftX(const geometry::PinholeCamera& cam, const geometry::SilhouetteEllipse& e,
-                        const std::vector<Vec2>& edges) {
-  const Vec2 centre_px = cam.NormalizedToPixel(e.center);
-  const Vec2 u = e.major_dir, v(-u.y(), u.x());
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(edges.size()), 3);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(edges.size()));
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    const Vec2 d = edges[k] - centre_px;
-    const Vec2 rel = cam.PixelToNormalized(edges[k]) - e.center;
-    const double rho = std::hypot(rel.dot(u) / e.semi_major, rel.dot(v) / e.semi_minor);
-    const double angle = std::atan2(d.y(), d.x());
-    a.row(static_cast<Eigen::Index>(k)) << 1.0, std::cos(angle), std::sin(angle);
-    b[static_cast<Eigen::Index>(k)] = (1.0 - 1.0 / rho) * d.norm();
-  }
-  return a.colPivHouseholderQr().solve(b)[1];
-}
 
 // Under the fidelity sweep's key light 0.6 the colour edges' disparity error at the true
 // centres (its RMS over the spheres of 20 sweep poses, 0.4-0.9 m) is smaller with the limb's
@@ -89,7 +70,7 @@ TEST(LimbEdgesTest, TheLimbsDarkeningCutsTheColourEdgesDisparityErrorUnderAKeyLi
           const auto edges = estimation::FindSilhouetteEdges(cam, codes.code[c], i, c_C, r_m, window_px,
                                                              o == 0 ? limb : plain, &im.image[c]);
           if (edges.size() < 24) ok = false;
-          if (ok) shift[o][c] = EdgeCentreShiftX(cam, *e, edges);
+          if (ok) shift[o][c] = EdgeOffsetAndShiftX(cam, *e, edges)[1];
         }
       }
       if (!ok) continue;
