@@ -99,13 +99,15 @@ TEST_F(CliRun, NotDetectingTheMarkerExitsWith0AndDetectedFalse) {
   EXPECT_FALSE(nlohmann::json::parse(r.out)["detected"].get<bool>());
 }
 
+// The budget is wall-clock: it covers the masks and the refinement too, so it must leave room
+// for a generation on a loaded machine under the sanitizers (100 ms once ran none there).
 TEST_F(CliRun, EstimateWithATimeBudgetRunsGenerations) {
   const CliResult r = RunCli({"estimate", "--calib", kCalib, "--marker", kMarker, "--left", Left(),
-                              "--right", Right(), "--budget-ms", "100", "--frames", "3", "--json"});
+                              "--right", Right(), "--budget-ms", "500", "--frames", "2", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["generations"].get<int>(), 0);
-  EXPECT_EQ(j["frames"].get<int>(), 3);
+  EXPECT_EQ(j["frames"].get<int>(), 2);
 }
 
 TEST_F(CliRun, RenderWarnsWhenASphereLeavesTheImage) {
