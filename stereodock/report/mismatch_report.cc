@@ -141,12 +141,7 @@ MismatchReport RunMismatchReport(const MismatchReportOptions& o, const ReportSta
   for (const auto& s : names)
     for (int k = 1; k <= o.seeds; ++k) jobs.push_back(MakeReportJob(s, k));
   std::vector<MismatchRunStats> stats(jobs.size());
-  ReportRunOptions ro;
-  ro.scenarios_dir = o.scenarios_dir;
-  ro.out_dir = o.out_dir;
-  ro.threads = o.threads;
-  ro.plot = o.plot;
-  ro.progress = o.progress;
+  ReportRunOptions ro = RunOptionsOf(o);
   ro.keep = [&](std::size_t i, const ScenarioRun& run) { stats[i] = MismatchStats(run.rows); };
   const std::vector<RunSummary> summaries = RunReportJobs(jobs, ro);
   MismatchReport report;

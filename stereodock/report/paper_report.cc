@@ -51,12 +51,7 @@ namespace {
 // The closed-loop runs of the jobs, grouped by key.
 std::map<std::string, std::vector<PaperRun>> RunPaperJobs(const std::vector<ReportJob>& jobs, const PaperReportOptions& o) {
   std::vector<PaperRun> runs(jobs.size());
-  ReportRunOptions ro;
-  ro.scenarios_dir = o.scenarios_dir;
-  ro.out_dir = o.out_dir;
-  ro.threads = o.threads;
-  ro.plot = o.plot;
-  ro.progress = o.progress;
+  ReportRunOptions ro = RunOptionsOf(o);
   ro.keep = [&](std::size_t i, const ScenarioRun& run) {
     runs[i].samples = CollectEstimationSamples(run.rows);
     runs[i].regulation = SummarizeRegulation(run.rows, kPaperRegulationSettleS);

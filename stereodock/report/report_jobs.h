@@ -52,6 +52,19 @@ struct ReportRunOptions {
 bool CheckReportOptions(const std::string& scenarios_dir, const std::string& out_dir, int seeds, int threads,
                         std::string* why);
 
+/// The run options of a built-in report's options `o` (its scenarios_dir, out_dir, threads,
+/// plot and progress); `keep` is left to the report.
+template <typename ReportOptions>
+ReportRunOptions RunOptionsOf(const ReportOptions& o) {
+  ReportRunOptions ro;
+  ro.scenarios_dir = o.scenarios_dir;
+  ro.out_dir = o.out_dir;
+  ro.threads = o.threads;
+  ro.plot = o.plot;
+  ro.progress = o.progress;
+  return ro;
+}
+
 /// Loads every job's scenario first (an InputError names a missing or bad file before
 /// anything runs), then runs the jobs on options.threads threads; returns their summaries
 /// in the jobs' order. Throws std::invalid_argument for options that are not valid.

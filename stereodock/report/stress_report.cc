@@ -89,12 +89,7 @@ StressReport RunStressReport(const StressReportOptions& o, const ReportStamp& st
   std::vector<ReportJob> jobs;
   for (const auto& s : names)
     for (int k = 1; k <= o.seeds; ++k) jobs.push_back(MakeReportJob(s, k));
-  ReportRunOptions ro;
-  ro.scenarios_dir = o.scenarios_dir;
-  ro.out_dir = o.out_dir;
-  ro.threads = o.threads;
-  ro.plot = o.plot;
-  ro.progress = o.progress;
+  ReportRunOptions ro = RunOptionsOf(o);
   const std::vector<RunSummary> summaries = RunReportJobs(jobs, ro);
   StressReport report;
   report.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
