@@ -58,7 +58,10 @@ for src in "${sources[@]}"; do
   obj=$out/obj/${src%.cc}.o
   mkdir -p "$(dirname "$obj")"
   echo "compiling $src"
-  "$cxx" "${flags[@]}" -isystem "$gtest_src/include" -c "$root/$src" -o "$obj"
+  # As stereodock/CMakeLists.txt: the fitness kernel rounds as its reference (no FMA contraction).
+  extra=()
+  [ "$src" = stereodock/estimation/fitness_section.cc ] && extra=(-ffp-contract=off)
+  "$cxx" "${flags[@]}" "${extra[@]}" -isystem "$gtest_src/include" -c "$root/$src" -o "$obj"
   objects+=("$obj")
 done
 "$cxx" "${objects[@]}" "$out/libgtest.a" -L"$sysroot/usr/lib/aarch64-linux-gnu" -lhwy -lpthread \
