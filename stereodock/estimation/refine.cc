@@ -171,11 +171,26 @@ Eigen::Vector3d MedianBgr(const std::vector<Eigen::Vector3d>& c, int from, int t
 
 // A camera's image with its tone curve: samples in linear light, and the encoded values of
 // linear colours for the gates that concern the sensor (contrast against its noise, clipping).
+// The decoding table of `t`, computed once per thread and tone curve (a frame searches edges
+// ~18 times; the two cameras may have different curves, so two are kept).
+const LinearizingTable& CachedLinearizingTable(const ToneResponse& t) {
+  struct Entry {
+    ToneResponse tone;
+    LinearizingTable table;
+  };
+  thread_local std::vector<Entry> cache;
+  for (const Entry& e : cache)
+    if (e.tone.curve == t.curve && e.tone.gamma == t.gamma) return e.table;
+  if (cache.size() >= 2) cache.erase(cache.begin());
+  cache.push_back({t, LinearizingTableOf(t)});
+  return cache.back().table;
+}
+
 struct ToneImage {
   const cv::Mat& bgr;
   ToneResponse tone;
   LinearizingTable linear;
-  ToneImage(const cv::Mat& image, const ToneResponse& t) : bgr(image), tone(t), linear(LinearizingTableOf(t)) {}
+  ToneImage(const cv::Mat& image, const ToneResponse& t) : bgr(image), tone(t), linear(CachedLinearizingTable(t)) {}
   Eigen::Vector3d Encoded(const Eigen::Vector3d& linear_dn) const {
     if (tone.IsLinear()) return linear_dn;
     Eigen::Vector3d out;
