@@ -200,6 +200,7 @@ int RunSuiteFile(const ReportArgs& a, bool seeds_given, bool out_given, bool doc
   m.suite_path = a.suite;
   m.suite_text = io::ReadFileBytes(a.suite);
   m.suite_hash = report::Fnv1a64Hex(m.suite_text);
+  m.scenarios_hash = report::ResolvedScenariosHash(plan);
   m.shard = o.shard;
   m.runs_total = plan.runs;
   m.runs = report::ShardCellIndices(o.shard, plan.runs);

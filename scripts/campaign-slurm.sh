@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# Submits a sweep to Slurm (Debian `slurm-wlm`) as a job array of N shards, one shard per
-# array task, and a merge job that starts when every task has ended well (afterok). The
-# merged OUT/sweep.csv, sweep_poses.csv and sweep.md are byte-identical to one process's
-# `stereodock sweep SWEEP --out OUT --no-timing` (docs/campaigns.md).
+# Submits a sweep, or with --suite a suite file, to Slurm (Debian `slurm-wlm`) as a job array
+# of N shards, one shard per array task, and a merge job that starts when every task has ended
+# well (afterok). The merged OUT/sweep.csv, sweep_poses.csv and sweep.md (a suite's
+# OUT/NAME.csv and NAME.md) are byte-identical to one process's
+# `stereodock sweep SWEEP --out OUT --no-timing` (`stereodock report --suite FILE --out OUT`)
+# (docs/campaigns.md).
 #
-# Usage: scripts/campaign-slurm.sh [--wait] [--timing] [--no-plots] [--set KEY=VALUE ...] SWEEP.yaml OUT N [SBATCH_OPTION...]
-#   SWEEP.yaml  the sweep file; the path is passed as given (sweep.md names it) and read by
-#               the tasks in the submit directory: give an absolute path or one under a file
-#               system every node shares
+# Usage: scripts/campaign-slurm.sh [--wait] [--suite] [--timing] [--no-plots] [--set KEY=VALUE ...] FILE OUT N [SBATCH_OPTION...]
+#   FILE        the sweep file (a suite file with --suite; docs/suites.md "Shards"); the path
+#               is passed as given (the Markdown names it) and read by the tasks in the submit
+#               directory: give an absolute path or one under a file system every node shares
 #   OUT         on a shared file system: OUT/shards/K holds shard K/N, OUT/logs/ the tasks'
 #               and the merge's output; the merge writes OUT
-#   N           shard count = array size (cells i with i mod N = K-1 go to shard K)
+#   N           shard count = array size (cells, or a suite's runs, i with i mod N = K-1 go
+#               to shard K)
 #   --wait      return when the merge job has ended, with its exit code (sbatch --wait)
-#   --timing    keep the measured times (time_ms, wall time): then only sweep_poses.csv is
-#               byte-identical to another run
+#   --suite     FILE is a suite file (`report --suite`), not a sweep
+#   --timing    sweeps: keep the measured times (time_ms, wall time): then only
+#               sweep_poses.csv is byte-identical to another run
 #   --no-plots  no matplotlib plots at the merge
 #   --set KEY=VALUE  override a key of the sweep file in every shard (`stereodock sweep --set`,
 #               docs/scenarios.md); repeatable. The manifests record it, so the merge checks it
@@ -32,8 +36,7 @@ command -v sbatch >/dev/null || { echo "campaign-slurm.sh: sbatch not found (apt
 limit=${STEREODOCK_ARRAY_LIMIT:+%$STEREODOCK_ARRAY_LIMIT}
 
 mkdir -p "$out/shards" "$out/logs"
-shard_cmd="exec $(q "$bin") sweep $(q "$sweep") --shard \$SLURM_ARRAY_TASK_ID/$n --threads $threads"
-shard_cmd+=" --out $(q "$out")/shards/\$SLURM_ARRAY_TASK_ID ${timing[*]:-}$set_args"
+shard_cmd="exec $(campaign_shard_cmd \$SLURM_ARRAY_TASK_ID)"
 array=$(sbatch --parsable --job-name=stereodock-shards --array="1-$n$limit" --cpus-per-task="$threads" \
   --output="$out/logs/shard-%a.log" "$@" --wrap "$shard_cmd")
 array=${array%%;*}  # "id;cluster" on federated set-ups
@@ -49,7 +52,7 @@ merge=$(sbatch --parsable --job-name=stereodock-merge --dependency="afterok:$arr
 merge=${merge%%;*}
 [ -n "$merge" ] || { echo "campaign-slurm.sh: the merge job was not submitted" >&2; exit 1; }
 if [ ${#wait[@]} -eq 0 ]; then
-  echo "campaign-slurm.sh: merge: job $merge (after every shard ended with exit 0), writes $out/sweep.csv"
+  echo "campaign-slurm.sh: merge: job $merge (after every shard ended with exit 0), writes into $out"
   exit 0
 fi
 # sbatch --wait returns 0 for a merge that never ran (a shard failed, the dependency could not
@@ -60,4 +63,4 @@ if [ "$merge_state" != " 1 COMPLETED " ]; then
   echo "campaign-slurm.sh: merge job $merge: ${merge_state:-state unknown}; shard tasks: $(state "$array")(logs in $out/logs/)" >&2
   exit 1
 fi
-echo "campaign-slurm.sh: merge: job $merge completed, wrote $out/sweep.csv"
+echo "campaign-slurm.sh: merge: job $merge completed, wrote into $out"

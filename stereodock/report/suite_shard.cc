@@ -11,6 +11,7 @@
 #include "stereodock/common/errors.h"
 #include "stereodock/io/file_util.h"
 #include "stereodock/io/yaml_overrides.h"
+#include "stereodock/sim/scenario_io.h"
 
 namespace stereodock::report {
 
@@ -19,7 +20,7 @@ using nlohmann::ordered_json;
 
 namespace {
 
-constexpr const char* kFormat = "stereodock-suite-shard-1";
+constexpr const char* kFormat = "stereodock-suite-shard-2";  // 2: scenarios_fnv1a64
 
 // NaN (no value) is null, ±∞ the strings "inf" and "-inf"; other doubles are written with
 // the digits that read back exactly.
@@ -59,6 +60,7 @@ ordered_json ManifestJson(const SuiteShardManifest& m) {
   j["revision"] = m.revision;
   j["suite_file"] = m.suite_path;
   j["suite_fnv1a64"] = m.suite_hash;
+  j["scenarios_fnv1a64"] = m.scenarios_hash;
   j["runs_total"] = m.runs_total;
   j["runs"] = m.runs;
   j["seeds"] = m.seeds;
@@ -96,6 +98,7 @@ SuiteShardManifest ManifestOf(const ordered_json& j, const std::string& path) {
     m.revision = j.at("revision").get<std::string>();
     m.suite_path = j.at("suite_file").get<std::string>();
     m.suite_hash = j.at("suite_fnv1a64").get<std::string>();
+    m.scenarios_hash = j.at("scenarios_fnv1a64").get<std::string>();
     m.runs_total = j.at("runs_total").get<std::size_t>();
     m.runs = j.at("runs").get<std::vector<std::size_t>>();
     m.seeds = j.at("seeds").get<int>();
@@ -122,6 +125,7 @@ void CheckSameSuite(const SuiteShardManifest& m, const std::string& path, const 
   };
   if (m.suite_text != first.suite_text) differ("suite_text", "another suite file");
   if (m.suite_path != first.suite_path) differ("suite_file", "another suite path");
+  if (m.scenarios_hash != first.scenarios_hash) differ("scenarios_fnv1a64", "other scenarios");
   if (m.shard.n != first.shard.n) differ("shard", "another number of shards");
   if (m.runs_total != first.runs_total) differ("runs_total", "another number of runs");
   if (m.seeds != first.seeds) differ("seeds", "other seeds");
@@ -168,6 +172,12 @@ std::vector<std::pair<std::size_t, SuiteRunResult>> ResultsOf(const ordered_json
 
 }  // namespace
 
+std::string ResolvedScenariosHash(const SuitePlan& plan) {
+  std::string all;
+  for (const SuiteCell& cell : plan.cells) all += sim::FormatScenario(cell.resolved) + "\n---\n";
+  return Fnv1a64Hex(all);
+}
+
 void WriteSuiteShard(const std::string& dir, const SuiteShardManifest& manifest, const std::vector<SuiteRunResult>& results) {
   ordered_json j = ManifestJson(manifest);
   ordered_json list = ordered_json::array();
@@ -208,6 +218,9 @@ MergedSuite MergeSuiteShards(const std::vector<std::string>& dirs, const std::st
   if (merged.plan.runs != m.runs_total)
     throw InputError(paths.front(), "runs_total", "is " + std::to_string(m.runs_total) + ", the suite's plan now has " +
                                                       std::to_string(merged.plan.runs) + " runs");
+  if (ResolvedScenariosHash(merged.plan) != m.scenarios_hash)
+    throw InputError(paths.front(), "scenarios_fnv1a64",
+                     "the suite's scenarios resolve differently now than when the shards ran (a scenario file changed)");
   std::vector<std::pair<std::size_t, std::uint64_t>> plan_runs;
   for (std::size_t c = 0; c < merged.plan.cells.size(); ++c)
     for (int k = 1; k <= merged.plan.cells[c].seeds; ++k) plan_runs.emplace_back(c, static_cast<std::uint64_t>(k));

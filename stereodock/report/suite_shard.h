@@ -24,6 +24,9 @@ struct SuiteShardManifest {
   std::string suite_path;  ///< the suite file as named on the command line
   std::string suite_text;  ///< its whole content
   std::string suite_hash;  ///< Fnv1a64Hex of the text
+  /// ResolvedScenariosHash of the shard's plan: its scenario files and overrides as they were
+  /// read, which the suite text alone does not fix.
+  std::string scenarios_hash;
   ShardSpec shard;
   std::size_t runs_total = 0;     ///< the plan's runs
   std::vector<std::size_t> runs;  ///< this shard's run numbers (ShardCellIndices of runs_total)
@@ -34,6 +37,10 @@ struct SuiteShardManifest {
   double wall_s = 0.0;
   int threads = 1;
 };
+
+/// Fnv1a64Hex of every cell's resolved scenario (sim::FormatScenario), in the plan's order:
+/// changes when a scenario file the suite names, or what a --set makes of it, changes.
+std::string ResolvedScenariosHash(const SuitePlan& plan);
 
 /// Writes DIR/suite_shard.json: the manifest and `results` (the shard's runs, in order).
 /// Throws InputError naming the file when it cannot be written.
@@ -57,7 +64,9 @@ struct MergedSuite {
 /// shard's runs the ones K/N selects; each result the plan's cell and seed of its number,
 /// with one value per column. The suite is planned again (its scenarios read from
 /// `scenarios_dir` and the suite file's folder, as they are now), which must give the
-/// shards' number of runs. Any failure is an InputError naming the shard's file and the field.
+/// shards' number of runs and their scenarios (ResolvedScenariosHash: a scenario file edited
+/// between the shards and the merge is an error). Any failure is an InputError naming the
+/// shard's file and the field.
 MergedSuite MergeSuiteShards(const std::vector<std::string>& dirs, const std::string& scenarios_dir);
 
 }  // namespace stereodock::report

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# ctest `campaign.slurm`: a small campaign (tests/data/sweeps/shard.yaml, 4 cells, 3 shards)
-# through a single-node Slurm that this test starts on this machine with
-# scripts/slurm-local.sh (munged, slurmctld, slurmd; loopback only; key, sockets, state in a
-# temporary directory; a trap stops them on every exit), submitted by
-# scripts/campaign-slurm.sh; the merged files must be
-# byte-identical to one `stereodock sweep` process. When Slurm cannot start here the test
+# ctest `campaign.slurm`: two small campaigns, a sweep (tests/data/sweeps/shard.yaml, 4 cells,
+# 3 shards) and a suite (tests/data/suites/shard-suite.yaml, 4 runs, 3 shards), through a
+# single-node Slurm that this test starts on this machine with scripts/slurm-local.sh
+# (munged, slurmctld, slurmd; loopback only; key, sockets, state in a temporary directory; a
+# trap stops them on every exit), submitted by scripts/campaign-slurm.sh; the merged files
+# must be byte-identical to one `stereodock sweep` / `stereodock report --suite` process. When Slurm cannot start here the test
 # says why and runs the same campaign through scripts/campaign-parallel.sh instead, then
 # exits 77 (ctest: skipped, with that reason in its output); with neither Slurm nor GNU
 # parallel installed it is skipped the same way. ctest `campaign.parallel` always runs the
@@ -17,8 +17,9 @@ set -euo pipefail
 bin=$(realpath "$1") src=$(realpath "$2") force=${3:-}
 work=$(mktemp -d "${TMPDIR:-/tmp}/stereodock-campaign.XXXXXX")
 # Relative to $work, as the campaign scripts get it: sweep.md names the path as given.
-sweep=shard.yaml
+sweep=shard.yaml suite=shard-suite.yaml
 cp "$src/tests/data/sweeps/shard.yaml" "$work/$sweep"
+cp "$src/tests/data/suites/shard-suite.yaml" "$work/$suite"
 cd "$work"
 
 cluster=$work/cluster
@@ -54,6 +55,7 @@ start_slurm() {
 
 # One key overridden in both runs (--set passes through the campaign scripts to every shard).
 "$bin" sweep "$sweep" --set poses=3 --out one --no-timing --no-plots > one.log 2>&1 || { cat one.log >&2; exit 1; }
+"$bin" report --suite "$suite" --set duration_s=1.5 --out one-suite --no-plots > one-suite.log 2>&1 || { cat one-suite.log >&2; exit 1; }
 
 way=$force fallback=0
 if [ -z "$way" ] || [ "$way" = slurm ]; then
@@ -77,17 +79,26 @@ t0=$(date +%s)
 export STEREODOCK=$bin
 if [ "$way" = slurm ]; then
   timeout 50 "$src/scripts/campaign-slurm.sh" --wait --no-plots --set poses=3 "$sweep" campaign 3 --time=2
-  echo "campaign test: ran through single-node Slurm $(sinfo -V 2>/dev/null | cut -d' ' -f2) (job array of 3 shards + merge job)"
+  timeout 50 "$src/scripts/campaign-slurm.sh" --wait --suite --no-plots --set duration_s=1.5 "$suite" suite-campaign 3 --time=2
+  echo "campaign test: ran through single-node Slurm $(sinfo -V 2>/dev/null | cut -d' ' -f2) (two job arrays of 3 shards + merge jobs)"
 else
   timeout 50 "$src/scripts/campaign-parallel.sh" --no-plots --set poses=3 "$sweep" campaign 3 -j 2
-  echo "campaign test: ran through GNU parallel (3 shards + merge)"
+  timeout 50 "$src/scripts/campaign-parallel.sh" --suite --no-plots --set duration_s=1.5 "$suite" suite-campaign 3 -j 2
+  echo "campaign test: ran through GNU parallel (two campaigns of 3 shards + merge)"
 fi
-for f in sweep.csv sweep_poses.csv sweep.md; do
-  cmp "one/$f" "campaign/$f" || { echo "campaign test: $f of the campaign differs from one process's" >&2; diff "one/$f" "campaign/$f" >&2 || true; exit 1; }
-done
-shards=$(ls -d campaign/shards/* | wc -l)
-[ "$shards" -eq 3 ] || { echo "campaign test: $shards shard directories, expected 3" >&2; exit 1; }
-echo "campaign test: sweep.csv, sweep_poses.csv and sweep.md byte-identical to one process ($(( $(date +%s) - t0 )) s)"
+same() {  # same ONE_DIR CAMPAIGN_DIR FILE...
+  local one=$1 campaign=$2 f
+  shift 2
+  for f in "$@"; do
+    cmp "$one/$f" "$campaign/$f" || { echo "campaign test: $campaign/$f differs from one process's" >&2; diff "$one/$f" "$campaign/$f" >&2 || true; exit 1; }
+  done
+  local shards
+  shards=$(ls -d "$campaign"/shards/* | wc -l)
+  [ "$shards" -eq 3 ] || { echo "campaign test: $shards shard directories in $campaign, expected 3" >&2; exit 1; }
+}
+same one campaign sweep.csv sweep_poses.csv sweep.md
+same one-suite suite-campaign shard-suite.csv shard-suite.md
+echo "campaign test: the sweep's sweep.csv, sweep_poses.csv, sweep.md and the suite's shard-suite.csv, .md byte-identical to one process ($(( $(date +%s) - t0 )) s)"
 if [ "$fallback" = 1 ]; then
   echo "campaign test: skipped as a Slurm test (the campaign ran through GNU parallel): $why_not"
   exit 77

@@ -53,6 +53,7 @@ void RunShard(const std::string& suite, int k, int n, const std::string& dir) {
   m.suite_path = suite;
   m.suite_text = io::ReadFileBytes(suite);
   m.suite_hash = Fnv1a64Hex(m.suite_text);
+  m.scenarios_hash = ResolvedScenariosHash(plan);
   m.shard = o.shard;
   m.runs_total = plan.runs;
   m.runs = ShardCellIndices(o.shard, plan.runs);
@@ -125,6 +126,41 @@ TEST_F(SuiteShardTest, ShardsThatDoNotBelongTogetherAreErrorsNamingTheField) {
   io::WriteFileBytes(bad + "/suite_shard.json", text);
   ExpectMergeError({Shard(1), bad, Shard(3)}, "bad/suite_shard.json", "results[0]");
   ExpectMergeError({Shard(1), *dir_ + "/nothing", Shard(3)}, "nothing/suite_shard.json", "");
+}
+
+// The suite text alone does not fix a run: a scenario file it names, edited after a shard ran,
+// is an error of the merge, and so are shards that ran on different scenario files.
+TEST(SuiteShardScenarios, AScenarioFileEditedBetweenShardsOrBeforeTheMergeIsAnError) {
+  const std::string dir = testing::MakeTempDir("suite_shard_scenarios");
+  const std::string suite = TinySuite(dir);
+  RunShard(suite, 1, 2, dir + "/of2");
+  std::string text = io::ReadFileBytes(dir + "/short.yaml");
+  const std::size_t at = text.find("duration_s: 0.3");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 15, "duration_s: 0.25");
+  io::WriteFileBytes(dir + "/short.yaml", text);
+  RunShard(suite, 2, 2, dir + "/of2");  // on the edited file
+  for (const auto& dirs : {std::vector<std::string>{dir + "/of2/1", dir + "/of2/2"},
+                           std::vector<std::string>{dir + "/of2/2", dir + "/of2/1"}}) {
+    try {
+      MergeSuiteShards(dirs, kScenarios);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "scenarios_fnv1a64") << e.what();
+      EXPECT_NE(e.file().find(dirs[1].substr(dir.size())), std::string::npos) << e.what();
+    }
+  }
+  RunShard(suite, 1, 2, dir + "/of2");  // both shards now on the edited file: they merge ...
+  EXPECT_NO_THROW(MergeSuiteShards({dir + "/of2/1", dir + "/of2/2"}, kScenarios));
+  text.replace(text.find("seed: 2"), 7, "seed: 3");
+  io::WriteFileBytes(dir + "/short.yaml", text);  // ... until the file changes again
+  try {
+    MergeSuiteShards({dir + "/of2/1", dir + "/of2/2"}, kScenarios);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "scenarios_fnv1a64") << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenario file changed"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
