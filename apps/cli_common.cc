@@ -244,6 +244,17 @@ void RecordCommandLine(int argc, char** argv) {
 
 const std::string& CommandLine() { return RecordedCommandLine(); }
 
+void RestoreCommandLine(const std::string& line) { RecordedCommandLine() = line; }
+
+std::string OneLineMessage(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
 void AddSetOption(CLI::App* sub, std::vector<std::string>* sets) {
   sub->add_option("--set", *sets,
                   "override one scenario key as if the file said so (repeatable; later wins): KEY is its "

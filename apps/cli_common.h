@@ -119,6 +119,11 @@ std::string Today();
 std::string CpuModel();
 /// Keeps the process's command line (main() calls it once, before any command runs).
 void RecordCommandLine(int argc, char** argv);
+/// Sets what CommandLine() returns back to `line` (RunCommandLine, after a nested command).
+void RestoreCommandLine(const std::string& line);
+/// One printable line: newlines and tabs (e.g. from OpenCV messages) become spaces, other
+/// control bytes (a parser quoting a binary file) become '?', trailing space is cut.
+std::string OneLineMessage(std::string s);
 /// The recorded command line, each argument that needs it single-quoted for /bin/sh.
 const std::string& CommandLine();
 

@@ -7,6 +7,7 @@
 // docs/campaigns.md). The runs spread over threads.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "apps/cli_common.h"
+#include "apps/command_line.h"
 #include "apps/commands.h"
 #include "apps/plot_script.h"
 #include "stereodock/common/errors.h"
@@ -25,6 +27,7 @@
 #include "stereodock/report/stress_report.h"
 #include "stereodock/report/suite_run.h"
 #include "stereodock/report/suite_shard.h"
+#include "stereodock/report/sweep.h"
 #include "stereodock/report/sweep_output.h"
 #include "stereodock/report/sweep_shard.h"
 #include "stereodock_source_dir.h"
@@ -231,13 +234,103 @@ int RunSuiteMerge(const std::vector<std::string>& dirs, const std::string& out, 
   return 0;
 }
 
-// One step of `report --all`: a report or a suite that makes figures of docs/.
+// One step of `report --all`: a report, a suite, a sweep, a validation or the benchmarks that
+// make figures of docs/.
 struct AllStep {
-  std::string name;    ///< "paper", "stress", "mismatch", "suite NAME"
+  std::string name;    ///< "paper", "stress", "mismatch", "suite NAME", "sweep NAME", "validate E", "benchmarks"
   std::string writes;  ///< the document it writes
   std::string feeds;   ///< the pages of docs/ whose figures come from it
   std::function<int()> run;
 };
+
+std::string Joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+// The *.yaml files of the source's folder `dir`, sorted.
+std::vector<fs::path> YamlFiles(const std::string& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(STEREODOCK_SOURCE_DIR) / dir))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// `run()` with the source folder as the working directory (restored after, also on an
+// exception), so that the documents a step writes name its files as docs/ name them
+// (sweeps/default.yaml, ../shared/validation).
+int InSourceFolder(const std::function<int()>& run) {
+  struct Back {
+    fs::path cwd = fs::current_path();
+    ~Back() { fs::current_path(cwd); }
+  } back;
+  fs::current_path(STEREODOCK_SOURCE_DIR);
+  return run();
+}
+
+// The sweeps of sweeps/ that name the docs they feed (`docs:`; the CLI test's smoke sweep names
+// none), each run as `stereodock sweep` runs it, into out/sweeps/NAME.
+void AddSweepSteps(const ReportArgs& a, std::vector<AllStep>* steps) {
+  for (const fs::path& f : YamlFiles("sweeps")) {
+    const report::SweepConfig config = report::LoadSweepConfig(f.string());
+    if (config.docs.empty()) continue;
+    const std::string out = a.out + "/sweeps/" + f.stem().string();
+    const std::vector<std::string> args = {"stereodock", "sweep", "sweeps/" + f.filename().string(), "--out",
+                                           fs::absolute(out).string(), "--threads", std::to_string(a.threads)};
+    steps->push_back({"sweep " + f.stem().string(), out + "/sweep.md", Joined(config.docs),
+                      [args] { return InSourceFolder([&] { return RunCommandLine(args); }); }});
+  }
+}
+
+// The independent validation set (docs/validation.md) for both estimators, as `stereodock
+// validate` runs it, when the set is there (STEREODOCK_VALIDATION_DIR, else ../shared/validation
+// beside the source); without it the steps say so and pass.
+void AddValidationSteps(const ReportArgs& a, std::vector<AllStep>* steps) {
+  // Named as docs/validation.md names it, relative to the source folder, unless the
+  // environment says where.
+  const char* env = std::getenv("STEREODOCK_VALIDATION_DIR");
+  const std::string set = env && *env ? std::string(env) : std::string("../shared/validation");
+  for (const char* estimator : {"rmga", "blob"}) {
+    const std::string out = a.out + "/validation/" + estimator;
+    const std::vector<std::string> args = {"stereodock", "validate", "--set", set, "--estimator", estimator,
+                                           "--out", fs::absolute(out).string()};
+    steps->push_back({std::string("validate ") + estimator, out + "/validation.md", "docs/validation.md", [set, args] {
+                        return InSourceFolder([&] {
+                          if (!fs::is_regular_file(fs::path(set) / "truth.json")) {
+                            std::cerr << "no validation set at " << set << " (set STEREODOCK_VALIDATION_DIR): step skipped\n";
+                            return 0;
+                          }
+                          return RunCommandLine(args);
+                        });
+                      }});
+  }
+}
+
+// The benchmarks of docs/benchmarks.md's main table: stereodock_bench beside this binary (a
+// build with STEREODOCK_BUILD_BENCH), its JSON and scripts/bench_table.py's table into
+// out/benchmarks/. Without the benchmark binary the step says so and passes.
+void AddBenchmarkStep(const ReportArgs& a, std::vector<AllStep>* steps) {
+  const std::string out = a.out + "/benchmarks";
+  steps->push_back({"benchmarks", out + "/benchmarks.md", "docs/benchmarks.md", [out] {
+                      const fs::path bench = fs::read_symlink("/proc/self/exe").parent_path() / "stereodock_bench";
+                      if (!fs::is_regular_file(bench)) {
+                        std::cerr << "no " << bench.string() << " (configure with -DSTEREODOCK_BUILD_BENCH=ON): step skipped\n";
+                        return 0;
+                      }
+                      MakeOutputDir(out);
+                      const std::string json = out + "/bench.json";
+                      const std::string run =
+                          "'" + bench.string() + "' --benchmark_filter='BM_HueMasks|BM_CvtColor|BM_FitnessEval|"
+                          "BM_RmgaGeneration/threads:1|BM_RmgaFrame|BM_Refine|BM_FullSearchYZ/threads:1|BM_FrameGuard|"
+                          "BM_BlobEstimatorFrame/centre:0|BM_SceneRender/' --benchmark_format=json > '" + json + "'";
+                      if (std::system(run.c_str()) != 0) return 1;
+                      const std::string table = PythonInterpreter() + " '" + std::string(STEREODOCK_SOURCE_DIR) +
+                                                "/scripts/bench_table.py' '" + json + "' > '" + out + "/benchmarks.md'";
+                      return std::system(table.c_str()) == 0 ? 0 : 1;
+                    }});
+}
 
 // Every report and suite behind a figure of docs/, in the order --all runs them; `seeds_given`:
 // --seeds N replaces every step's seed counts (capping a suite's).
@@ -262,11 +355,7 @@ std::vector<AllStep> AllSteps(const ReportArgs& a, bool seeds_given) {
   steps.push_back({"paper", paper.doc, "docs/results.md (and README)", [paper] { return RunReport(paper); }});
   steps.push_back({"stress", stress.doc, "docs/stress.md", [stress] { return RunReport(stress); }});
   steps.push_back({"mismatch", mismatch.doc, "docs/mismatch.md", [mismatch] { return RunReport(mismatch); }});
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(STEREODOCK_SOURCE_DIR) / "suites"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) {
+  for (const fs::path& f : YamlFiles("suites")) {
     ReportArgs s = a;
     s.suite = f.string();
     const report::SuiteConfig config = report::LoadSuite(s.suite, a.scenarios);
@@ -276,21 +365,30 @@ std::vector<AllStep> AllSteps(const ReportArgs& a, bool seeds_given) {
     steps.push_back({"suite " + config.name, s.out + "/" + config.name + ".md", feeds,
                      [s, seeds_given] { return RunSuiteFile(s, seeds_given, true, false); }});
   }
+  AddSweepSteps(a, &steps);
+  AddValidationSteps(a, &steps);
+  AddBenchmarkStep(a, &steps);
   return steps;
 }
 
 // `report --all`: every step of AllSteps, each one's time printed, then the total; with
 // `list`, only what it would run.
-int RunAll(const ReportArgs& a, bool list, bool seeds_given) {
-  const std::vector<AllStep> steps = AllSteps(a, seeds_given);
+int RunAll(const ReportArgs& a, bool list, bool seeds_given, const std::vector<std::string>& only) {
+  std::vector<AllStep> steps = AllSteps(a, seeds_given);
+  if (!only.empty()) {
+    for (const std::string& name : only)
+      if (std::none_of(steps.begin(), steps.end(), [&](const AllStep& s) { return s.name == name; }))
+        throw InputError("--only", "--only", "'" + name + "' is not a step of --all (see --all --list)");
+    std::erase_if(steps, [&](const AllStep& s) { return std::find(only.begin(), only.end(), s.name) == only.end(); });
+  }
   if (list) {
     std::cout << "stereodock report --all runs, in this order (code at " << SourceRevision() << "):\n";
     for (std::size_t i = 0; i < steps.size(); ++i)
       std::cout << "  " << i + 1 << ". " << steps[i].name << ": writes " << steps[i].writes << " (figures of "
                 << steps[i].feeds << ")\n";
-    std::cout << "Not run by --all yet: the sweeps of docs/robustness.md (stereodock sweep sweeps/*.yaml), the "
-                 "validation tables (stereodock validate, docs/validation.md), the benchmarks (docs/benchmarks.md), "
-                 "the landscapes (stereodock landscape).\n";
+    std::cout << "Not run by --all yet: the landscapes (stereodock landscape) and the benchmarks outside "
+                 "docs/benchmarks.md's main table. The sweep, validation and benchmark steps write into --out; "
+                 "the pages of docs/ quote them.\n";
     return 0;
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -356,6 +454,9 @@ Command AddReportCommand(CLI::App& app) {
                 "printing the time each takes; --seeds N replaces their seed counts; runs under --out (default "
                 "out/all), results.md and stress.md into --doc-dir");
   sub->add_flag("--list", *list, "with --all: only list what it runs and what it writes");
+  auto only = std::make_shared<std::vector<std::string>>();
+  sub->add_option("--only", *only, "with --all: run only this step, by its name in --list (repeatable), e.g. 'sweep default'")
+      ->type_name("STEP");
   sub->add_option("--doc-dir", args->doc_dir, "with --all: the directory for results.md and stress.md")
       ->capture_default_str();
   auto merge = std::make_shared<std::vector<std::string>>();
@@ -369,7 +470,7 @@ Command AddReportCommand(CLI::App& app) {
                   "with a suite file: run only shard K of N of its runs (K/N, 1 <= K <= N), into --out with "
                   "suite_shard.json for --merge (docs/suites.md)");
   sub->add_flag("--no-plots", *no_plots, "with --merge or a suite file: skip the matplotlib plots");
-  return {sub, [args, sub, merge, no_plots, all, list] {
+  return {sub, [args, sub, merge, no_plots, all, list, only] {
             if (sub->count("--merge")) {
               if (!sub->count("--out")) throw InputError("--merge", "--out", "must be given: the directory for the merged files");
               if (!merge->empty() && report::IsSuiteShardDir(merge->front()))
@@ -383,9 +484,10 @@ Command AddReportCommand(CLI::App& app) {
               if (sub->count("--suite") || sub->count("--doc") || !a.sets.empty())
                 throw InputError("--all", "--all", "runs every report and suite: not with --suite, --doc or --set");
               if (!a.shard.empty()) throw InputError("--all", "--shard", "only with a suite file (--suite FILE)");
-              return RunAll(a, *list, sub->count("--seeds") > 0);
+              return RunAll(a, *list, sub->count("--seeds") > 0, *only);
             }
             if (*list) throw InputError("--list", "--list", "only with --all");
+            if (!only->empty()) throw InputError("--only", "--only", "only with --all");
             if (!a.shard.empty() && !IsSuiteFile(a.suite))
               throw InputError(a.shard, "--shard", "only with a suite file (--suite FILE)");
             if (IsSuiteFile(a.suite)) return RunSuiteFile(a, sub->count("--seeds") > 0, sub->count("--out") > 0, sub->count("--doc") > 0);

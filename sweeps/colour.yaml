@@ -2,6 +2,7 @@
 # `stereodock sweep sweeps/colour.yaml --out DIR`. Same header as sweeps/default.yaml;
 # the turbidity cells the adaptive masks are for, plus the cells that must not get worse
 # (clean, light level, distractors in the marker's colours, frames without the marker).
+docs: [docs/colour.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

@@ -1,5 +1,6 @@
 # Colour model in turbid water, far marker (docs/colour.md): sweeps/colour.yaml with the
 # marker 0.7-0.9 m ahead, where tau = 1 leaves 25 % of the light (the renderer caps tau at 1).
+docs: [docs/colour.md, docs/robustness.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

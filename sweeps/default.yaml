@@ -4,6 +4,7 @@
 # light gain; led = LED power × default (0 = off); noise = σ in DN; salt_pepper = fraction of
 # pixels; distractors = coloured spheres (red, green, blue, red, ...); motion_blur = kernel px;
 # no_marker_away / no_marker_far = distractor count in frames without a marker in range.
+docs: [docs/robustness.md, docs/colour.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

@@ -10,6 +10,7 @@
 # sphere image radius in px (the marker at the distance that gives it, ±5 %); gamma = both
 # cameras gamma-encoded (1 = linear as rendered); gamma_right = the right camera only;
 # white_balance_right = the right camera w warmer (gains B, G, R = 1 - w, 1, 1 + w).
+docs: [docs/robustness.md, docs/fitness.md, docs/rendering.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

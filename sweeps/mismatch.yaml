@@ -7,6 +7,7 @@
 # mismatch_sphere_center = mm, every centre displaced in a random direction (new per pose);
 # mismatch_sphere_radius = mm; mismatch_sphere_hue = deg.
 # `stereodock sweep sweeps/mismatch.yaml --out out/sweep-mismatch --threads 2`
+docs: [docs/mismatch.md, docs/robustness.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

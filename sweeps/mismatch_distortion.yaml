@@ -6,6 +6,7 @@
 # this rig for comparison with sweeps/mismatch.yaml.
 # `stereodock sweep sweeps/mismatch_distortion.yaml --out out/sweep-mismatch-distortion --threads 2`
 calibration: ../../shared/validation/calib.yaml   # relative to this file
+docs: [docs/mismatch.md, docs/robustness.md]
 seed: 1
 poses: 100
 frames: 10

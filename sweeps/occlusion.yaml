@@ -4,6 +4,7 @@
 # (0..1); distractors = coloured spheres (red, green, blue, red, ...); bubbles = bubbles per
 # frame; no_marker_away / no_marker_far = distractor count in frames without a marker in
 # range.
+docs: [docs/occlusion.md]
 seed: 1
 poses: 100                   # N per cell
 frames: 10                   # K frames per pose for the RM-GA, cold start

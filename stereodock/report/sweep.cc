@@ -325,7 +325,7 @@ namespace {
 SweepConfig ReadSweepTree(const io::YamlReader& r, const YAML::Node& root, const marker::MarkerModel& marker) {
   r.CheckKeys(root, "", {"seed", "poses", "frames", "generations", "marker_distance_m", "yaw_abs_deg",
                          "roll_pitch_abs_deg", "false_lock_mm", "rmga_unconfirmed_threshold", "rmga_partial_pose", "estimators",
-                         "disturbances", "calibration"});
+                         "disturbances", "calibration", "docs"});
   SweepConfig c;
   auto integer = [&](const YAML::Node& n, const std::string& f, long long lo, long long hi) {
     const long long v = r.Integer(n, f);
@@ -362,6 +362,10 @@ SweepConfig ReadSweepTree(const io::YamlReader& r, const YAML::Node& root, const
     if (path.empty()) r.Fail(f, "must name a stereo calibration file" + io::YamlReader::LineOf(n));
     return path;
   });
+  if (const YAML::Node n = io::YamlReader::Optional(root, "docs"); n.IsDefined()) {
+    if (!n.IsSequence()) r.Fail("docs", "must be a list of pages of docs/" + io::YamlReader::LineOf(n));
+    for (std::size_t i = 0; i < n.size(); ++i) c.docs.push_back(r.String(n[i], "docs[" + std::to_string(i) + "]"));
+  }
   if (const YAML::Node n = io::YamlReader::Optional(root, "estimators"); n.IsDefined()) {
     if (!n.IsSequence()) r.Fail("estimators", "must be a list of rmga, blob" + io::YamlReader::LineOf(n));
     c.estimators.clear();

@@ -104,6 +104,9 @@ struct SweepConfig {
   /// Stereo calibration file of the rig (renderer and, with its mismatch, estimators); empty:
   /// the default rig. LoadSweepConfig resolves a relative path against the sweep file's folder.
   std::string calibration;
+  /// The pages of docs/ whose figures this sweep makes (`docs:` in the file); informative,
+  /// for `stereodock report --all`, which runs the sweeps that name one.
+  std::vector<std::string> docs;
 
   /// `field` (dotted path) and `why` on failure.
   bool IsValid(std::string* field, std::string* why) const;

@@ -76,7 +76,31 @@ TEST(CliSuite, AllListsEveryReportAndEverySuiteFileWithTheDocsTheyFeed) {
   }
   EXPECT_GE(suites, 6);
   EXPECT_EQ(r.out.find("(figures of )"), std::string::npos) << "every suite names the docs it feeds:\n" << r.out;
+  // The sweeps that name docs (all of sweeps/ but the CLI test's smoke sweep), both
+  // validations and the benchmarks.
+  for (const char* step : {"sweep default: writes out/all/sweeps/default/sweep.md (figures of docs/robustness.md",
+                           "sweep fidelity: writes", "sweep occlusion: writes", "sweep mismatch: writes",
+                           "validate rmga: writes out/all/validation/rmga/validation.md (figures of docs/validation.md)",
+                           "validate blob: writes", "benchmarks: writes out/all/benchmarks/benchmarks.md"})
+    EXPECT_NE(r.out.find(step), std::string::npos) << step << " in\n" << r.out;
+  EXPECT_EQ(r.out.find("sweep smoke"), std::string::npos) << r.out;
   EXPECT_EQ(RunCli({"report", "--all", "--suite", "stress"}).exit_code, 2);
+}
+
+// --only runs the steps named (a step that is not one is a one-line error naming --only); the
+// validation steps say so and pass where there is no validation set.
+TEST(CliSuite, AllOnlyRunsTheNamedStepsAndAValidationWithoutASetIsSkipped) {
+  const std::string out = testing::MakeTempDir("cli_all_only");
+  const CliResult r = RunCli({"report", "--all", "--only", "validate blob", "--out", out},
+                             {"STEREODOCK_VALIDATION_DIR=" + out + "/no-such-set"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no validation set at " + out + "/no-such-set"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("validate blob:"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("paper:"), std::string::npos) << r.out;
+  const CliResult bad = RunCli({"report", "--all", "--only", "sweep nothing", "--out", out});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--only"), std::string::npos) << bad.err;
+  EXPECT_EQ(RunCli({"report", "--only", "benchmarks"}).exit_code, 2);
 }
 
 }  // namespace
