@@ -34,10 +34,10 @@ std::string Plain(const std::string& md) {
 
 // One table: a heading, then one line per key with the columns aligned.
 void PrintPlain(const sim::ParameterTable& t, std::ostream& os) {
-  os << t.path << ": " << t.of << "\n";
+  os << sim::PlaceOf(t) << ": " << t.of << "\n";
   std::vector<std::array<std::string, 5>> lines = {{"key", "default", "unit", "valid", "meaning"}};
   for (const params::DocRow& r : t.rows)
-    lines.push_back({t.path + "." + Plain(r.key), Plain(r.default_value), Plain(r.unit), Plain(r.valid), Plain(r.doc)});
+    lines.push_back({sim::DottedKey(t, Plain(r.key)), Plain(r.default_value), Plain(r.unit), Plain(r.valid), Plain(r.doc)});
   std::array<std::size_t, 4> width{};
   for (const auto& l : lines)
     for (std::size_t c = 0; c < width.size(); ++c) width[c] = std::max(width[c], DisplayWidth(l[c]));
@@ -49,7 +49,7 @@ void PrintPlain(const sim::ParameterTable& t, std::ostream& os) {
 }
 
 void PrintMarkdown(const sim::ParameterTable& t, std::ostream& os) {
-  os << "### `" << t.path << "`: " << t.of << "\n\n"
+  os << "### `" << sim::PlaceOf(t) << "`: " << t.of << "\n\n"
      << sim::BeginMarker(t) << params::MarkdownTable(t.rows) << sim::EndMarker(t) << "\n";
 }
 

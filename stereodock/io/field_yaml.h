@@ -4,6 +4,7 @@
 // in the table's order, so that the resolved scenario reads back to the same values.
 #pragma once
 
+#include <any>
 #include <string>
 #include <vector>
 
@@ -23,31 +24,86 @@ std::vector<std::string> FileKeys(const params::Table<S>& table) {
   return keys;
 }
 
-/// Reads node `n`, the value of field `f` at `path`, into *s (type, range, choice checked).
 template <typename S>
-void ReadField(const YamlReader& r, const YAML::Node& n, const std::string& path, const params::Field<S>& f, S* s) {
-  double v = 0.0;
-  switch (f.kind) {
-    case params::Kind::kBool: v = r.Bool(n, path) ? 1.0 : 0.0; break;
-    case params::Kind::kChoice: v = r.Choice(n, path, f.choices); break;
-    case params::Kind::kInteger: v = static_cast<double>(r.Integer(n, path)); break;
-    case params::Kind::kNumber: v = r.Number(n, path); break;
-  }
-  if (f.kind == params::Kind::kNumber || f.kind == params::Kind::kInteger) {
-    v *= f.scale.to_member;
-    if (!f.MemberRange().Contains(v))
-      r.Fail(path, f.range.Requirement() + ", got " + n.Scalar() + YamlReader::LineOf(n));
-  }
-  f.set(*s, v);
+void ReadFields(const YamlReader& r, const YAML::Node& n, const std::string& prefix, const params::Table<S>& table,
+                S* s);
+
+/// A number of field `f` at `path` in its file units, its range checked (in file units).
+template <typename S>
+double ReadNumber(const YamlReader& r, const YAML::Node& n, const std::string& path, const params::Field<S>& f) {
+  const double v = f.kind == params::Kind::kInteger ? static_cast<double>(r.Integer(n, path)) : r.Number(n, path);
+  if (!f.range.Contains(v) || !f.MemberRange().Contains(v * f.scale.to_member))
+    r.Fail(path, f.range.Requirement() + ", got " + n.Scalar() + YamlReader::LineOf(n));
+  return v;
 }
 
-/// Reads the keys of `table` present in map `n` (already checked with FileKeys) into *s;
-/// `prefix` is the map's field path ending in '.'.
+/// A list of `f.size` numbers at `path` (each at `path[k]`), in member units.
+template <typename S>
+std::vector<double> ReadVector(const YamlReader& r, const YAML::Node& n, const std::string& path,
+                               const params::Field<S>& f) {
+  if (!n.IsSequence() || n.size() != f.size)
+    r.Fail(path, "must be a list of " + std::to_string(f.size) + " numbers" + (f.shape.empty() ? "" : " " + f.shape) +
+                     ", got " + (n.IsSequence() ? "a list of " + std::to_string(n.size()) : YamlReader::KindName(n)) +
+                     YamlReader::LineOf(n));
+  std::vector<double> v(f.size);
+  for (std::size_t k = 0; k < f.size; ++k)
+    v[k] = ReadNumber(r, n[k], path + "[" + std::to_string(k) + "]", f) * f.scale.to_member;
+  return v;
+}
+
+/// The list of records at `path` (each a map at `path[i]`, its keys those of the record table).
+template <typename S>
+void ReadRecords(const YamlReader& r, const YAML::Node& n, const std::string& path, const params::Field<S>& f, S* s) {
+  if (!n.IsSequence()) r.Fail(path, std::string("must be a list, got ") + YamlReader::KindName(n) + YamlReader::LineOf(n));
+  const params::RecordList<S>& list = *f.records;
+  std::vector<std::any> records;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string at = path + "[" + std::to_string(i) + "]";
+    const YAML::Node entry = n[i];
+    if (!entry.IsMap()) r.Fail(at, "must be a map");
+    r.CheckKeys(entry, at + ".", FileKeys(list.fields));
+    std::any record = list.make();
+    ReadFields(r, entry, at + ".", list.fields, &record);
+    if (std::string key, why; list.finish && !list.finish(*s, record, &key, &why))
+      r.Fail(key.empty() ? at : at + "." + key, why);
+    records.push_back(std::move(record));
+  }
+  list.set(*s, std::move(records));
+}
+
+/// Reads node `n`, the value of field `f` at `path`, into *s (type, range, choice, keys checked).
+template <typename S>
+void ReadField(const YamlReader& r, const YAML::Node& n, const std::string& path, const params::Field<S>& f, S* s) {
+  switch (f.kind) {
+    case params::Kind::kBool: f.set(*s, r.Bool(n, path) ? 1.0 : 0.0); break;
+    case params::Kind::kChoice: f.set(*s, r.Choice(n, path, f.choices)); break;
+    case params::Kind::kInteger:
+    case params::Kind::kNumber: f.set(*s, ReadNumber(r, n, path, f) * f.scale.to_member); break;
+    case params::Kind::kText: f.set_text(*s, r.String(n, path)); break;
+    case params::Kind::kVector: f.set_vector(*s, ReadVector(r, n, path, f)); break;
+    case params::Kind::kMap:
+      if (!n.IsMap()) r.Fail(path, std::string("must be a map, got ") + YamlReader::KindName(n) + YamlReader::LineOf(n));
+      r.CheckKeys(n, path + ".", FileKeys(*f.map));
+      if (f.reset) f.reset(*s);
+      ReadFields(r, n, path + ".", *f.map, s);
+      break;
+    case params::Kind::kRecords: ReadRecords(r, n, path, f, s); break;
+  }
+}
+
+/// Reads the keys of `table` present in map `n` (already checked with FileKeys) into *s, in
+/// the table's order (a required key absent is an error); `prefix` is the map's field path
+/// ending in '.'.
 template <typename S>
 void ReadFields(const YamlReader& r, const YAML::Node& n, const std::string& prefix, const params::Table<S>& table,
                 S* s) {
   for (const auto& f : table) {
     if (!f.in_file) continue;
+    if (f.required) {
+      const YAML::Node x = n[f.key];
+      if (!x.IsDefined()) r.Fail(prefix + f.key, f.missing == "missing" ? "missing" + YamlReader::LineOf(n) : f.missing);
+      if (x.IsNull()) r.Fail(prefix + f.key, "has no value" + YamlReader::LineOf(x));
+    }
     const YAML::Node x = YamlReader::Optional(n, f.key);
     if (x.IsDefined()) ReadField(r, x, prefix + f.key, f, s);
   }
@@ -63,25 +119,51 @@ void ReadSection(const YamlReader& r, const YAML::Node& root, const std::string&
   if (n.IsDefined()) ReadFields(r, n, prefix + key + ".", table, s);
 }
 
+template <typename S>
+void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, std::size_t first = 0,
+                 std::size_t last = static_cast<std::size_t>(-1));
+
 /// Writes one field's key and value (in file units) into the open map of `e`.
 template <typename S>
 void WriteField(YAML::Emitter& e, const params::Field<S>& f, const S& s) {
-  const double v = f.get(s);
   e << YAML::Key << f.key << YAML::Value;
   switch (f.kind) {
-    case params::Kind::kBool: e << (v != 0.0); break;
-    case params::Kind::kChoice: e << f.choices.at(static_cast<std::size_t>(v)); break;
-    case params::Kind::kInteger: e << static_cast<long long>(v); break;
-    case params::Kind::kNumber: e << v * f.scale.to_file; break;
+    case params::Kind::kBool: e << (f.get(s) != 0.0); break;
+    case params::Kind::kChoice: e << f.choices.at(static_cast<std::size_t>(f.get(s))); break;
+    case params::Kind::kInteger: e << static_cast<long long>(f.get(s)); break;
+    case params::Kind::kNumber: e << f.scale.ToFile(f.get(s)); break;
+    case params::Kind::kText: e << f.get_text(s); break;
+    case params::Kind::kVector:
+      e << YAML::Flow << YAML::BeginSeq;
+      for (double v : f.get_vector(s)) e << f.scale.ToFile(v);
+      e << YAML::EndSeq;
+      break;
+    case params::Kind::kMap:
+      e << YAML::BeginMap;
+      WriteFields(e, *f.map, s);
+      e << YAML::EndMap;
+      break;
+    case params::Kind::kRecords:
+      e << YAML::BeginSeq;
+      for (const std::any& record : f.records->get(s)) {
+        e << YAML::BeginMap;
+        WriteFields(e, f.records->fields, record);
+        e << YAML::EndMap;
+      }
+      e << YAML::EndSeq;
+      break;
   }
 }
 
-/// Writes the file keys of `table` from `first` on, in its order, into the open map of `e`
-/// (alternative keys are the section's own code's to write).
+/// Writes the file keys of `table` in [first, last), in its order, into the open map of `e`
+/// (alternative keys are the section's own code's to write; a key written only under a
+/// condition only when it holds).
 template <typename S>
-void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, std::size_t first = 0) {
-  for (std::size_t i = first; i < table.size(); ++i)
-    if (table[i].in_file && !table[i].alternative) WriteField(e, table[i], s);
+void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, std::size_t first, std::size_t last) {
+  for (std::size_t i = first; i < table.size() && i < last; ++i) {
+    const params::Field<S>& f = table[i];
+    if (f.in_file && !f.alternative && (!f.written_if || f.written_if(s))) WriteField(e, f, s);
+  }
 }
 
 /// Writes `key:` and a map of the file keys of `table` whose value in `s` differs from the one

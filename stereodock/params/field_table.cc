@@ -43,6 +43,19 @@ std::string Range::Notation() const {
   return os.str();
 }
 
+namespace internal {
+std::string Indexed(std::size_t i, const std::string& rest) {
+  std::ostringstream os;
+  os << "[" << i << "]" << rest;
+  return os.str();
+}
+std::string Dotted(const std::string& key) {
+  std::ostringstream os;
+  os << "." << key;
+  return os.str();
+}
+}  // namespace internal
+
 std::string MarkdownTable(const std::vector<DocRow>& rows) {
   std::string md = "| key | unit | default | valid | meaning |\n|---|---|---|---|---|\n";
   for (const DocRow& r : rows)

@@ -11,6 +11,7 @@
 #include "stereodock/pipeline/estimator_fields.h"
 #include "stereodock/sim/disturbance_fields.h"
 #include "stereodock/sim/image_fields.h"
+#include "stereodock/sim/scenario_fields.h"
 #include "stereodock/sim/thruster_fields.h"
 #include "stereodock/vision/mask_fields.h"
 
@@ -35,12 +36,21 @@ std::vector<ParameterTable> ParameterTables() {
       {"frame_guard", "estimation::FrameGuardFields()", "estimator.frame_guard",
        "FrameGuardOptions (estimation/frame_guard.h)", DocRows(estimation::FrameGuardFields())},
       {"image", "sim::ImageFields()", "image", "ImageParams (sim/scenario.h)", DocRows(ImageFields())},
-      {"bubbles", "sim::BubblesFields()", "disturbances.bubbles[]",
-       "ImageDisturbanceParams::Bubbles (sim/scenario.h)", DocRows(BubblesFields())},
       {"thruster", "sim::ThrusterFields()", "thruster", "ThrusterParams (sim/thruster.h)",
        DocRows(ThrusterFields())},
+      {"scenario", "sim::ScenarioKeyFields()", "", "Scenario (sim/scenario.h)", DocRows(ScenarioKeyFields())},
+      {"disturbances", "sim::DisturbanceFields()", "disturbances",
+       "Scenario's disturbances, image_disturbances (sim/scenario.h)", DocRows(DisturbanceFields())},
+      {"faults", "sim::FaultFields()", "faults", "Scenario's camera, thruster_failures, nan_pose (sim/scenario.h)",
+       DocRows(FaultFields())},
+      {"mismatch", "sim::MismatchFields()", "mismatch", "ModelMismatch (sim/model_mismatch.h)",
+       DocRows(MismatchFields())},
   };
 }
+
+std::string PlaceOf(const ParameterTable& t) { return t.path.empty() ? "(top level)" : t.path; }
+
+std::string DottedKey(const ParameterTable& t, const std::string& key) { return t.path.empty() ? key : t.path + "." + key; }
 
 std::string BeginMarker(const ParameterTable& t) {
   return "<!-- fields " + t.name + ": begin (generated from " + t.source + "; " +

@@ -14,13 +14,18 @@ namespace stereodock::sim {
 struct ParameterTable {
   std::string name;    ///< in docs/parameters.md's markers: <!-- fields NAME: begin ... -->
   std::string source;  ///< the function giving the table, e.g. "estimation::RefineFields()"
-  std::string path;    ///< the scenario map holding its keys, e.g. "estimator.refinement"
+  std::string path;    ///< the scenario map holding its keys, e.g. "estimator.refinement" ("" for the top level)
   std::string of;      ///< the struct and its header, e.g. "RefineOptions (estimation/refine.h)"
   std::vector<params::DocRow> rows;
 };
 
 /// The tables in docs/parameters.md's order.
 std::vector<ParameterTable> ParameterTables();
+
+/// Where the table's keys sit: its path, or "(top level)".
+std::string PlaceOf(const ParameterTable& t);
+/// A row's key as a scenario's dotted key: `key` (Markdown-quoted or not) after the table's path.
+std::string DottedKey(const ParameterTable& t, const std::string& key);
 
 /// The table's Markdown as docs/parameters.md holds it between its markers (BeginMarker, the
 /// rows, EndMarker).

@@ -22,13 +22,13 @@ TEST(CliParams, PrintsEveryTablesKeysWithTheirScenarioPathsAndDefaults) {
   const CliResult r = RunCli({"params"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<sim::ParameterTable> tables = sim::ParameterTables();
-  EXPECT_GE(tables.size(), 11u);
+  EXPECT_GE(tables.size(), 14u);
   for (const sim::ParameterTable& t : tables) {
-    EXPECT_NE(r.out.find(t.path + ": " + t.of + "\n"), std::string::npos) << t.name;
+    EXPECT_NE(r.out.find(sim::PlaceOf(t) + ": " + t.of + "\n"), std::string::npos) << t.name;
     ASSERT_FALSE(t.rows.empty()) << t.name;
     for (const params::DocRow& row : t.rows) {
       // The key's line: "  path.key  default  ..." (the default right after the padded key).
-      const std::string key = "  " + t.path + "." + Unquoted(row.key) + " ";
+      const std::string key = "  " + sim::DottedKey(t, Unquoted(row.key)) + " ";
       const std::size_t at = r.out.find(key);
       ASSERT_NE(at, std::string::npos) << key << " not in\n" << r.out;
       const std::string line = r.out.substr(at, r.out.find('\n', at) - at);

@@ -148,9 +148,26 @@ TEST(YamlOverridesTest, AnOverrideIsReadExactlyAsTheFileWouldBe) {
          return list;
        }},
       {"controller", "kp_typo", [&] { return number(0, 1); }},
+      // The scenario's own tables (sim/scenario_fields.h): a choice, lists of records.
+      {"vehicle", "preset", [&] { return pick({"bluerov2_scaled", "bluerov2_heavy_scaled", "box"}); }},
+      {"disturbances", "pushes", [&] {
+         std::string list = "[{time_s: ";
+         list += number(-1, 20) + ", axis: " + pick({"yaw", "x", "w"}) + ", yaw_deg: " + number(-100, 100) + "}]";
+         return list;
+       }},
+      {"disturbances", "light_steps", [&] {
+         std::string list = "[{time_s: 1, gain: ";
+         list += number(-1, 11) + "}]";
+         return list;
+       }},
+      {"faults", "nan_pose", [&] {
+         std::string list = "[{start_s: ";
+         list += number(-1, 5) + pick({", duration_s: 1}]", "}]"});
+         return list;
+       }},
   };
   int accepted = 0, rejected = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  for (int trial = 0; trial < 180; ++trial) {
     const Key& k = keys[static_cast<std::size_t>(trial) % keys.size()];
     const std::string value = k.value();
     const std::string key = k.section + "." + k.name;

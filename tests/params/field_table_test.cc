@@ -207,5 +207,158 @@ TEST(FieldYamlTest, TheWriterWritesEveryFileKeyInTheTablesOrder) {
   EXPECT_NEAR(Read(Write(Toy{})).angle_rad, Toy{}.angle_rad, 1e-9);  // 10 digits, as the scenario writer
 }
 
+// The kinds beyond numbers: a text, a 3-vector, a nested map (of a member and of the struct's
+// own rows), a list of records with a check across a record's keys, a required key and a key
+// written only under a condition.
+struct Point {
+  double x = 0, y = 0, z = 0;
+};
+struct Vec3Like {  // what Vector needs of an Eigen vector
+  static constexpr int RowsAtCompileTime = 3;
+  double v[3] = {0, 0, 0};
+  double& operator[](std::ptrdiff_t k) { return v[k]; }
+  const double* data() const { return v; }
+  std::ptrdiff_t size() const { return 3; }
+};
+struct Stop {
+  std::string name;
+  double wait_s = 1.0;
+  double limit_s = 5.0;
+};
+struct Route {
+  std::string title = "route";
+  Vec3Like start_m;
+  Point offset;
+  std::vector<Stop> stops;
+  int repeat = 0;
+  bool has_note = false;
+};
+
+const Table<Point>& PointFields() {
+  static const Table<Point> t = {
+      Number<Point>("x", &Point::x, "m", Range::Closed(-1, 1), "x"),
+      Number<Point>("z", &Point::z, "m", Range::Any(), "z"),
+  };
+  return t;
+}
+const Table<Stop>& StopFields() {
+  static const Table<Stop> t = {
+      Text<Stop>("name", &Stop::name, "its name").Required(),
+      Number<Stop>("wait_s", &Stop::wait_s, "s", Range::Above(0), "the wait"),
+      Number<Stop>("limit_s", &Stop::limit_s, "s", Range::Above(0), "not below wait_s"),
+  };
+  return t;
+}
+const Table<Route>& RouteFields() {
+  static const Table<Route> t = {
+      Text<Route>("title", &Route::title, "a title").Required(),
+      Vector<Route>("start_m", &Route::start_m, "m", Range::Closed(-2, 2), "[x, y, z]", "a position"),
+      Map<Route>("offset", &Route::offset, PointFields(), "a member's map"),
+      Records<Route, Stop>("stops", &Route::stops, StopFields(), "a list",
+                           [](const Route&, Stop& s, std::string* key, std::string* why) {
+                             if (s.limit_s >= s.wait_s) return true;
+                             *key = "limit_s";
+                             *why = "must not be below wait_s";
+                             return false;
+                           }),
+      Group<Route>("extra", {Integer<Route>("repeat", &Route::repeat, "–", Range::AtLeast(0), "a count")
+                                 .WrittenIf([](const Route& r) { return r.repeat > 0; })},
+                   "the struct's own rows in a map"),
+  };
+  return t;
+}
+
+Route ReadRoute(const std::string& yaml) {
+  const io::YamlReader r("route.yaml");
+  Route t;
+  io::ReadSection(r, r.LoadMap(yaml), "route", RouteFields(), &t);
+  return t;
+}
+std::string WriteRoute(const Route& t) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(10);
+  e << YAML::BeginMap;
+  io::WriteSection(e, "route", RouteFields(), t);
+  e << YAML::EndMap;
+  return e.c_str();
+}
+
+TEST(FieldYamlTest, TextVectorMapRecordsRequiredAndConditionalKeys) {
+  const Route t = ReadRoute(
+      "route: {title: r1, start_m: [0.5, -1, 2], offset: {x: 0.25}, stops: [{name: a, wait_s: 2, limit_s: 3}, "
+      "{name: b}], extra: {repeat: 4}}\n");
+  EXPECT_EQ(t.title, "r1");
+  EXPECT_EQ(t.start_m.v[0], 0.5);
+  EXPECT_EQ(t.start_m.v[2], 2.0);
+  EXPECT_EQ(t.offset.x, 0.25);
+  ASSERT_EQ(t.stops.size(), 2u);
+  EXPECT_EQ(t.stops[0].name, "a");
+  EXPECT_EQ(t.stops[0].limit_s, 3.0);
+  EXPECT_EQ(t.stops[1].wait_s, 1.0);
+  EXPECT_EQ(t.repeat, 4);
+  const std::string written = WriteRoute(t);
+  EXPECT_EQ(WriteRoute(ReadRoute(written)), written);
+  EXPECT_NE(written.find("start_m: [0.5, -1, 2]"), std::string::npos) << written;
+  EXPECT_NE(written.find("repeat: 4"), std::string::npos) << written;
+  Route none = t;
+  none.repeat = 0;
+  EXPECT_EQ(WriteRoute(none).find("repeat"), std::string::npos) << "written only when positive";
+  std::string why;
+  EXPECT_TRUE(CheckFields(RouteFields(), t, &why)) << why;
+  Route bad = t;
+  bad.start_m.v[1] = 3.0;
+  EXPECT_FALSE(CheckFields(RouteFields(), bad, &why));
+  EXPECT_EQ(why, "start_m[1] must be in -2..2, got 3");
+  bad = t;
+  bad.stops[1].wait_s = -1;
+  EXPECT_FALSE(CheckFields(RouteFields(), bad, &why));
+  EXPECT_EQ(why, "stops[1].wait_s must be positive, got -1");
+  bad = t;
+  bad.offset.x = 2;
+  EXPECT_FALSE(CheckFields(RouteFields(), bad, &why));
+  EXPECT_EQ(why, "offset.x must be in -1..1, got 2");
+
+  const struct {
+    const char* yaml;
+    const char* field;
+    const char* reason;
+  } errors[] = {
+      {"route: {start_m: [0, 0, 0]}\n", "route.title", "missing"},
+      {"route: {title: [a]}\n", "route.title", "must be text"},
+      {"route: {title: t, start_m: [0, 0]}\n", "route.start_m", "must be a list of 3 numbers [x, y, z], got a list of 2"},
+      {"route: {title: t, start_m: [0, 0, 3]}\n", "route.start_m[2]", "must be in -2..2, got 3"},
+      {"route: {title: t, start_m: [0, x, 0]}\n", "route.start_m[1]", "must be a number"},
+      {"route: {title: t, offset: {y: 1}}\n", "route.offset.y", "unknown key"},
+      {"route: {title: t, offset: 3}\n", "route.offset", "must be a map"},
+      {"route: {title: t, stops: {name: a}}\n", "route.stops", "must be a list"},
+      {"route: {title: t, stops: [{name: a}, {wait_s: 1}]}\n", "route.stops[1].name", "missing"},
+      {"route: {title: t, stops: [{name: a, wait: 1}]}\n", "route.stops[0].wait", "unknown key"},
+      {"route: {title: t, stops: [{name: a, wait_s: 9}]}\n", "route.stops[0].limit_s", "must not be below wait_s"},
+      {"route: {title: t, extra: {repeat: -1}}\n", "route.extra.repeat", "must not be negative"},
+  };
+  for (const auto& c : errors) {
+    try {
+      ReadRoute(c.yaml);
+      ADD_FAILURE() << c.yaml << " was read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "route.yaml");
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(FieldTableTest, DocRowsFlattenMapsAndRecords) {
+  const std::vector<DocRow> rows = DocRows(RouteFields());
+  std::vector<std::string> keys;
+  for (const DocRow& r : rows) keys.push_back(r.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"`title`", "`start_m`", "`offset`", "`offset.x`", "`offset.z`", "`stops`",
+                                            "`stops[].name`", "`stops[].wait_s`", "`stops[].limit_s`", "`extra`",
+                                            "`extra.repeat`"}));
+  EXPECT_EQ(rows[0].default_value, "required");
+  EXPECT_EQ(rows[1].default_value, "[0, 0, 0]");
+  EXPECT_EQ(rows[1].valid, "3 numbers [x, y, z], each [-2, 2]");
+}
+
 }  // namespace
 }  // namespace stereodock::params

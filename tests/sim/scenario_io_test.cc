@@ -10,6 +10,7 @@
 
 #include "stereodock/common/errors.h"
 #include "stereodock/io/file_util.h"
+#include "stereodock/sim/scenario_fields.h"
 #include "stereodock_source_dir.h"
 
 namespace stereodock::sim {
@@ -43,6 +44,8 @@ TEST(ScenarioIoTest, ShippedScenariosLoadAndRoundTrip) {
     EXPECT_EQ(FormatScenario(back), FormatScenario(s)) << entry.path();
     EXPECT_LT((back.start_W_T_H.matrix() - s.start_W_T_H.matrix()).norm(), 1e-9);
     EXPECT_EQ(back.disturbances.pushes.size(), s.disturbances.pushes.size());
+    std::string why;
+    EXPECT_TRUE(params::CheckFields(ScenarioFields(), s, &why)) << entry.path() << ": " << why;
   }
   EXPECT_GE(n, 8 + 6);  // the paper's scenarios, the disturbed ones and the stress suite
 }
@@ -333,6 +336,68 @@ TEST(ScenarioIoTest, MismatchIsReadAndWrittenBack) {
   const sim::Scenario none_back = ParseScenario(FormatScenario(none), "resolved.yaml");
   EXPECT_TRUE(none_back.mismatch.IsZero());
   EXPECT_FALSE(none_back.mismatch.marker.seed.has_value()) << "no seed given: the run's seed, also when resolved";
+}
+
+// The scenario's own tables (sim/scenario_fields.h): required keys, the lists' records, the
+// push defaults by axis and the keys written by axis.
+TEST(ScenarioIoTest, ScenarioTablesReadTheListsAndPosesStrictly) {
+  const std::string head = "name: t\nduration_s: 10\nstart: {position_m: [0.0, 0.0, 0.4], yaw_deg: 12.5}\n";
+  const Scenario s = ParseScenario(head + "disturbances: {pushes: [{time_s: 3, axis: yaw}, {time_s: 5, axis: y, "
+                                          "displacement_m: -0.1, frame: vehicle, yaw_deg: 40}]}\n",
+                                   "p.yaml");
+  ASSERT_EQ(s.disturbances.pushes.size(), 2u);
+  EXPECT_EQ(s.disturbances.pushes[0].duration_s, 1.0) << "a yaw push's default";
+  EXPECT_NEAR(s.disturbances.pushes[0].yaw_rad, 15.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(s.disturbances.pushes[1].duration_s, 1.75) << "a translational push's default";
+  EXPECT_EQ(s.disturbances.pushes[1].frame, PushFrame::kVehicle);
+  EXPECT_EQ(s.disturbances.pushes[1].yaw_rad, PushParams{}.yaw_rad) << "yaw_deg is no key of a y push";
+  EXPECT_NEAR(geometry::RollPitchYaw(s.start_W_T_H.rotation()).z(), 12.5 * M_PI / 180.0, 1e-15);
+  const std::string resolved = FormatScenario(s);
+  EXPECT_NE(resolved.find("    - time_s: 3\n      axis: yaw\n      duration_s: 1\n      yaw_deg: 15\n"
+                          "    - time_s: 5\n      axis: y\n      duration_s: 1.75\n      displacement_m: -0.1\n"
+                          "      frame: vehicle\n"),
+            std::string::npos)
+      << resolved;
+  EXPECT_EQ(FormatScenario(ParseScenario(resolved, "resolved.yaml")), resolved);
+  const struct {
+    std::string yaml, field, reason;
+  } cases[] = {
+      {"name: t\nduration_s: 10\n", "start", "missing (vehicle start"},
+      {"duration_s: 10\nstart: {position_m: [0, 0, 0.4]}\n", "name", "missing"},
+      {"name: t\nstart: {position_m: [0, 0, 0.4]}\n", "duration_s", "missing"},
+      {"name: t\nduration_s: 10\nstart: {yaw_deg: 3}\n", "start.position_m", "missing"},
+      {head + "marker_pose: {yaw_deg: 3}\n", "marker_pose.position_m", "missing"},
+      {"name: t\nduration_s: 10\nstart: {position_m: [0, 0, 0.4], yaw_deg: 181}\n", "start.yaw_deg", "-180..180"},
+      {head + "seed: -2\n", "seed", "must not be negative"},
+      {head + "mode: hover\n", "mode", "dock, regulate"},
+      {head + "vehicle: {linear_damping: [1, 2, 3, 4, 5]}\n", "vehicle.linear_damping", "list of 6 numbers"},
+      {head + "vehicle: {added_mass: [1, 2, 3, 4, 5, -6]}\n", "vehicle.added_mass[5]", "must not be negative"},
+      {head + "disturbances: {pushes: [{axis: x}]}\n", "disturbances.pushes[0].time_s", "missing"},
+      {head + "disturbances: {pushes: [{time_s: 1, axis: yaw, yaw_deg: 91}]}\n", "disturbances.pushes[0].yaw_deg",
+       "-90..90"},
+      {head + "disturbances: {pushes: {time_s: 1}}\n", "disturbances.pushes", "must be a list"},
+      {head + "disturbances: {pushes: [3]}\n", "disturbances.pushes[0]", "must be a map"},
+      {head + "disturbances: {current: {velocity_mps: [0, 0]}}\n", "disturbances.current.velocity_mps",
+       "list of 3 numbers"},
+      {head + "disturbances: {light_steps: [{time_s: 1}]}\n", "disturbances.light_steps[0].gain", "missing"},
+      {head + "disturbances: {bubbles: [{start_s: 0, duration_s: 1, radius_min_m: 0.01}]}\n",
+       "disturbances.bubbles[0].radius_max_m", "radius_min_m"},
+      {head + "faults: {camera: {freezes: [{start_s: 0, duration_s: 1, camera: middle}]}}\n",
+       "faults.camera.freezes[0].camera", "left, right, both"},
+      {head + "faults: {thruster_failures: [{time_s: 1, thruster: aft}]}\n", "faults.thruster_failures[0].thruster",
+       "vertical"},
+      {head + "faults: {nan_pose: [{start_s: 1}]}\n", "faults.nan_pose[0].duration_s", "missing"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ParseScenario(c.yaml, "bad.yaml");
+      ADD_FAILURE() << c.yaml << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.yaml") << c.yaml;
+      EXPECT_EQ(e.field(), c.field) << c.yaml << ": " << e.what();
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << c.yaml << ": " << e.what();
+    }
+  }
 }
 
 TEST(ScenarioIoTest, BadMismatchValuesAreNamed) {
