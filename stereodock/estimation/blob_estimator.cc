@@ -12,6 +12,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stereodock/estimation/blob_fields.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 
 namespace stereodock::estimation {
@@ -31,29 +32,8 @@ const char* BlobCentreName(BlobCentre c) {
 }
 
 bool BlobEstimatorOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (min_area_px < 1) return fail("min_area_px must be >= 1");
-  if (candidates_per_colour < 1 || candidates_per_colour > 8) return fail("candidates_per_colour must be in 1..8");
-  if (!(epipolar_band_px >= 0.0 && std::isfinite(epipolar_band_px)))
-    return fail("epipolar_band_px must be finite and >= 0");
-  if (centre != BlobCentre::kMoments && centre != BlobCentre::kEnclosingCircle &&
-      centre != BlobCentre::kAuto)
-    return fail("centre must be moments, enclosing_circle or auto");
-  if (!(auto_fill_ratio > 0.0 && auto_fill_ratio <= 1.0)) return fail("auto_fill_ratio must be in (0, 1]");
-  if (bias_iterations < 0 || bias_iterations > 20) return fail("bias_iterations must be in 0..20");
-  if (!(distance_tolerance_m > 0.0 && std::isfinite(distance_tolerance_m)))
-    return fail("distance_tolerance_m must be positive");
-  if (!(max_reprojection_px > 0.0 && std::isfinite(max_reprojection_px)))
-    return fail("max_reprojection_px must be positive");
-  if (!(min_depth_m > 0.0 && std::isfinite(min_depth_m))) return fail("min_depth_m must be positive");
-  if (!(max_fit_rms_m > 0.0 && std::isfinite(max_fit_rms_m)))
-    return fail("max_fit_rms_m must be positive");
-  if (!(detection_threshold > -1.0 && detection_threshold <= 1.0))
-    return fail("detection_threshold must be in (-1, 1]");
-  return fitness.IsValid(why);
+  // Every range is the field table's (blob_fields.cc); the fitness's its own.
+  return params::CheckFields(BlobFields(), *this, why) && fitness.IsValid(why);
 }
 
 namespace {

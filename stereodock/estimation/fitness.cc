@@ -19,6 +19,7 @@
 #include <cstdint>
 
 #include "stereodock/common/check.h"
+#include "stereodock/estimation/fitness_fields.h"
 #include "stereodock/estimation/fitness_section.h"
 #include "stereodock/geometry/sphere_silhouette.h"
 
@@ -28,16 +29,8 @@ using geometry::Isometry3;
 using geometry::Vec3;
 
 bool FitnessOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (inner_points < 1 || inner_points > 4096) return fail("inner_points must be in 1..4096");
-  if (outer_points < 1 || outer_points > 4096) return fail("outer_points must be in 1..4096");
-  if (!(outer_scale > 1.0 && outer_scale <= 4.0)) return fail("outer_scale must be in (1, 4]");
-  if (!(outer_weight >= 0.0 && std::isfinite(outer_weight)))
-    return fail("outer_weight must be finite and >= 0");
-  return true;
+  // Every range is the field table's (fitness_fields.cc).
+  return params::CheckFields(FitnessFields(), *this, why);
 }
 
 namespace {

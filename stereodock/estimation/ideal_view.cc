@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "stereodock/common/check.h"
+#include "stereodock/estimation/estimator_options_fields.h"
 
 namespace stereodock::estimation {
 
@@ -15,15 +16,11 @@ using geometry::PinholeCamera;
 using geometry::Vec2;
 
 bool IdealViewOptions::IsValid(std::string* why) const {
-  if (!(max_scale >= 1.0 && max_scale <= 4.0)) {
-    if (why) *why = "ideal_view.max_scale must be in [1, 4]";
-    return false;
-  }
-  if (!(max_half_angle_deg > 10.0 && max_half_angle_deg < 89.0)) {
-    if (why) *why = "ideal_view.max_half_angle_deg must be in (10, 89)";
-    return false;
-  }
-  return true;
+  // Every range is the field table's (estimator_options_fields.cc); named as EstimatorOptions' member.
+  std::string key, reason;
+  if (params::CheckFields(IdealViewFields(), *this, &key, &reason)) return true;
+  if (why) *why = "ideal_view." + key + " " + reason;
+  return false;
 }
 
 namespace {

@@ -9,20 +9,18 @@
 
 #include <omp.h>
 
+#include "stereodock/estimation/estimator_options_fields.h"
+
 namespace stereodock::estimation {
 
 using Clock = std::chrono::steady_clock;
 
 bool MotionPredictionOptions::IsValid(std::string* why) const {
-  if (!(max_gap_s > 0.0 && std::isfinite(max_gap_s))) {
-    if (why) *why = "prediction.max_gap_s must be positive";
-    return false;
-  }
-  if (!(frame_period_s > 0.0 && std::isfinite(frame_period_s))) {
-    if (why) *why = "prediction.frame_period_s must be positive";
-    return false;
-  }
-  return true;
+  // Every range is the field table's (estimator_options_fields.cc); named as EstimatorOptions' member.
+  std::string key, reason;
+  if (params::CheckFields(MotionPredictionFields(), *this, &key, &reason)) return true;
+  if (why) *why = "prediction." + key + " " + reason;
+  return false;
 }
 
 bool EstimatorOptions::IsValid(std::string* why) const {
@@ -36,35 +34,8 @@ bool EstimatorOptions::IsValid(std::string* why) const {
     if (why) *why = "mask: " + *why;
     return false;
   }
-  if (!(detection_threshold > -1.0 && detection_threshold <= 1.0)) {
-    if (why) *why = "detection_threshold must be in (-1, 1]";
-    return false;
-  }
-  if (!(unconfirmed_detection_threshold >= 0.0 && unconfirmed_detection_threshold <= 1.0)) {
-    if (why) *why = "unconfirmed_detection_threshold must be in [0, 1]";
-    return false;
-  }
-  if (!(refine_min_fitness > -1.0 && refine_min_fitness <= 1.0)) {
-    if (why) *why = "refine_min_fitness must be in (-1, 1]";
-    return false;
-  }
-  if (!(partial_missing_min_fitness >= -1.0 && partial_missing_min_fitness <= 1.0)) {
-    if (why) *why = "partial_missing_min_fitness must be in [-1, 1]";
-    return false;
-  }
-  if (!(partial_missing_max_other >= -1.0 && partial_missing_max_other <= 1.0)) {
-    if (why) *why = "partial_missing_max_other must be in [-1, 1]";
-    return false;
-  }
-  if (!(boundary_margin_fraction >= 0.0 && boundary_margin_fraction < 0.5)) {
-    if (why) *why = "boundary_margin_fraction must be in [0, 0.5)";
-    return false;
-  }
-  if (threads < 1 || threads > 64) {
-    if (why) *why = "threads must be in 1..64";
-    return false;
-  }
-  return true;
+  // Its own members' ranges are the field table's (estimator_options_fields.cc).
+  return params::CheckFields(EstimatorOptionsFields(), *this, why);
 }
 
 bool FrameBudget::IsValid(std::string* why) const {

@@ -4,6 +4,9 @@
 
 #include "stereodock/control/controller_fields.h"
 #include "stereodock/docking/docking_fields.h"
+#include "stereodock/estimation/blob_fields.h"
+#include "stereodock/estimation/estimator_options_fields.h"
+#include "stereodock/estimation/fitness_fields.h"
 #include "stereodock/estimation/frame_guard_fields.h"
 #include "stereodock/estimation/refine_fields.h"
 #include "stereodock/estimation/search_space_fields.h"
@@ -26,6 +29,16 @@ std::vector<ParameterTable> ParameterTables() {
        DocRows(docking::DockingFields())},
       {"estimator", "pipeline::EstimatorFields()", "estimator", "EstimatorConfig (pipeline/docking_step.h)",
        DocRows(pipeline::EstimatorFields())},
+      {"estimator_options", "estimation::EstimatorOptionsFields()", "EstimatorOptions",
+       "EstimatorOptions' own members (estimation/pose_estimator.h)", DocRows(estimation::EstimatorOptionsFields())},
+      {"motion_prediction", "estimation::MotionPredictionFields()", "EstimatorOptions.prediction",
+       "MotionPredictionOptions (estimation/pose_estimator.h)", DocRows(estimation::MotionPredictionFields())},
+      {"ideal_view", "estimation::IdealViewFields()", "EstimatorOptions.ideal_view",
+       "IdealViewOptions (estimation/ideal_view.h)", DocRows(estimation::IdealViewFields())},
+      {"fitness", "estimation::FitnessFields()", "EstimatorOptions.fitness", "FitnessOptions (estimation/fitness.h)",
+       DocRows(estimation::FitnessFields())},
+      {"blob", "estimation::BlobFields()", "EstimatorConfig.blob",
+       "BlobEstimatorOptions (estimation/blob_estimator.h)", DocRows(estimation::BlobFields())},
       {"search_space", "estimation::SearchSpaceFields()", "estimator.search_space",
        "SearchSpace (estimation/search_space.h)", DocRows(estimation::SearchSpaceFields())},
       {"rmga", "optim::RmgaFields()", "estimator.rmga", "RmgaOptions (optim/rmga.h)", DocRows(optim::RmgaFields())},

@@ -14,7 +14,10 @@ namespace stereodock::sim {
 struct ParameterTable {
   std::string name;    ///< in docs/parameters.md's markers: <!-- fields NAME: begin ... -->
   std::string source;  ///< the function giving the table, e.g. "estimation::RefineFields()"
-  std::string path;    ///< the scenario map holding its keys, e.g. "estimator.refinement" ("" for the top level)
+  /// The scenario map holding its keys, e.g. "estimator.refinement" ("" for the top level);
+  /// for a struct that is no scenario section (rows "not a scenario key") the C++ path of
+  /// its members, e.g. "EstimatorOptions.fitness".
+  std::string path;
   std::string of;      ///< the struct and its header, e.g. "RefineOptions (estimation/refine.h)"
   std::vector<params::DocRow> rows;
 };

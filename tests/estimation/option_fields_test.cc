@@ -1,5 +1,6 @@
 // The estimator's library options (RefineOptions, RmgaOptions, SearchSpace, MaskOptions,
-// FrameGuardOptions) check their ranges through their field tables (params::CheckFields).
+// FrameGuardOptions, FitnessOptions, EstimatorOptions' own members, MotionPredictionOptions,
+// IdealViewOptions, BlobEstimatorOptions) check their ranges through their field tables (params::CheckFields).
 // Property: each IsValid accepts and refuses exactly what its hand-written check did before
 // the tables (kept below as the reference), on every field at and around the ends of its
 // range and on seeded random mixes of such values; non-finite values aside, which a table
@@ -14,6 +15,9 @@
 
 #include <gtest/gtest.h>
 
+#include "stereodock/estimation/blob_fields.h"
+#include "stereodock/estimation/estimator_options_fields.h"
+#include "stereodock/estimation/fitness_fields.h"
 #include "stereodock/estimation/frame_guard_fields.h"
 #include "stereodock/estimation/refine_fields.h"
 #include "stereodock/estimation/search_space_fields.h"
@@ -103,6 +107,52 @@ bool LegacyFrameGuardValid(const FrameGuardOptions& o) {
   return o.black_max_mean >= 0.0 && o.black_max_mean < 255.0 && o.frozen_after >= 1;
 }
 
+// ---- and those of the second round of tables (ba294ee) ----
+
+bool LegacyFitnessValid(const FitnessOptions& o) {
+  if (o.inner_points < 1 || o.inner_points > 4096) return false;
+  if (o.outer_points < 1 || o.outer_points > 4096) return false;
+  if (!(o.outer_scale > 1.0 && o.outer_scale <= 4.0)) return false;
+  if (!(o.outer_weight >= 0.0 && std::isfinite(o.outer_weight))) return false;
+  return true;
+}
+
+bool LegacyPredictionValid(const MotionPredictionOptions& o) {
+  return o.max_gap_s > 0.0 && std::isfinite(o.max_gap_s) && o.frame_period_s > 0.0 && std::isfinite(o.frame_period_s);
+}
+
+bool LegacyIdealViewValid(const IdealViewOptions& o) {
+  return o.max_scale >= 1.0 && o.max_scale <= 4.0 && o.max_half_angle_deg > 10.0 && o.max_half_angle_deg < 89.0;
+}
+
+// EstimatorOptions' own members (its nested structs at their defaults here).
+bool LegacyEstimatorOwnValid(const EstimatorOptions& o) {
+  if (!(o.detection_threshold > -1.0 && o.detection_threshold <= 1.0)) return false;
+  if (!(o.unconfirmed_detection_threshold >= 0.0 && o.unconfirmed_detection_threshold <= 1.0)) return false;
+  if (!(o.refine_min_fitness > -1.0 && o.refine_min_fitness <= 1.0)) return false;
+  if (!(o.partial_missing_min_fitness >= -1.0 && o.partial_missing_min_fitness <= 1.0)) return false;
+  if (!(o.partial_missing_max_other >= -1.0 && o.partial_missing_max_other <= 1.0)) return false;
+  if (!(o.boundary_margin_fraction >= 0.0 && o.boundary_margin_fraction < 0.5)) return false;
+  if (o.threads < 1 || o.threads > 64) return false;
+  return true;
+}
+
+bool LegacyBlobValid(const BlobEstimatorOptions& o) {
+  if (o.min_area_px < 1) return false;
+  if (o.candidates_per_colour < 1 || o.candidates_per_colour > 8) return false;
+  if (!(o.epipolar_band_px >= 0.0 && std::isfinite(o.epipolar_band_px))) return false;
+  if (o.centre != BlobCentre::kMoments && o.centre != BlobCentre::kEnclosingCircle && o.centre != BlobCentre::kAuto)
+    return false;
+  if (!(o.auto_fill_ratio > 0.0 && o.auto_fill_ratio <= 1.0)) return false;
+  if (o.bias_iterations < 0 || o.bias_iterations > 20) return false;
+  if (!(o.distance_tolerance_m > 0.0 && std::isfinite(o.distance_tolerance_m))) return false;
+  if (!(o.max_reprojection_px > 0.0 && std::isfinite(o.max_reprojection_px))) return false;
+  if (!(o.min_depth_m > 0.0 && std::isfinite(o.min_depth_m))) return false;
+  if (!(o.max_fit_rms_m > 0.0 && std::isfinite(o.max_fit_rms_m))) return false;
+  if (!(o.detection_threshold > -1.0 && o.detection_threshold <= 1.0)) return false;
+  return LegacyFitnessValid(o.fitness);
+}
+
 // ---- the property ----
 
 // Values worth trying for a field: the ends of its range and just beside them, zero, ±1, the
@@ -171,6 +221,21 @@ TEST(OptionFieldsTest, MaskOptionsAcceptWhatTheyAcceptedBefore) {
 TEST(OptionFieldsTest, FrameGuardOptionsAcceptWhatTheyAcceptedBefore) {
   ExpectSameVerdicts<FrameGuardOptions>(FrameGuardFields(), LegacyFrameGuardValid);
 }
+TEST(OptionFieldsTest, FitnessOptionsAcceptWhatTheyAcceptedBefore) {
+  ExpectSameVerdicts<FitnessOptions>(FitnessFields(), LegacyFitnessValid);
+}
+TEST(OptionFieldsTest, MotionPredictionOptionsAcceptWhatTheyAcceptedBefore) {
+  ExpectSameVerdicts<MotionPredictionOptions>(MotionPredictionFields(), LegacyPredictionValid);
+}
+TEST(OptionFieldsTest, IdealViewOptionsAcceptWhatTheyAcceptedBefore) {
+  ExpectSameVerdicts<IdealViewOptions>(IdealViewFields(), LegacyIdealViewValid);
+}
+TEST(OptionFieldsTest, EstimatorOptionsAcceptWhatTheyAcceptedBefore) {
+  ExpectSameVerdicts<EstimatorOptions>(EstimatorOptionsFields(), LegacyEstimatorOwnValid);
+}
+TEST(OptionFieldsTest, BlobEstimatorOptionsAcceptWhatTheyAcceptedBefore) {
+  ExpectSameVerdicts<BlobEstimatorOptions>(BlobFields(), LegacyBlobValid);
+}
 
 // The one difference, documented in docs/parameters.md: an infinity is refused by the table.
 // (NaN likewise, above.)
@@ -207,6 +272,11 @@ TEST(OptionFieldsTest, EachKeyIsItsOwnMember) {
   ExpectDistinctMembers(SearchSpaceFields());
   ExpectDistinctMembers(vision::MaskFields());
   ExpectDistinctMembers(FrameGuardFields());
+  ExpectDistinctMembers(FitnessFields());
+  ExpectDistinctMembers(EstimatorOptionsFields());
+  ExpectDistinctMembers(MotionPredictionFields());
+  ExpectDistinctMembers(IdealViewFields());
+  ExpectDistinctMembers(BlobFields());
 }
 
 }  // namespace
