@@ -166,15 +166,15 @@ void WriteFields(YAML::Emitter& e, const params::Table<S>& table, const S& s, st
   }
 }
 
-/// Writes `key:` and a map of the file keys of `table` whose value in `s` differs from the one
-/// in `defaults`, in the table's order; nothing when none does (a nested map of options most
+/// Writes `key:` and a map of the scalar file keys (number, integer, flag, choice) of `table`
+/// whose value in `s` differs from the one in `defaults`, in the table's order; nothing when none does (a nested map of options most
 /// scenarios leave alone, which then read back to the same values).
 template <typename S>
 void WriteChangedSection(YAML::Emitter& e, const std::string& key, const params::Table<S>& table, const S& s,
                          const S& defaults) {
   bool open = false;
   for (const auto& f : table) {
-    if (!f.in_file || f.alternative || f.get(s) == f.get(defaults)) continue;
+    if (!f.in_file || f.alternative || !f.get || f.get(s) == f.get(defaults)) continue;  // scalar rows only
     if (!open) e << YAML::Key << key << YAML::Value << YAML::BeginMap;
     open = true;
     WriteField(e, f, s);

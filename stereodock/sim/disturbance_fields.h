@@ -1,7 +1,7 @@
 // The image disturbances' entries as field tables (params/field_table.h): the keys of one
-// `disturbances.bubbles` entry besides its window (start_s, duration_s, read by hand as
-// every list's window), with units, ranges and docs declared once; io/ reads and writes the
-// entries from it and docs/parameters.md's table is generated from it.
+// `disturbances.bubbles` entry besides its window (start_s, duration_s: the window table of
+// every list, sim/scenario_fields.cc, which makes the entry's record table of both), with
+// units, ranges and docs declared once; docs/parameters.md's rows are generated from it.
 #pragma once
 
 #include "stereodock/params/field_table.h"

@@ -109,7 +109,7 @@ Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); 
 
 namespace {
 
-// FormatScenario's sections, each written into the open top-level map of `e`.
+// FormatScenario's estimator section, written into the open top-level map of `e`.
 
 // The estimator's kind, then the one of its alternative budget keys in force, then the rest;
 // then the library options' maps with only the keys the scenario changed.
