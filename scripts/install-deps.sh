@@ -12,9 +12,10 @@
 #                campaign.parallel; tests/campaign/campaign_test.sh starts its own single-node
 #                Slurm on loopback; docs/campaigns.md): skipped, saying so, without them.
 #   --cross-aarch64  the aarch64 cross compiler and qemu-user for scripts/cross-aarch64.sh (the
-#                SIMD kernels' NEON paths under emulation, docs/simd.md "aarch64"; CI runs it),
-#                and arm64 as a foreign architecture so that apt can download Highway's arm64
-#                package (unpacked into the build folder, not installed).
+#                SIMD kernels' NEON paths and the estimator's tests under emulation,
+#                docs/simd.md "aarch64"; CI runs it), and arm64 as a foreign architecture so
+#                that apt can download the arm64 packages of Highway and OpenCV (unpacked into
+#                the build folder, not installed).
 set -euo pipefail
 
 packages=(
@@ -50,7 +51,7 @@ for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if $cross && ! dpkg --print-foreign-architectures | grep -qx arm64; then
-  echo "install-deps.sh: adding arm64 as a foreign architecture (apt-get download of libhwy-dev:arm64)"
+  echo "install-deps.sh: adding arm64 as a foreign architecture (apt-get download of the arm64 packages of Highway and OpenCV)"
   $SUDO dpkg --add-architecture arm64
   arm64_added=true
 else
