@@ -50,6 +50,7 @@ sources=(
   stereodock/common/simd.cc
   stereodock/estimation/fitness_section.cc
   stereodock/estimation/frame_digest.cc
+  stereodock/render/upsample_kernel.cc
   stereodock/vision/hue_kernel.cc
   tests/common/simd_equivalence_test.cc
 )
@@ -58,9 +59,11 @@ for src in "${sources[@]}"; do
   obj=$out/obj/${src%.cc}.o
   mkdir -p "$(dirname "$obj")"
   echo "compiling $src"
-  # As stereodock/CMakeLists.txt: the fitness kernel rounds as its reference (no FMA contraction).
+  # As stereodock/CMakeLists.txt: the float kernels round as their references (no FMA contraction).
   extra=()
-  [ "$src" = stereodock/estimation/fitness_section.cc ] && extra=(-ffp-contract=off)
+  case "$src" in
+    stereodock/estimation/fitness_section.cc | stereodock/render/upsample_kernel.cc) extra=(-ffp-contract=off) ;;
+  esac
   "$cxx" "${flags[@]}" "${extra[@]}" -isystem "$gtest_src/include" -c "$root/$src" -o "$obj"
   objects+=("$obj")
 done

@@ -15,6 +15,7 @@
 #include "stereodock/common/simd.h"
 #include "stereodock/estimation/fitness_section.h"
 #include "stereodock/estimation/frame_digest.h"
+#include "stereodock/render/upsample_kernel.h"
 #include "stereodock/vision/hue_kernel.h"
 
 namespace stereodock {
@@ -231,6 +232,54 @@ TEST(SimdEquivalenceTest, HueCodesOnEveryTargetAreTheReferences) {
           << rows << "; saturation test " << int(p.saturation) << ", balance " << p.balance << ", arcs "
           << p.num_arcs << (p.use_arcs ? "" : " (reference)") << ", grey bits " << int(p.grey_bits);
     }
+  });
+}
+
+// Random reduced rows: DN in [0, 255] (the renderer's), multiples of 1/4 (many products
+// that end in .5: ties), or large and negative values (saturation); unaligned rows; the
+// output's padding must stay untouched.
+TEST(SimdEquivalenceTest, WidenIntervalsX4OnEveryTargetIsTheReferences) {
+  OnEveryTarget(20, 300, [](std::mt19937_64& rng) {
+    const int intervals = static_cast<int>(rng() % 4 == 0 ? rng() % 12 : rng() % 200);
+    const int kind = static_cast<int>(rng() % 3);
+    std::uniform_real_distribution<float> dn(0.0f, 255.0f), wide(-12000.0f, 12000.0f);
+    const std::size_t offset = rng() % 16;
+    std::vector<float> src(offset + 3 * static_cast<std::size_t>(intervals) + 3);
+    for (std::size_t i = offset; i < src.size(); ++i)
+      src[i] = kind == 0 ? dn(rng) : kind == 1 ? 0.25f * static_cast<float>(rng() % 1024) : wide(rng);
+    const std::size_t out_offset = rng() % 8;
+    std::vector<std::int16_t> want(out_offset + 12 * static_cast<std::size_t>(intervals) + 9, 0x5A5A), got = want;
+    render::internal::WidenIntervalsX4Scalar(src.data() + offset, intervals, want.data() + out_offset);
+    render::internal::WidenIntervalsX4(src.data() + offset, intervals, got.data() + out_offset);
+    for (std::size_t i = 0; i < want.size(); ++i)
+      ASSERT_EQ(got[i], want[i]) << "output " << i << " (offset " << out_offset << ") of " << intervals
+                                 << " intervals, input kind " << kind;
+  });
+}
+
+// Random widened rows within the kernel's contract (h in [-500, 1500], w0 + w1 = 16, any
+// noise; results below 0 and above 255), rows of every length at unaligned addresses.
+TEST(SimdEquivalenceTest, VerticalRowOnEveryTargetIsTheReferences) {
+  OnEveryTarget(21, 300, [](std::mt19937_64& rng) {
+    const int n = static_cast<int>(rng() % 3 == 0 ? rng() % 100 : rng() % 2500);
+    const std::size_t offset = rng() % 32;
+    const bool realistic = rng() % 2 == 0;  // h <= 1020, as the renderer's
+    std::vector<std::int16_t> h0(offset + n), h1(offset + n);
+    for (std::size_t i = offset; i < h0.size(); ++i) {
+      h0[i] = static_cast<std::int16_t>(realistic ? rng() % 1021 : static_cast<int>(rng() % 2001) - 500);
+      h1[i] = static_cast<std::int16_t>(realistic ? rng() % 1021 : static_cast<int>(rng() % 2001) - 500);
+    }
+    std::vector<std::int8_t> nz(offset + n);
+    const bool noisy = rng() % 4 != 0;
+    for (std::size_t i = offset; i < nz.size(); ++i) nz[i] = static_cast<std::int8_t>(noisy ? rng() : 0);
+    const std::int16_t w1 = static_cast<std::int16_t>(rng() % 17), w0 = static_cast<std::int16_t>(16 - w1);
+    std::vector<std::uint8_t> want(offset + n + 7, 0xA5), got = want;
+    render::internal::VerticalRowScalar(h0.data() + offset, h1.data() + offset, w0, w1, nz.data() + offset,
+                                        want.data() + offset, n);
+    render::internal::VerticalRow(h0.data() + offset, h1.data() + offset, w0, w1, nz.data() + offset,
+                                  got.data() + offset, n);
+    for (std::size_t i = 0; i < want.size(); ++i)
+      ASSERT_EQ(int(got[i]), int(want[i])) << "byte " << i << " (offset " << offset << ") of " << n << ", w1 " << w1;
   });
 }
 
