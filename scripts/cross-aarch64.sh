@@ -35,7 +35,9 @@ if [ ! -f "$sysroot/usr/lib/aarch64-linux-gnu/libhwy.so" ]; then
   for deb in "$out"/debs/*.deb; do dpkg-deb -x "$deb" "$sysroot"; done
 fi
 
-flags=(-std=c++20 -O2 -Wall -Wextra -Wpedantic -Wshadow=local -Werror -I"$root" -isystem "$sysroot/usr/include")
+# Eigen (header-only; the renderer's kernels include render/render_math.h) from the host's headers.
+flags=(-std=c++20 -O2 -Wall -Wextra -Wpedantic -Wshadow=local -Werror -I"$root" -isystem "$sysroot/usr/include"
+  -isystem /usr/include/eigen3)
 
 # GoogleTest, once per build folder.
 if [ ! -f "$out/libgtest.a" ]; then
@@ -50,6 +52,7 @@ sources=(
   stereodock/common/simd.cc
   stereodock/estimation/fitness_section.cc
   stereodock/estimation/frame_digest.cc
+  stereodock/render/box_kernel.cc
   stereodock/render/upsample_kernel.cc
   stereodock/vision/hue_kernel.cc
   tests/common/simd_equivalence_test.cc
@@ -62,7 +65,7 @@ for src in "${sources[@]}"; do
   # As stereodock/CMakeLists.txt: the float kernels round as their references (no FMA contraction).
   extra=()
   case "$src" in
-    stereodock/estimation/fitness_section.cc | stereodock/render/upsample_kernel.cc) extra=(-ffp-contract=off) ;;
+    stereodock/estimation/fitness_section.cc | stereodock/render/*_kernel.cc) extra=(-ffp-contract=off) ;;
   esac
   "$cxx" "${flags[@]}" "${extra[@]}" -isystem "$gtest_src/include" -c "$root/$src" -o "$obj"
   objects+=("$obj")

@@ -39,7 +39,7 @@ stereodock_module(render
   PUBLIC stereodock_common stereodock_geometry stereodock_marker stereodock_world opencv_core
   PRIVATE hwy::hwy)
 # The renderer's Highway kernels round as their scalar references (no FMA contraction).
-set_source_files_properties(render/upsample_kernel.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(render/upsample_kernel.cc render/box_kernel.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # io: the file formats as plain codecs (calibration, marker, images, poses, strict YAML and
 # the field tables' codec, stereo sources); the scenario's own reader is sim's.
 stereodock_module(io

@@ -94,7 +94,8 @@ class SceneRenderer::Impl::CameraPass {
   void CastSmallLanes(int x0, int y, internal::SmallLanes* sl);
   // 5, the background at full resolution (edges.cc): the boxes a disagreeing cell's samples
   // saw, the colour of a background object from the samples that saw it, the background
-  // along a pixel's ray, and 8 background pixels of a row with their boxes traced by AVX2.
+  // along a pixel's ray, and 8 background pixels of a row with their boxes traced together
+  // (the kernel TraceBoxLanes, on every SIMD target).
   inline unsigned CellBoxBits(int x, int y) const;
   inline V3 SameIdColour(const BoxHit& bh, const V3& d, float vig, int x, int y) const;
   inline V3 Background(const V3& d, float vig, int x, int y, bool full, std::uint8_t* id_out, float* t_out,

@@ -2,8 +2,8 @@
 // camera's image (docs/rendering.md "Code layout"): the reduced cells whose four samples saw
 // different objects; at full resolution in such cells, the background along a pixel's ray,
 // coloured from the reduced samples that saw the same object (crisp edges, no bleeding), its
-// boxes traced one ray at a time (TraceBoxes) or 8 at a time with AVX2 (CastBoxLanes,
-// TraceBoxesAvx2); and the antialiasing of the edge pixels, supersampled or blended with their
+// boxes traced one ray at a time (TraceBoxes) or 8 at a time (CastBoxLanes, the kernel
+// TraceBoxLanes of render/box_kernel.h); and the antialiasing of the edge pixels, supersampled or blended with their
 // neighbours across the edge.
 #include <algorithm>
 
@@ -50,10 +50,9 @@ void SceneRenderer::Impl::CameraPass::MarkDisagreeingCells() {
 void SceneRenderer::Impl::CameraPass::CastBoxLanes(int x0, int y, BoxLanes* bl) {
   // Cast of full-resolution background pixels that no small object reaches (lanes of `bl`
   // with bits >= 0), their boxes traced 8 at a time; rays into the hole go through Cast.
-#if defined(__x86_64__) && defined(__GNUC__)
   const RayEntry* row = rays_ + static_cast<std::size_t>(y) * width_;
   LaneRays(x0, y, bl->dx, bl->dy, bl->dz);
-  internal::TraceBoxesAvx2(box_k_, bl);
+  internal::TraceBoxLanes(box_k_, bl);
   std::uint8_t* ids = &sc_->pixel_id[static_cast<std::size_t>(y) * width_];
   for (int i = 0; i < 8; ++i) {
     if (bl->bits[i] < 0) continue;
@@ -76,10 +75,6 @@ void SceneRenderer::Impl::CameraPass::CastBoxLanes(int x0, int y, BoxLanes* bl) 
     Write(x, y, SameIdColour(bh, re.d, re.vig, x, y));
     ids[x] = bh.t < kNoHit ? bh.id : std::uint8_t{kIdPool};
   }
-#else
-  for (int i = 0; i < 8; ++i)
-    if (bl->bits[i] >= 0) Cast(x0 + i, y, true, 0);
-#endif
 }
 
 long SceneRenderer::Impl::CameraPass::AntialiasEdges() {

@@ -114,10 +114,11 @@ long SceneRenderer::Impl::CameraPass::CastMarkedPixels() {
   // Background: in agreeing cells the interpolated value; in disagreeing cells the object hit
   // decides which samples to interpolate (shaded afresh when none of them saw it). Small
   // objects: exact hits plus analytic edge coverage, composited over what is behind them.
-  // Row by row (full_pixels stays row-major). With AVX2, the pixels of an 8-pixel group that
-  // need only small objects over the interpolated background go through CastSmallLanes
-  // together (the same operations as Cast, so the same values); the others, and the lanes
-  // it hands back, through Cast.
+  // Row by row (full_pixels stays row-major). The background pixels of an 8-pixel group that
+  // no small object reaches go through CastBoxLanes together (every SIMD target); with AVX2,
+  // those that need only small objects over the interpolated background go through
+  // CastSmallLanes together (the same operations as Cast, so the same values); the others,
+  // and the lanes it hands back, through Cast.
   BoxLanes full_lanes;
   long detail = 0;
   sc_->full_pixels.clear();
@@ -146,7 +147,7 @@ long SceneRenderer::Impl::CameraPass::CastMarkedPixels() {
         const std::uint64_t mask = brow[x / kBlock] & rmask & f_.col_small[x];
         if (full) {
           sc_->full_pixels.push_back(y * width_ + x);
-          if (mask || !use_avx2_) {
+          if (mask) {
             Cast(x, y, true, mask);
             continue;
           }

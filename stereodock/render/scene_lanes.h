@@ -1,12 +1,13 @@
 // Lane batches of the scene renderer's AVX2 kernels that more than one stage uses (internal):
 // eight pixels of a row with their rays and what the kernels give back, and the kernels
 // themselves (each defined beside the scalar code it reproduces: ShadeAvx2 in shading.cc,
-// TraceBoxesAvx2 in boxes.cc, WaterVeil8 in water.cc).
+// WaterVeil8 in water.cc; the box lanes' kernel is render/box_kernel.h's Highway one).
 #pragma once
 
 #include <cstdint>
 
 #include "stereodock/render/avx2_math.h"
+#include "stereodock/render/box_kernel.h"
 #include "stereodock/render/scene_frame.h"
 
 namespace stereodock::render::internal {
@@ -38,25 +39,8 @@ struct ShadeConsts {
   float ground_fraction, beam_inv_se, shininess;
 };
 
-// Eight pixels of one row whose background is ray-cast at full resolution and that no small
-// object reaches: per lane the pixel ray and the boxes to test (bit 0 block, bit 1 plate;
-// -1: not in the batch); TraceBoxesAvx2 gives the nearest box (1 block, 2 plate, 0 none),
-// its entry t and face, and whether the ray enters the hole (then TraceBoxes decides).
-struct BoxLanes {
-  alignas(32) float dx[8], dy[8], dz[8], t[8];
-  alignas(32) std::int32_t bits[8], which[8], face[8], hole[8];
-};
-
-// The boxes of TraceBoxes in M, for TraceBoxesAvx2.
-struct BoxConsts {
-  M3 R_MC;
-  V3 o_M, block_lo, block_hi, plate_lo, plate_hi;
-  float hole_y, hole_z, hole_r;
-};
-
 #if defined(__x86_64__) && defined(__GNUC__)
 STEREODOCK_AVX2 void ShadeAvx2(const ShadeConsts& k, SmallLanes* sl);
-STEREODOCK_AVX2 void TraceBoxesAvx2(const BoxConsts& k, BoxLanes* bl);
 // Water's B (backscatter plus the LEDs' veil) along 8 camera rays (dx, dy, dz).
 STEREODOCK_AVX2 void WaterVeil8(const CameraFrame& f, __m256 dx, __m256 dy, __m256 dz, float beam_inv_se,
                                 __m256* Bb, __m256* Bg, __m256* Br);

@@ -3,6 +3,7 @@
 // reference's bytes, on seeded random inputs of random shapes (row tails, strides, sizes of
 // zero; colour kernels with every gate). Builds without OpenCV: scripts/cross-aarch64.sh runs it under qemu-aarch64 too.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -15,6 +16,7 @@
 #include "stereodock/common/simd.h"
 #include "stereodock/estimation/fitness_section.h"
 #include "stereodock/estimation/frame_digest.h"
+#include "stereodock/render/box_kernel.h"
 #include "stereodock/render/upsample_kernel.h"
 #include "stereodock/vision/hue_kernel.h"
 
@@ -281,6 +283,64 @@ TEST(SimdEquivalenceTest, VerticalRowOnEveryTargetIsTheReferences) {
     for (std::size_t i = 0; i < want.size(); ++i)
       ASSERT_EQ(int(got[i]), int(want[i])) << "byte " << i << " (offset " << offset << ") of " << n << ", w1 " << w1;
   });
+}
+
+// Random boxes (the block with its hole, the plate) seen from a random camera pose, and 8
+// rays aimed at points in or near the boxes (many hits, the hole, edges), in random
+// directions, or along axes (zero components: infinite reciprocals and NaN slabs), with
+// every combination of box bits and lanes outside the batch. Every output bit for bit.
+TEST(SimdEquivalenceTest, TraceBoxLanesOnEveryTargetIsTheReferences) {
+  using render::internal::V3;
+  int counts[4] = {};  // lanes that hit the block, the plate, the hole, nothing (in the batch)
+  OnEveryTarget(22, 400, [&counts](std::mt19937_64& rng) {
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), pos(0.05f, 0.5f);
+    render::internal::BoxConsts k{};
+    const float a = 3.2f * unit(rng), b = 1.6f * unit(rng), c = 3.2f * unit(rng);
+    const float ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b), cc = std::cos(c),
+                sc = std::sin(c);
+    k.R_MC.r0 = V3(ca * cb, ca * sb * sc - sa * cc, ca * sb * cc + sa * sc);
+    k.R_MC.r1 = V3(sa * cb, sa * sb * sc + ca * cc, sa * sb * cc - ca * sc);
+    k.R_MC.r2 = V3(-sb, cb * sc, cb * cc);
+    k.o_M = V3(-0.8f + 0.3f * unit(rng), 0.4f * unit(rng), 0.4f * unit(rng));
+    k.block_lo = V3(0.0f, -pos(rng), -pos(rng));
+    k.block_hi = V3(pos(rng), pos(rng), pos(rng));
+    k.plate_lo = V3(k.block_hi.x, -0.6f, -0.6f);
+    k.plate_hi = V3(k.block_hi.x + 0.02f, 0.6f, 0.6f);
+    k.hole_y = 0.02f * unit(rng);
+    k.hole_z = 0.02f * unit(rng);
+    k.hole_r = 0.01f + 0.04f * (unit(rng) + 1.0f);
+    const render::internal::M3 R_CM = k.R_MC.Transposed();
+    render::internal::BoxLanes want{}, got{};
+    for (int i = 0; i < 8; ++i) {
+      V3 d_M;
+      const int kind = static_cast<int>(rng() % 4);
+      if (kind <= 1) {  // at a point of the block's face 0 (the hole) or in the boxes' span
+        const V3 p = kind == 0 ? V3(0.0f, k.hole_y + 1.5f * k.hole_r * unit(rng), k.hole_z + 1.5f * k.hole_r * unit(rng))
+                               : V3(0.3f * (unit(rng) + 1.0f), 0.6f * unit(rng), 0.6f * unit(rng));
+        d_M = p - k.o_M;
+      } else if (kind == 2) {
+        d_M = V3(unit(rng), unit(rng), unit(rng));
+      } else {  // along an axis or in a coordinate plane
+        d_M = V3(rng() % 2 ? 1.0f : unit(rng), rng() % 2 ? 0.0f : unit(rng), rng() % 2 ? 0.0f : unit(rng));
+      }
+      const V3 d_C = kind == 3 ? d_M : R_CM * d_M;  // kind 3: zero components in C
+      want.dx[i] = d_C.x, want.dy[i] = d_C.y, want.dz[i] = d_C.z;
+      want.bits[i] = static_cast<std::int32_t>(rng() % 5) - 1;  // -1 (not in the batch) .. 3
+    }
+    got = want;
+    render::internal::TraceBoxLanesScalar(k, &want);
+    render::internal::TraceBoxLanes(k, &got);
+    for (int i = 0; i < 8; ++i) {
+      if (want.bits[i] >= 0) ++counts[want.hole[i] ? 2 : want.which[i] == 0 ? 3 : want.which[i] - 1];
+      SCOPED_TRACE("lane " + std::to_string(i) + ", bits " + std::to_string(want.bits[i]));
+      EXPECT_EQ(std::bit_cast<std::uint32_t>(got.t[i]), std::bit_cast<std::uint32_t>(want.t[i]))
+          << got.t[i] << " vs " << want.t[i];
+      EXPECT_EQ(got.which[i], want.which[i]);
+      EXPECT_EQ(got.face[i], want.face[i]);
+      EXPECT_EQ(got.hole[i], want.hole[i]);
+    }
+  });
+  for (const int n : counts) EXPECT_GT(n, 100);  // the cases reach every outcome
 }
 
 }  // namespace
