@@ -2,9 +2,9 @@
 // compiled for every target of common/simd_targets.h (hwy/foreach_target.h re-includes this
 // file once per target). Compiled with -ffp-contract=off (stereodock/CMakeLists.txt): every
 // product and sum rounds as in the reference. The lanes are the batch's 8, in vectors of up
-// to 8 floats (two of 4 on the 128-bit targets); min and max are the compare-and-select of
-// std::min / std::max (so NaNs go where the scalar code sends them), the reciprocal an IEEE
-// division.
+// to 8 floats (two of 4 on the 128-bit targets); min and max are std::min / std::max
+// exactly (NaNs go where the scalar code sends them: MinOf, MaxOf), the reciprocal an IEEE
+// division, the faces integer lanes.
 #include "stereodock/common/simd_targets.h"
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "stereodock/render/box_kernel.cc"
@@ -68,18 +68,34 @@ using DI = hn::RebindToSigned<DF>;
 using VF = hn::Vec<DF>;
 using MF = hn::Mask<DF>;
 
-// std::min(a, b) = (b < a) ? b : a; std::max(a, b) = (a < b) ? b : a.
-HWY_INLINE VF MinOf(VF a, VF b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
-HWY_INLINE VF MaxOf(VF a, VF b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
+// std::min(a, b) = (b < a) ? b : a; std::max(a, b) = (a < b) ? b : a. On x86 these are
+// minps(b, a) and maxps(b, a) exactly (NaNs and signed zeros included: both return their
+// second operand unless the comparison holds), which is how Highway's Min and Max compile
+// there; elsewhere (NEON's fmin/fmax propagate NaNs) a compare and a select.
+HWY_INLINE VF MinOf(VF a, VF b) {
+#if HWY_ARCH_X86
+  return hn::Min(b, a);
+#else
+  return hn::IfThenElse(hn::Lt(b, a), b, a);
+#endif
+}
+HWY_INLINE VF MaxOf(VF a, VF b) {
+#if HWY_ARCH_X86
+  return hn::Max(b, a);
+#else
+  return hn::IfThenElse(hn::Lt(a, b), b, a);
+#endif
+}
 
 HWY_INLINE VF Dot(const V3& r, VF x, VF y, VF z) {
   const DF df;
   return hn::Add(hn::Add(hn::Mul(hn::Set(df, r.x), x), hn::Mul(hn::Set(df, r.y), y)), hn::Mul(hn::Set(df, r.z), z));
 }
 
-// IntersectBoxLane for a vector of rays: entry t (kNoHit when missed) and face (as floats).
-HWY_INLINE VF IntersectBox(VF ox, VF oy, VF oz, VF ix, VF iy, VF iz, const V3& lo, const V3& hi, VF* face) {
+// IntersectBoxLane for a vector of rays: entry t (kNoHit when missed) and face.
+HWY_INLINE VF IntersectBox(VF ox, VF oy, VF oz, VF ix, VF iy, VF iz, const V3& lo, const V3& hi, hn::Vec<DI>* face) {
   const DF df;
+  const DI di;
   const VF tx0 = hn::Mul(hn::Sub(hn::Set(df, lo.x), ox), ix), tx1 = hn::Mul(hn::Sub(hn::Set(df, hi.x), ox), ix);
   const VF ty0 = hn::Mul(hn::Sub(hn::Set(df, lo.y), oy), iy), ty1 = hn::Mul(hn::Sub(hn::Set(df, hi.y), oy), iy);
   const VF tz0 = hn::Mul(hn::Sub(hn::Set(df, lo.z), oz), iz), tz1 = hn::Mul(hn::Sub(hn::Set(df, hi.z), oz), iz);
@@ -89,11 +105,15 @@ HWY_INLINE VF IntersectBox(VF ox, VF oy, VF oz, VF ix, VF iy, VF iz, const V3& l
   const VF tin = MaxOf(nx, MaxOf(ny, nz));
   const VF tout = MinOf(fx, MinOf(fy, fz));
   const VF zero = hn::Zero(df);
-  const MF ok = hn::And(hn::Le(tin, tout), hn::Not(hn::Le(tin, zero)));
-  const VF fxs = hn::IfThenElse(hn::Gt(ix, zero), zero, hn::Set(df, 1.f));
-  const VF fys = hn::IfThenElse(hn::Gt(iy, zero), hn::Set(df, 2.f), hn::Set(df, 3.f));
-  const VF fzs = hn::IfThenElse(hn::Gt(iz, zero), hn::Set(df, 4.f), hn::Set(df, 5.f));
-  *face = hn::IfThenElse(hn::Eq(tin, nx), fxs, hn::IfThenElse(hn::Eq(tin, ny), fys, fzs));
+  // !(tin <= tout) || tin <= 0 is a miss; with tin <= tout (false for a NaN tin), !(tin <= 0)
+  // is tin > 0.
+  const MF ok = hn::And(hn::Le(tin, tout), hn::Gt(tin, zero));
+  // Faces 1, 3, 5 less 1 where the reciprocal is positive (all-ones mask lanes are -1).
+  const auto fxs = hn::Add(hn::Set(di, 1), hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(ix, zero))));
+  const auto fys = hn::Add(hn::Set(di, 3), hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(iy, zero))));
+  const auto fzs = hn::Add(hn::Set(di, 5), hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(iz, zero))));
+  *face = hn::IfThenElse(hn::RebindMask(di, hn::Eq(tin, nx)), fxs,
+                         hn::IfThenElse(hn::RebindMask(di, hn::Eq(tin, ny)), fys, fzs));
   return hn::IfThenElse(ok, tin, hn::Set(df, kNoHit));
 }
 
@@ -109,7 +129,7 @@ HWY_INLINE void TraceVector(const BoxConsts& k, BoxLanes* bl, size_t i) {
   const auto bits = hn::Load(di, bl->bits + i);
   const MF want_block = hn::RebindMask(df, hn::Gt(hn::And(bits, hn::Set(di, 1)), hn::Zero(di)));
   const MF want_plate = hn::RebindMask(df, hn::Gt(hn::And(bits, hn::Set(di, 2)), hn::Zero(di)));
-  VF fb, fp;
+  hn::Vec<DI> fb, fp;
   const VF tb = IntersectBox(ox, oy, oz, ix, iy, iz, k.block_lo, k.block_hi, &fb);
   const VF tp = IntersectBox(ox, oy, oz, ix, iy, iz, k.plate_lo, k.plate_hi, &fp);
   const VF nohit = hn::Set(df, kNoHit);
@@ -118,11 +138,11 @@ HWY_INLINE void TraceVector(const BoxConsts& k, BoxLanes* bl, size_t i) {
   // The hole: entering the block's face 0 within the hole's radius.
   const VF qy = hn::Sub(hn::Add(oy, hn::Mul(dy, tb)), hn::Set(df, k.hole_y));
   const VF qz = hn::Sub(hn::Add(oz, hn::Mul(dz, tb)), hn::Set(df, k.hole_z));
-  const MF in_hole = hn::And(hn::And(use_b, hn::Eq(fb, hn::Zero(df))),
+  const MF in_hole = hn::And(hn::And(use_b, hn::RebindMask(df, hn::Eq(fb, hn::Zero(di)))),
                              hn::Lt(hn::Add(hn::Mul(qy, qy), hn::Mul(qz, qz)), hn::Set(df, k.hole_r * k.hole_r)));
   const MF use_p = hn::And(want_plate, hn::Lt(tp, t1));
   hn::Store(hn::IfThenElse(use_p, tp, t1), df, bl->t + i);
-  hn::Store(hn::ConvertTo(di, hn::IfThenElse(use_p, fp, fb)), di, bl->face + i);
+  hn::Store(hn::IfThenElse(hn::RebindMask(di, use_p), fp, fb), di, bl->face + i);
   const auto which = hn::IfThenElse(hn::RebindMask(di, use_p), hn::Set(di, 2),
                                     hn::IfThenElseZero(hn::RebindMask(di, use_b), hn::Set(di, 1)));
   hn::Store(which, di, bl->which + i);

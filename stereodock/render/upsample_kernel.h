@@ -16,7 +16,7 @@ namespace stereodock::render::internal {
 ///   dst[12 j + 3 k + c] = sat16(round((src[3 j + c] (7 - 2 k) / 2) + (src[3 j + 3 + c] (1 + 2 k) / 2)))
 /// (DN × 4; two float products and their float sum, rounded to the nearest integer with ties
 /// to even, saturated to int16), for j < intervals, k < 4, c < 3. Reads src[0, 3 intervals
-/// + 3), writes dst[0, 12 intervals). src finite.
+/// + 3), writes dst[0, 12 intervals). |src| < 2^20 (the renderer's DN are at most 255).
 void WidenIntervalsX4(const float* src, int intervals, std::int16_t* dst);
 void WidenIntervalsX4Scalar(const float* src, int intervals, std::int16_t* dst);
 
