@@ -184,7 +184,8 @@ class SceneRenderer {
 
   /// With `on`, Render takes the SSE2/scalar code even on a CPU with AVX2, as on one without
   /// (for the tests and benchmarks that compare the two: the images are the same). Not
-  /// thread-safe against a concurrent Render.
+  /// thread-safe against a concurrent Render. The kernels already on the SIMD layer
+  /// (render/upsample_kernel.h, render/box_kernel.h) follow simd::ActiveTarget instead.
   void ForceSse2(bool on);
   /// Whether Render takes the AVX2 kernels: the CPU has AVX2 and ForceSse2 is off.
   bool UsesAvx2() const;
