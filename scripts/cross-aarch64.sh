@@ -155,6 +155,11 @@ compile() {  # build.ninja's lines compiling $1 with the extra flags $2
              stereodock/estimation/frame_digest.cc stereodock/vision/hue_kernel.cc; do
     harness_objects+=("$(obj_of "$src")")
   done
+  # The renderer's kernels on Highway (raw rows and Eigen, no OpenCV): in the harness only.
+  for src in stereodock/render/box_kernel.cc stereodock/render/upsample_kernel.cc; do
+    compile "$src" "$(per_file_options "$src")"
+    harness_objects+=("$(obj_of "$src")")
+  done
   compile tests/common/simd_equivalence_test.cc ""
   echo "build simd_equivalence_test: link ${harness_objects[*]} obj/tests/common/simd_equivalence_test.o libgtest.a"
   echo "  libs = -L$sysroot/usr/lib/aarch64-linux-gnu -lhwy -lpthread"
