@@ -20,7 +20,10 @@ Isometry3 RandomVisiblePose(const geometry::StereoRig& rig, const marker::Marker
   const double d2r = M_PI / 180.0;
   for (int attempt = 0; attempt < 100000; ++attempt) {
     const double x = r.x_min_m + (r.x_max_m - r.x_min_m) * 0.5 * (u(rng) + 1.0);
-    const Vec3 p(x, r.y_abs_m * u(rng), r.z_abs_m * u(rng));
+    // One draw at a time, z first: as GCC evaluated the former one-expression draw on x86-64,
+    // and the same on aarch64 (a call's argument order is unspecified; docs/simd.md).
+    const double uz = u(rng), uy = u(rng);
+    const Vec3 p(x, r.y_abs_m * uy, r.z_abs_m * uz);
     const double roll = r.roll_abs_deg * d2r * u(rng), pitch = r.pitch_abs_deg * d2r * u(rng),
                  yaw = r.yaw_abs_deg * d2r * u(rng);
     const Isometry3 T = geometry::MakeIsometry(geometry::RotationFromRollPitchYaw(roll, pitch, yaw), p);

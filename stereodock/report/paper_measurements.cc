@@ -24,9 +24,13 @@ FullSearchComparison CompareWithFullSearch(int n) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < n; ++k) {
+    // One draw at a time, in the order GCC evaluated the former one-expression draws on x86-64
+    // (arguments right to left), the same on every platform (docs/simd.md "What differs on
+    // aarch64").
+    const double uz = u(rng), uy = u(rng), ux = u(rng), uyaw = u(rng);
     const geometry::Isometry3 H_T_M = geometry::MakeIsometry(
-        geometry::RotationFromRollPitchYaw(0, 0, 0.08 * u(rng)),
-        geometry::Vec3(0.6 + 0.15 * u(rng), 0.08 * u(rng), -0.067 + 0.05 * u(rng)));
+        geometry::RotationFromRollPitchYaw(0, 0, 0.08 * uyaw),
+        geometry::Vec3(0.6 + 0.15 * ux, 0.08 * uy, -0.067 + 0.05 * uz));
     render::FrameEffects fx;
     fx.noise_seed = 100 + k;
     const auto im = renderer.Render(renderer.VehiclePoseFor(H_T_M), fx);

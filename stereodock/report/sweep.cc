@@ -156,7 +156,10 @@ std::vector<render::Bubble> MakeBubbles(int count, const Isometry3& H_T_M, std::
   std::vector<render::Bubble> out;
   const Vec3 m = H_T_M.translation();
   for (int k = 0; k < count; ++k) {
-    const Vec3 target = m + Vec3(0.0, 0.22 * (u(rng) - 0.5), 0.22 * (u(rng) - 0.5));
+    // One draw at a time, z first, as GCC evaluated the former one-expression draw on x86-64;
+    // a call's argument order is unspecified and aarch64 evaluates it the other way.
+    const double dz = u(rng), dy = u(rng);
+    const Vec3 target = m + Vec3(0.0, 0.22 * (dy - 0.5), 0.22 * (dz - 0.5));
     const double x = 0.08 + (m.x() - 0.14) * u(rng);
     render::Bubble b;
     b.center_H = target * (x / target.x());
@@ -186,7 +189,8 @@ std::vector<render::Occluder> MakeDistractorsH(int count, const geometry::Stereo
     const auto& sp = marker.spheres[static_cast<std::size_t>(k) % marker.spheres.size()];
     for (int attempt = 0; attempt < 2000; ++attempt) {
       const double x = 0.25 + std::max(0.05, x_max_m - 0.25) * u(rng);
-      const Vec3 p(x, x * 0.75 * (2 * u(rng) - 1), x * 0.55 * (2 * u(rng) - 1));
+      const double uz = u(rng), uy = u(rng);  // one at a time, z first (as above)
+      const Vec3 p(x, x * 0.75 * (2 * uy - 1), x * 0.55 * (2 * uz - 1));
       bool ok = true;
       for (geometry::Side s : geometry::kSides) {
         const auto px = rig.Project(s, p);
@@ -483,10 +487,16 @@ std::vector<Isometry3> SweepPoses(const SweepConfig& c, const geometry::StereoRi
     for (int attempt = 0; attempt < 100000 && !found; ++attempt) {
       const double x = x0 + (x1 - x0) * 0.5 * (u(rng) + 1.0);
       // y and z scaled with the distance: the view's half-width is ~0.8 x, half-height ~0.6 x.
-      const Vec3 p(x, 0.6 * x * u(rng), 0.45 * x * u(rng));
+      // One draw at a time, in the order GCC evaluated the former one-expression draws on
+      // x86-64 (each call's arguments right to left), so that the seeded poses stay what they
+      // were and are the same on aarch64, which evaluates arguments left to right: a call's
+      // argument order is unspecified in C++ (docs/simd.md "What differs on aarch64").
+      const double uz = u(rng), uy = u(rng);
+      const Vec3 p(x, 0.6 * x * uy, 0.45 * x * uz);
       const double rp = c.roll_pitch_abs_deg * kDegToRad;
+      const double uyaw = u(rng), upitch = u(rng), uroll = u(rng);
       T = geometry::MakeIsometry(
-          geometry::RotationFromRollPitchYaw(rp * u(rng), rp * u(rng), c.yaw_abs_deg * kDegToRad * u(rng)), p);
+          geometry::RotationFromRollPitchYaw(rp * uroll, rp * upitch, c.yaw_abs_deg * kDegToRad * uyaw), p);
       // Inside the RM-GA's search box (y ±0.4, z ±0.2 m) with a margin, as docking starts.
       if (std::abs(p.y()) > 0.36 || std::abs(p.z()) > 0.17) continue;
       found = marker::AllSpheresInside(rig, marker, T, 4.0, 32) && SpheresUnobstructed(rig, world, T);

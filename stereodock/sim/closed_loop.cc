@@ -116,7 +116,10 @@ render::FrameEffects ClosedLoop::EffectsAt(double t, const Isometry3& W_T_H) {
     std::poisson_distribution<int> count(spec.rate_per_s * T);
     for (int k = count(rng_); k > 0; --k) {
       render::Bubble b;
-      b.center_H = Vec3(0.06 + 0.25 * u(rng_), -0.18 + 0.36 * u(rng_), 0.14 + 0.04 * u(rng_));
+      // One draw at a time, z first (as GCC evaluated the former one-expression draw on
+      // x86-64; a call's argument order is unspecified, and aarch64 evaluates it the other way).
+      const double uz = u(rng_), uy = u(rng_), ux = u(rng_);
+      b.center_H = Vec3(0.06 + 0.25 * ux, -0.18 + 0.36 * uy, 0.14 + 0.04 * uz);
       b.radius_m = spec.radius_min_m + (spec.radius_max_m - spec.radius_min_m) * u(rng_);
       bubbles_.push_back({b, spec.rise_speed_mps});
     }

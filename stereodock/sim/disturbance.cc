@@ -154,7 +154,10 @@ Vec3 WaterCurrent::Velocity_W(double t_s) {
       const double a = std::exp(-dt / params_.correlation_time_s);
       const double b = std::sqrt(1.0 - a * a);
       while (samples_.size() < k + 2) {
-        const Vec3 n(normal_(rng_), normal_(rng_), normal_(rng_));
+        // One draw at a time, z first: as GCC evaluated the former one-expression draw on
+        // x86-64, and the same on aarch64 (a call's argument order is unspecified).
+        const double nz = normal_(rng_), ny = normal_(rng_), nx = normal_(rng_);
+        const Vec3 n(nx, ny, nz);
         samples_.push_back(samples_.empty() ? Vec3(amp.cwiseProduct(n))
                                             : Vec3(a * samples_.back() + b * amp.cwiseProduct(n)));
       }

@@ -161,8 +161,12 @@ marker::MarkerModel EstimatorMarker(const marker::MarkerModel& truth, const Mark
     if (m.sphere_center_error_m > 0.0) {
       // A direction uniform on the unit sphere: a normalised standard normal vector.
       Vec3 d;
-      do d = Vec3(n(rng), n(rng), n(rng));
-      while (d.norm() < 1e-9);
+      do {
+        // One draw at a time, z first (as GCC evaluated the former one-expression draw on
+        // x86-64; a call's argument order is unspecified, and aarch64 evaluates it the other way).
+        const double z = n(rng), y = n(rng), x = n(rng);
+        d = Vec3(x, y, z);
+      } while (d.norm() < 1e-9);
       sp.center_M += m.sphere_center_error_m * d.normalized();
     }
     for (const auto& o : m.sphere_center_offsets)
