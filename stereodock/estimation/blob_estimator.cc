@@ -31,11 +31,6 @@ const char* BlobCentreName(BlobCentre c) {
   return "unknown";
 }
 
-bool BlobEstimatorOptions::IsValid(std::string* why) const {
-  // Every range is the field table's (blob_fields.cc); the fitness's its own.
-  return params::CheckFields(BlobFields(), *this, why) && fitness.IsValid(why);
-}
-
 namespace {
 
 BlobEstimatorOptions Validated(const BlobEstimatorOptions& o, const marker::MarkerModel& m) {

@@ -46,4 +46,9 @@ const params::Table<BlobEstimatorOptions>& BlobFields() {
   return table;
 }
 
+bool BlobEstimatorOptions::IsValid(std::string* why) const {
+  // Every range is the field table's; the fitness's its own.
+  return params::CheckFields(BlobFields(), *this, why) && fitness.IsValid(why);
+}
+
 }  // namespace stereodock::estimation
