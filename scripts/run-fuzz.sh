@@ -28,7 +28,9 @@ if ! command -v clang++ >/dev/null 2>&1 ||
 fi
 
 build=build/fuzz
+# -g1: line tables only (a crash's stack trace keeps file:line; the build is faster than -g).
 cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DSTEREODOCK_BUILD_FUZZ=ON -DSTEREODOCK_BUILD_TESTS=OFF -DSTEREODOCK_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j "${STEREODOCK_JOBS:-$(nproc)}" --target stereodock_fuzz
 
